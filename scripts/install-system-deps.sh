@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages fogcal's tests and workbench need at run time that a
+# fresh machine may lack. Building needs none: X11, Wayland, EGL/GL and Vulkan are
+# loaded at run time. Safe to run repeatedly; does nothing where the packages are there.
+set -euo pipefail
+pkgs=()
+if [ ${#pkgs[@]} -eq 0 ]; then exit 0; fi
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+if ! command -v apt-get >/dev/null; then
+  echo "install-system-deps: please install: ${missing[*]}" >&2
+  exit 1
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"

@@ -1,0 +1,45 @@
+//! Command-line interface: one file per subcommand, each a clap `Args` struct and a
+//! `run` function that calls the library.
+
+use clap::{Parser, Subcommand};
+
+mod simulate;
+
+/// fogcal: calibration workbench for open-loop fiber-optic gyros.
+///
+/// With no subcommand, opens the desktop workbench on the bundled sample session.
+#[derive(Debug, Parser)]
+#[command(name = "fogcal", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate a calibration session (turntable + thermostat logs) like the paper's.
+    Simulate(simulate::SimulateArgs),
+    /// Open the desktop workbench (the default with no subcommand).
+    Gui,
+}
+
+/// Run the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Some(Command::Simulate(args)) => simulate::run(args),
+        Some(Command::Gui) | None => gui(),
+    }
+}
+
+#[cfg(feature = "gui")]
+fn gui() -> anyhow::Result<()> {
+    anyhow::bail!("the workbench is not built into this version yet")
+}
+
+#[cfg(not(feature = "gui"))]
+fn gui() -> anyhow::Result<()> {
+    anyhow::bail!(
+        "this fogcal was built without the workbench (--no-default-features); \
+         use a subcommand (see `fogcal --help`) or rebuild with the default features"
+    )
+}

@@ -1,0 +1,149 @@
+//! File output that never loses or silently overwrites a user's file.
+//!
+//! Every file fogcal writes (points, models, reports, exports, simulated logs) goes
+//! through [`write_atomic`]: the bytes are written to a temporary file in the same
+//! directory, flushed to disk and renamed over the destination, so a crash or a full
+//! disk leaves either the old file or the new one, never half of either. An existing
+//! destination is an error unless the caller passes [`Overwrite::Allow`] (the CLI's
+//! `--force`).
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// Whether an existing destination may be replaced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Overwrite {
+    /// Refuse to replace an existing file (the default for every command).
+    Refuse,
+    /// Replace an existing file (the CLI's `--force`, or a confirmed GUI dialog).
+    Allow,
+}
+
+impl Overwrite {
+    /// `Allow` when `force` is set, else `Refuse`.
+    pub fn from_force(force: bool) -> Self {
+        if force { Self::Allow } else { Self::Refuse }
+    }
+}
+
+/// Why a file could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// The destination exists and overwriting was not allowed.
+    #[error("{}: file exists; not overwriting it (use --force to replace it)", path.display())]
+    Exists {
+        /// The destination that already exists.
+        path: PathBuf,
+    },
+    /// The operating system refused a step of the write.
+    #[error("{}: cannot write: {source}", path.display())]
+    Io {
+        /// The destination being written.
+        path: PathBuf,
+        /// The underlying error.
+        source: io::Error,
+    },
+}
+
+/// Write `bytes` to `path` atomically (temporary file, fsync, rename).
+///
+/// With [`Overwrite::Refuse`] an existing `path` is an error and is left untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8], overwrite: Overwrite) -> Result<(), WriteError> {
+    write_atomic_with(path, overwrite, |w| w.write_all(bytes))
+}
+
+/// Like [`write_atomic`], but the content is produced by `fill`, which writes into a
+/// buffered writer on the temporary file (for large outputs such as simulated logs).
+pub fn write_atomic_with(
+    path: &Path,
+    overwrite: Overwrite,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), WriteError> {
+    let io_err = |source| WriteError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    ensure_writable(path, overwrite)?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
+    let tmp = dir.join(format!(".{name}.fogcal-tmp-{}", std::process::id()));
+    let result = (|| {
+        let file = fs::File::create(&tmp)?;
+        let mut w = io::BufWriter::new(file);
+        fill(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(io_err(e));
+    }
+    // Check again just before the rename: the destination may have appeared meanwhile.
+    if overwrite == Overwrite::Refuse && path.exists() {
+        let _ = fs::remove_file(&tmp);
+        return Err(WriteError::Exists {
+            path: path.to_path_buf(),
+        });
+    }
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        io_err(e)
+    })
+}
+
+/// Fail early, before any expensive work, when `path` exists and may not be replaced.
+pub fn ensure_writable(path: &Path, overwrite: Overwrite) -> Result<(), WriteError> {
+    if overwrite == Overwrite::Refuse && path.exists() {
+        return Err(WriteError::Exists {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_to_overwrite_an_existing_file_and_leaves_it_intact() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("model.json");
+        fs::write(&p, b"precious").unwrap();
+        let err = write_atomic(&p, b"new", Overwrite::Refuse).unwrap_err();
+        assert!(matches!(err, WriteError::Exists { .. }), "{err}");
+        assert!(err.to_string().contains("--force"));
+        assert_eq!(fs::read(&p).unwrap(), b"precious");
+    }
+
+    #[test]
+    fn replaces_with_allow_and_leaves_no_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("model.json");
+        fs::write(&p, b"old").unwrap();
+        write_atomic(&p, b"new", Overwrite::Allow).unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+        let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn a_failing_writer_leaves_no_file_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.csv");
+        let err = write_atomic_with(&p, Overwrite::Refuse, |_| {
+            Err(io::Error::other("disk full"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("disk full"));
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}

@@ -1,0 +1,1 @@
+//! Reading turntable and thermostat logs as they come off lab equipment.

@@ -1,0 +1,31 @@
+//! fogcal: calibration of open-loop fiber-optic gyros (OFOG).
+//!
+//! The gyro's open-loop output is nonlinear, `u = u0 + kd·sin(kg·ω)` (Zhang et al.,
+//! Sensors 2015, Eq. 1), and `u0`, `kd`, `kg` drift with temperature. The factory's
+//! linear calibration `ω_c = (u − u0)/K0` (Eq. 2) leaves an angular-rate error
+//! `Δω = ω − ω_c` (Eq. 3) of up to about ±20 deg/s at ±300 deg/s. fogcal learns
+//! `Δω = f(u, T)` with a radial-basis-function network trained like MATLAB's `newrb`
+//! and compensates `ω̂ = ω_c + Δω̂`.
+//!
+//! The library is the calibration core and never depends on a GUI:
+//! - [`import`]: turntable and thermostat logs as they come off lab equipment;
+//! - [`points`]: rate plateaus → calibration points, and the points CSV format;
+//! - [`calib`]: nominal calibration (K0, u0), Δω, error statistics, scale-factor
+//!   figures and modelling/verification splits;
+//! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
+//! - [`sim`]: a physically grounded simulator of the paper's experiment;
+//! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
+//!
+//! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
+
+pub mod calib;
+pub mod fsio;
+pub mod import;
+pub mod location;
+pub mod points;
+pub mod progress;
+pub mod rbf;
+pub mod sim;
+
+#[cfg(feature = "gui")]
+pub mod app;

@@ -1,0 +1,1 @@
+//! The RBF error model: MATLAB `newrb` training, prediction, tuning and baselines.

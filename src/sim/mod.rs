@@ -1,0 +1,1 @@
+//! A physically grounded simulator of the paper's rate-table-in-thermal-chamber experiment.
