@@ -1,2 +1,14 @@
 //! Nominal calibration (K0, u0), the angular-rate error Δω, error statistics,
 //! scale-factor figures and modelling/verification splits.
+//!
+//! - [`temperature`]: points grouped by chamber temperature ("per temperature");
+//! - [`nominal`]: the factory's linear calibration, ω_c (paper Eq. 2) and Δω (Eq. 3);
+//! - [`stats`]: max, min, RMS, mean, std of an error, and % reduction (section 4.6).
+
+pub mod nominal;
+pub mod stats;
+pub mod temperature;
+
+pub use nominal::{Nominal, NominalError, NominalFit, NominalFitParams, ValidNominalFitParams};
+pub use stats::{ErrorStats, Reduction, StatsError};
+pub use temperature::{DEFAULT_GROUP_TOL_C, TemperatureGroup, group_by_temperature, nearest_group};

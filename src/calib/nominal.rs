@@ -1,0 +1,446 @@
+//! The factory's linear calibration (K0, u0), the nominal rate ω_c and the angular-rate
+//! error Δω it leaves.
+//!
+//! The open-loop gyro's output is `u = u0 + kd·sin(kg·ω)` (paper Eq. 1). The factory
+//! linearises it around zero rate: `ω_c = (u − u0)/K0` with `K0 = kd·kg` (Eq. 2),
+//! calibrated "on the basis of ±10 deg/s" (Fizoptika, paper section 2.2). The error left
+//! is `Δω = ω − ω_c` (Eq. 3), about ±20 deg/s at ±300 deg/s; it is what fogcal models.
+
+use serde::{Deserialize, Serialize};
+
+use super::temperature::{DEFAULT_GROUP_TOL_C, group_by_temperature, nearest_group};
+use crate::points::CalibrationPoint;
+
+/// Smallest usable |K0|, V/(deg/s). Real open-loop gyros have K0 of order 1e-3 to
+/// 1e-2 V/(deg/s); anything this small would turn microvolts of noise into kilo-deg/s.
+pub const MIN_ABS_K0_V_PER_DPS: f64 = 1e-12;
+
+/// The nominal (factory) calibration of paper Eq. 2: scale factor K0 and zero-rate
+/// output u0.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Nominal {
+    /// Nominal scale factor K0 = kd·kg, V per deg/s.
+    pub k0_v_per_dps: f64,
+    /// Zero-rate output (bias) voltage u0, V.
+    pub u0_v: f64,
+}
+
+/// Why a nominal calibration could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NominalError {
+    /// A given or fitted value is NaN or infinite.
+    #[error("{field} = {value}: expected a finite number")]
+    NonFinite {
+        /// The quantity (`k0_v_per_dps` or `u0_v`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// K0 is zero or too small to divide by.
+    #[error(
+        "K0 = {k0_v_per_dps:e} V/(deg/s) is zero or nearly so (|K0| must exceed \
+         {MIN_ABS_K0_V_PER_DPS:e}); ω_c = (u − u0)/K0 is undefined"
+    )]
+    ZeroScaleFactor {
+        /// The offending scale factor, V/(deg/s).
+        k0_v_per_dps: f64,
+    },
+    /// There are no points to fit on.
+    #[error("no calibration points to fit K0, u0 on")]
+    NoPoints,
+    /// The temperature group nearest the reference has fewer than two distinct rates
+    /// within the fitting range, so no line can be fitted.
+    #[error(
+        "cannot fit K0, u0 at {temp_c:.2} °C (the temperature nearest {reference_temp_c} °C): \
+         {distinct} distinct rate(s) within ±{max_rate_dps} deg/s among {used} point(s); \
+         at least 2 are needed (or give --k0 and --u0)"
+    )]
+    TooFewRates {
+        /// The requested reference temperature, °C.
+        reference_temp_c: f64,
+        /// Mean temperature of the group used, °C.
+        temp_c: f64,
+        /// The fitting range, deg/s.
+        max_rate_dps: f64,
+        /// Points of the group within the range.
+        used: usize,
+        /// Distinct rates among them.
+        distinct: usize,
+    },
+    /// A fitting setting is out of range.
+    #[error("nominal fit setting {name} = {value}: expected {expected}")]
+    BadSetting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+}
+
+impl Nominal {
+    /// A given calibration (the data sheet's K0 and u0), checked: both finite and
+    /// |K0| > [`MIN_ABS_K0_V_PER_DPS`].
+    pub fn new(k0_v_per_dps: f64, u0_v: f64) -> Result<Self, NominalError> {
+        for (field, value) in [("k0_v_per_dps", k0_v_per_dps), ("u0_v", u0_v)] {
+            if !value.is_finite() {
+                return Err(NominalError::NonFinite { field, value });
+            }
+        }
+        if k0_v_per_dps.abs() <= MIN_ABS_K0_V_PER_DPS {
+            return Err(NominalError::ZeroScaleFactor { k0_v_per_dps });
+        }
+        Ok(Self { k0_v_per_dps, u0_v })
+    }
+
+    /// Nominal rate ω_c = (u − u0)/K0 in deg/s, for an output voltage u in V
+    /// (paper Eq. 2).
+    pub fn omega_c_dps(&self, voltage_v: f64) -> f64 {
+        (voltage_v - self.u0_v) / self.k0_v_per_dps
+    }
+
+    /// Angular-rate error Δω = ω − ω_c in deg/s at a calibration point, with ω the
+    /// point's true (measured table) rate and ω_c from its mean voltage (paper Eq. 3).
+    pub fn delta_omega_dps(&self, point: &CalibrationPoint) -> f64 {
+        point.rate_dps - self.omega_c_dps(point.voltage_v)
+    }
+
+    /// Δω of every point, in order, deg/s.
+    pub fn delta_omegas_dps(&self, points: &[CalibrationPoint]) -> Vec<f64> {
+        points.iter().map(|p| self.delta_omega_dps(p)).collect()
+    }
+}
+
+/// Settings of the least-squares nominal calibration, a builder checked once by
+/// [`check`](Self::check). Defaults follow the paper: ±10 deg/s at 20 °C.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NominalFitParams {
+    reference_temp_c: f64,
+    max_rate_dps: f64,
+    rate_tol_dps: f64,
+    group_tol_c: f64,
+}
+
+impl Default for NominalFitParams {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl NominalFitParams {
+    /// The paper's convention: points with |rate| ≤ 10 deg/s (± 0.5 deg/s) at the
+    /// temperature nearest 20 °C, temperatures grouped within
+    /// [`DEFAULT_GROUP_TOL_C`].
+    pub fn new() -> Self {
+        Self {
+            reference_temp_c: 20.0,
+            max_rate_dps: 10.0,
+            rate_tol_dps: 0.5,
+            group_tol_c: DEFAULT_GROUP_TOL_C,
+        }
+    }
+
+    /// Reference temperature, °C (default 20): the group nearest it is used.
+    pub fn reference_temp_c(mut self, t: f64) -> Self {
+        self.reference_temp_c = t;
+        self
+    }
+
+    /// Fitting range, deg/s (default 10): points with |rate| ≤ this are used.
+    pub fn max_rate_dps(mut self, w: f64) -> Self {
+        self.max_rate_dps = w;
+        self
+    }
+
+    /// Slack on the range boundary and the spacing below which two rates count as the
+    /// same, deg/s (default 0.5): a plateau measured at 10.02 deg/s is a 10 deg/s point.
+    pub fn rate_tol_dps(mut self, w: f64) -> Self {
+        self.rate_tol_dps = w;
+        self
+    }
+
+    /// Temperature grouping tolerance, °C (default [`DEFAULT_GROUP_TOL_C`]).
+    pub fn group_tol_c(mut self, t: f64) -> Self {
+        self.group_tol_c = t;
+        self
+    }
+
+    /// Check the settings: the reference temperature finite, the range positive and
+    /// finite, the tolerances non-negative and finite.
+    pub fn check(self) -> Result<ValidNominalFitParams, NominalError> {
+        let bad = |name, value, expected| NominalError::BadSetting {
+            name,
+            value,
+            expected,
+        };
+        if !self.reference_temp_c.is_finite() {
+            return Err(bad(
+                "reference_temp_c",
+                self.reference_temp_c,
+                "a finite temperature",
+            ));
+        }
+        if !(self.max_rate_dps.is_finite() && self.max_rate_dps > 0.0) {
+            return Err(bad("max_rate_dps", self.max_rate_dps, "a positive rate"));
+        }
+        for (name, value) in [
+            ("rate_tol_dps", self.rate_tol_dps),
+            ("group_tol_c", self.group_tol_c),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(bad(name, value, "a non-negative, finite tolerance"));
+            }
+        }
+        Ok(ValidNominalFitParams(self))
+    }
+
+    /// [`check`](Self::check) then [`ValidNominalFitParams::fit`].
+    pub fn fit(self, points: &[CalibrationPoint]) -> Result<NominalFit, NominalError> {
+        self.check()?.fit(points)
+    }
+}
+
+/// Checked [`NominalFitParams`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValidNominalFitParams(NominalFitParams);
+
+/// A fitted nominal calibration and what it was fitted on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NominalFit {
+    /// The fitted K0 and u0.
+    pub nominal: Nominal,
+    /// Mean temperature of the group fitted on, °C.
+    pub temp_c: f64,
+    /// Indices of the points used, ascending.
+    pub used: Vec<usize>,
+    /// RMS residual of the straight-line fit, V.
+    pub residual_rms_v: f64,
+}
+
+impl ValidNominalFitParams {
+    /// The settings.
+    pub fn params(&self) -> &NominalFitParams {
+        &self.0
+    }
+
+    /// Fit `u = u0 + K0·ω` by least squares on the points of the temperature group
+    /// nearest the reference whose rate is within the range. The rate that selects a
+    /// point is its commanded rate when the file has one, else its measured rate; the
+    /// rate fitted is always the measured (true) rate. Needs at least two rates that
+    /// differ by more than the rate tolerance.
+    pub fn fit(&self, points: &[CalibrationPoint]) -> Result<NominalFit, NominalError> {
+        let p = &self.0;
+        let groups = group_by_temperature(points, p.group_tol_c);
+        let group = nearest_group(&groups, p.reference_temp_c).ok_or(NominalError::NoPoints)?;
+        let limit = p.max_rate_dps + p.rate_tol_dps;
+        let used: Vec<usize> = group
+            .indices
+            .iter()
+            .copied()
+            .filter(|&i| selection_rate_dps(&points[i]).abs() <= limit)
+            .collect();
+        let mut rates: Vec<f64> = used
+            .iter()
+            .map(|&i| selection_rate_dps(&points[i]))
+            .collect();
+        rates.sort_by(f64::total_cmp);
+        let distinct = if rates.is_empty() {
+            0
+        } else {
+            1 + rates
+                .windows(2)
+                .filter(|w| w[1] - w[0] > p.rate_tol_dps)
+                .count()
+        };
+        if distinct < 2 {
+            return Err(NominalError::TooFewRates {
+                reference_temp_c: p.reference_temp_c,
+                temp_c: group.temp_c,
+                max_rate_dps: p.max_rate_dps,
+                used: used.len(),
+                distinct,
+            });
+        }
+        let (k0, u0, rms) = fit_line(
+            used.iter()
+                .map(|&i| (points[i].rate_dps, points[i].voltage_v)),
+        );
+        let nominal = Nominal::new(k0, u0)?;
+        Ok(NominalFit {
+            nominal,
+            temp_c: group.temp_c,
+            used,
+            residual_rms_v: rms,
+        })
+    }
+}
+
+/// The rate that decides whether a point is in a rate range: the commanded rate when
+/// known (exact by construction), else the measured rate, deg/s.
+pub fn selection_rate_dps(point: &CalibrationPoint) -> f64 {
+    point.command_dps.unwrap_or(point.rate_dps)
+}
+
+/// Least-squares line y = a + b·x through `(x, y)` pairs, on centred sums for
+/// conditioning. Returns (slope b, intercept a, RMS residual). Needs two distinct x;
+/// otherwise the slope is NaN.
+pub(crate) fn fit_line(xy: impl Iterator<Item = (f64, f64)> + Clone) -> (f64, f64, f64) {
+    let n = xy.clone().count() as f64;
+    let (sx, sy) = xy.clone().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let (sxx, sxy) = xy.clone().fold((0.0, 0.0), |(a, b), (x, y)| {
+        (a + (x - mx) * (x - mx), b + (x - mx) * (y - my))
+    });
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let sse: f64 = xy.map(|(x, y)| (y - intercept - slope * x).powi(2)).sum();
+    (slope, intercept, (sse / n).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calib::temperature::tests::pt;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn computes_omega_c_and_delta_omega_on_hand_worked_numbers() {
+        // K0 = 0.004 V/(deg/s), u0 = 0.01 V; u = 1.19 V → ω_c = 1.18/0.004 = 295 deg/s.
+        let nominal = Nominal::new(0.004, 0.01).unwrap();
+        assert_relative_eq!(nominal.omega_c_dps(1.19), 295.0, max_relative = 1e-12);
+        // A true rate of 300 deg/s read as 295 deg/s leaves Δω = +5 deg/s.
+        assert_relative_eq!(
+            nominal.delta_omega_dps(&pt(20.0, 300.0, 1.19)),
+            5.0,
+            max_relative = 1e-9
+        );
+        // u = u0 reads zero rate.
+        assert_eq!(nominal.omega_c_dps(0.01), 0.0);
+    }
+
+    #[test]
+    fn rejects_a_zero_or_non_finite_given_calibration() {
+        assert_eq!(
+            Nominal::new(0.0, 0.0),
+            Err(NominalError::ZeroScaleFactor { k0_v_per_dps: 0.0 })
+        );
+        assert!(matches!(
+            Nominal::new(f64::NAN, 0.0),
+            Err(NominalError::NonFinite {
+                field: "k0_v_per_dps",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Nominal::new(0.004, f64::INFINITY),
+            Err(NominalError::NonFinite { field: "u0_v", .. })
+        ));
+    }
+
+    /// Points on an exact line u = u0 + K0·ω at 20 °C for |ω| ≤ 10, and points that
+    /// must be ignored: a wrong line at 30 °C, and off-line points at |ω| > 10.
+    fn session(k0: f64, u0: f64) -> Vec<CalibrationPoint> {
+        let mut points = Vec::new();
+        for (i, w) in [-10.0, -5.0, 0.0, 1.0, 8.0, 10.0].into_iter().enumerate() {
+            let t = 20.0 + 0.1 * i as f64;
+            points.push(pt(t, w + 0.003, u0 + k0 * (w + 0.003)));
+            points.push(pt(30.0, w, 5.0 + 3.0 * w));
+        }
+        for w in [-300.0, -60.0, 60.0, 300.0] {
+            points.push(pt(19.9, w, 1.0 + 2.0 * u0 + 0.1 * w));
+        }
+        points
+    }
+
+    #[test]
+    fn fit_recovers_k0_u0_from_linear_points_at_20_c_only() {
+        let (k0, u0) = (0.004_123, -0.0215);
+        let points = session(k0, u0);
+        let fit = NominalFitParams::new().fit(&points).unwrap();
+        assert_relative_eq!(fit.nominal.k0_v_per_dps, k0, max_relative = 1e-12);
+        assert_relative_eq!(fit.nominal.u0_v, u0, epsilon = 1e-14);
+        assert!(fit.residual_rms_v < 1e-14, "{}", fit.residual_rms_v);
+        assert_eq!(fit.used.len(), 6);
+        assert!(
+            fit.used
+                .iter()
+                .all(|&i| (points[i].temperature_c - 20.0).abs() < 1.0)
+        );
+        // The 20 °C group holds 20.0, 20.1, …, 20.5 and the four 19.9 °C points.
+        let group_mean = (20.0 + 20.1 + 20.2 + 20.3 + 20.4 + 20.5 + 4.0 * 19.9) / 10.0;
+        assert_relative_eq!(fit.temp_c, group_mean, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn fit_selects_by_command_rate_and_allows_slack_at_the_boundary() {
+        let (k0, u0) = (0.005, 0.002);
+        let mut points: Vec<_> = [-10.04, 0.0, 10.04]
+            .into_iter()
+            .map(|w| pt(20.0, w, u0 + k0 * w))
+            .collect();
+        // Measured 10.6 deg/s, beyond the 0.5 slack: kept only because its command is 10.
+        let mut far = pt(20.0, 10.6, u0 + k0 * 10.6);
+        far.command_dps = Some(10.0);
+        points.push(far);
+        // Measured 9.9 deg/s but commanded 60 (a ramp the plateau finder kept): ignored.
+        let mut ramp = pt(20.0, 9.9, 1.0);
+        ramp.command_dps = Some(60.0);
+        points.push(ramp);
+        let fit = NominalFitParams::new().fit(&points).unwrap();
+        assert_eq!(fit.used, vec![0, 1, 2, 3]);
+        assert_relative_eq!(fit.nominal.k0_v_per_dps, k0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn fit_needs_two_distinct_rates() {
+        let points = vec![
+            pt(20.0, 0.0, 0.01),
+            pt(20.1, 0.2, 0.011),
+            pt(40.0, 10.0, 0.05),
+        ];
+        let err = NominalFitParams::new().fit(&points).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                NominalError::TooFewRates {
+                    used: 2,
+                    distinct: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("--k0"), "{err}");
+        assert_eq!(
+            NominalFitParams::new().fit(&[]),
+            Err(NominalError::NoPoints)
+        );
+    }
+
+    #[test]
+    fn fit_rejects_a_flat_output_as_a_zero_scale_factor() {
+        let points = vec![pt(20.0, -10.0, 0.01), pt(20.0, 10.0, 0.01)];
+        let err = NominalFitParams::new().fit(&points).unwrap_err();
+        assert!(matches!(err, NominalError::ZeroScaleFactor { .. }), "{err}");
+    }
+
+    #[test]
+    fn check_rejects_out_of_range_settings() {
+        let err = NominalFitParams::new()
+            .max_rate_dps(0.0)
+            .check()
+            .unwrap_err();
+        assert!(err.to_string().contains("max_rate_dps"), "{err}");
+        let err = NominalFitParams::new()
+            .group_tol_c(-1.0)
+            .check()
+            .unwrap_err();
+        assert!(err.to_string().contains("group_tol_c"), "{err}");
+        let err = NominalFitParams::new()
+            .reference_temp_c(f64::NAN)
+            .check()
+            .unwrap_err();
+        assert!(err.to_string().contains("reference_temp_c"), "{err}");
+    }
+}
