@@ -1,1 +1,36 @@
-//! The desktop calibration workbench (egui).
+//! The desktop calibration workbench (egui), behind the default `gui` feature.
+//!
+//! It holds no calibration logic: every number it shows comes from the library
+//! (import, points, calib, rbf). Work that can take longer than a frame runs on a
+//! background [`worker`] thread; panels push [`command`]s that are applied after layout.
+
+mod command;
+mod frame_time;
+pub mod notice;
+mod panels;
+mod state;
+pub mod theme;
+mod workbench;
+pub mod worker;
+
+pub use state::{PersistedState, Settings, Step};
+pub use theme::ThemeChoice;
+pub use workbench::WorkbenchApp;
+
+/// Open the workbench window (blocks until it is closed).
+pub fn run() -> anyhow::Result<()> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("fogcal workbench")
+            .with_app_id("fogcal")
+            .with_inner_size([1440.0, 900.0])
+            .with_min_inner_size([960.0, 600.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "fogcal",
+        options,
+        Box::new(|cc| Ok(Box::new(WorkbenchApp::new(cc)))),
+    )
+    .map_err(|e| anyhow::anyhow!("cannot open the workbench window: {e}"))
+}

@@ -33,7 +33,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 
 #[cfg(feature = "gui")]
 fn gui() -> anyhow::Result<()> {
-    anyhow::bail!("the workbench is not built into this version yet")
+    fogcal::app::run()
 }
 
 #[cfg(not(feature = "gui"))]

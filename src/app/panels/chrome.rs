@@ -1,0 +1,143 @@
+//! The frame around the steps: menu bar, step tabs, notices and the status bar with
+//! the background job's progress and the frame-time readout.
+
+use egui::{RichText, Ui};
+
+use crate::app::command::Command;
+use crate::app::notice::Level;
+use crate::app::state::Step;
+use crate::app::theme::{Palette, ThemeChoice};
+use crate::app::workbench::{EXPORT, OPEN, SAVE_SESSION, WorkbenchApp};
+
+impl WorkbenchApp {
+    /// The menu bar: File (open, save session, export) and View (theme).
+    pub(crate) fn menu_ui(&mut self, ui: &mut Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                let sc = |s| ui.ctx().format_shortcut(&s);
+                let open = egui::Button::new("Open log…").shortcut_text(sc(OPEN));
+                let save = egui::Button::new("Save session…").shortcut_text(sc(SAVE_SESSION));
+                let export = egui::Button::new("Export…").shortcut_text(sc(EXPORT));
+                if ui.add(open).clicked() {
+                    self.push(Command::Show(Step::Data));
+                }
+                if ui.add(save).clicked() || ui.add(export).clicked() {
+                    self.push(Command::Show(Step::Export));
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for choice in ThemeChoice::ALL {
+                    let selected = self.state.settings.theme == choice;
+                    if ui.radio(selected, choice.label()).clicked() {
+                        self.push(Command::SetTheme(choice));
+                    }
+                }
+                ui.separator();
+                ui.checkbox(
+                    &mut self.state.settings.show_frame_time,
+                    "Frame-time readout",
+                )
+                .on_hover_text("CPU time per frame in the status bar");
+            });
+            ui.separator();
+            ui.label(RichText::new("fogcal — open-loop FOG calibration").strong());
+        });
+    }
+
+    /// The workflow tabs, left to right: Data → Points → Split → Model → Results → Export.
+    pub(crate) fn steps_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        ui.horizontal_wrapped(|ui| {
+            for (i, step) in Step::ALL.into_iter().enumerate() {
+                if i > 0 {
+                    ui.label(RichText::new("›").color(palette.weak));
+                }
+                let mut text = RichText::new(step.label());
+                if self.notices.has_error(step) {
+                    text = text.color(palette.error);
+                }
+                let tab = ui.selectable_label(self.state.step == step, text);
+                if tab.on_hover_text(step.hint()).clicked() {
+                    self.push(Command::Show(step));
+                }
+            }
+        });
+    }
+
+    /// The notices of one step, each with a dismiss button.
+    pub(crate) fn notices_ui(&mut self, ui: &mut Ui, step: Step) {
+        let palette = Palette::of(ui.ctx());
+        let mut dismiss = None;
+        for (i, n) in self.notices.for_step(step) {
+            let (colour, tag) = match n.level {
+                Level::Error => (palette.error, "Error"),
+                Level::Warning => (palette.warning, "Warning"),
+                Level::Info => (palette.ok, "Done"),
+            };
+            egui::Frame::group(ui.style())
+                .stroke((1.0, colour))
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        if ui.small_button("✕").on_hover_text("Dismiss").clicked() {
+                            dismiss = Some(i);
+                        }
+                        ui.label(RichText::new(tag).color(colour).strong());
+                    });
+                    ui.label(&n.text);
+                });
+        }
+        if let Some(i) = dismiss {
+            self.push(Command::Dismiss(i));
+        }
+    }
+
+    /// The status bar: running job with progress and cancel, the latest message, and
+    /// the frame time.
+    pub(crate) fn status_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        ui.horizontal(|ui| {
+            if self.state.settings.show_frame_time {
+                let s = self.frame_times.summary();
+                ui.label(
+                    RichText::new(format!(
+                        "frame {:.1} ms (max {:.1})",
+                        s.cpu_mean_ms, s.cpu_max_ms
+                    ))
+                    .monospace()
+                    .color(palette.weak),
+                )
+                .on_hover_text(format!(
+                    "CPU time per frame over the last {} frames (layout, tessellation, \
+                     rendering; vsync excluded). Layout alone: {:.2} ms.",
+                    s.frames, s.layout_mean_ms
+                ));
+                ui.separator();
+            }
+            self.jobs_ui(ui);
+            if let Some(n) = self.notices.latest() {
+                let colour = match n.level {
+                    Level::Error => palette.error,
+                    Level::Warning => palette.warning,
+                    Level::Info => palette.weak,
+                };
+                let first_line = n.text.lines().next().unwrap_or_default();
+                ui.label(RichText::new(first_line).color(colour));
+            }
+        });
+    }
+
+    /// Progress of the background jobs in the status bar.
+    fn jobs_ui(&mut self, ui: &mut Ui) {
+        if !self.is_busy() {
+            return;
+        }
+        if ui
+            .button("Cancel")
+            .on_hover_text("Stop the running job")
+            .clicked()
+        {
+            self.push(Command::CancelWork);
+        }
+        ui.separator();
+    }
+}

@@ -1,0 +1,4 @@
+//! The workbench's panels: one file per panel, each an `impl WorkbenchApp` block with
+//! `fn xxx_ui(&mut self, ui: &mut egui::Ui)` methods that read state and push commands.
+
+mod chrome;

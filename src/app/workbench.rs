@@ -1,0 +1,155 @@
+//! [`WorkbenchApp`]: the persisted state, the runtime-only fields, the frame layout
+//! (menu bar, workflow side panel, central plots, status bar) and the command loop.
+
+use std::time::Instant;
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::command::Command;
+use super::frame_time::FrameTimes;
+use super::notice::Notices;
+use super::state::{PersistedState, STORAGE_KEY, Step};
+use super::theme;
+
+/// Ctrl+O: open (import) a log.
+pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+/// Ctrl+S: save the session.
+pub const SAVE_SESSION: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+/// Ctrl+E: export the model.
+pub const EXPORT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::E);
+
+/// The calibration workbench: one persisted state struct plus runtime-only fields.
+pub struct WorkbenchApp {
+    /// What survives a restart.
+    pub(super) state: PersistedState,
+    /// Commands pushed during layout, applied after it.
+    pub(super) commands: Vec<Command>,
+    /// Errors, warnings and confirmations for the user.
+    pub(super) notices: Notices,
+    /// Frame-time statistics for the status bar.
+    pub(super) frame_times: FrameTimes,
+}
+
+impl WorkbenchApp {
+    /// Create the workbench, restoring the persisted state from eframe's storage.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let state = cc
+            .storage
+            .and_then(|s| eframe::get_value::<PersistedState>(s, STORAGE_KEY))
+            .unwrap_or_default();
+        Self::with_state(&cc.egui_ctx, state)
+    }
+
+    /// Create the workbench with a given state (tests start from the default one).
+    pub fn with_state(ctx: &egui::Context, state: PersistedState) -> Self {
+        theme::install(ctx);
+        state.settings.theme.apply(ctx);
+        Self {
+            state,
+            commands: Vec::new(),
+            notices: Notices::default(),
+            frame_times: FrameTimes::default(),
+        }
+    }
+
+    /// The step currently shown.
+    pub fn step(&self) -> Step {
+        self.state.step
+    }
+
+    /// Whether any background job (import, training, tuning) is running.
+    pub fn is_busy(&self) -> bool {
+        false
+    }
+
+    /// The text of every error notice currently shown, oldest first.
+    pub fn errors(&self) -> Vec<String> {
+        Step::ALL
+            .iter()
+            .flat_map(|&s| self.notices.for_step(s))
+            .filter(|(_, n)| n.level == super::notice::Level::Error)
+            .map(|(_, n)| n.text.clone())
+            .collect()
+    }
+
+    /// Queue a command for after this frame's layout.
+    pub(super) fn push(&mut self, command: Command) {
+        self.commands.push(command);
+    }
+
+    /// Apply one command.
+    fn apply(&mut self, ctx: &egui::Context, command: Command) {
+        match command {
+            Command::Show(step) => self.state.step = step,
+            Command::SetTheme(choice) => {
+                self.state.settings.theme = choice;
+                choice.apply(ctx);
+            }
+            Command::CancelWork => {}
+            Command::Dismiss(i) => self.notices.dismiss(i),
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let (open, save, export) = ctx.input_mut(|i| {
+            (
+                i.consume_shortcut(&OPEN),
+                i.consume_shortcut(&SAVE_SESSION),
+                i.consume_shortcut(&EXPORT),
+            )
+        });
+        if open {
+            self.push(Command::Show(Step::Data));
+        }
+        if save || export {
+            self.push(Command::Show(Step::Export));
+        }
+    }
+
+    /// Lay out one frame and apply the commands it produced.
+    fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        egui::Panel::left("workflow")
+            .default_size(theme::SIDE_PANEL_WIDTH)
+            .min_size(300.0)
+            .show(ui, |ui| {
+                self.steps_ui(ui);
+                ui.separator();
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| self.step_controls_ui(ui));
+            });
+        egui::CentralPanel::default_margins().show(ui, |ui| self.step_view_ui(ui));
+        for command in std::mem::take(&mut self.commands) {
+            self.apply(&ctx, command);
+        }
+    }
+
+    /// The active step's controls, in the side panel.
+    fn step_controls_ui(&mut self, ui: &mut egui::Ui) {
+        let step = self.state.step;
+        self.notices_ui(ui, step);
+        ui.label(step.hint());
+    }
+
+    /// The active step's plots and tables, in the central panel.
+    fn step_view_ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading(self.state.step.label());
+    }
+}
+
+impl eframe::App for WorkbenchApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let started = Instant::now();
+        self.frame_ui(ui);
+        self.frame_times
+            .record(frame.info().cpu_usage, started.elapsed());
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, STORAGE_KEY, &self.state);
+    }
+}
