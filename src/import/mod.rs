@@ -1,1 +1,92 @@
 //! Reading turntable and thermostat logs as they come off lab equipment.
+//!
+//! Lab files are not uniform, so an import first guesses how the file is written
+//! ([`Dialect`]: `,` `;` or tab delimited, decimal point or comma; a UTF-8 BOM, CRLF
+//! line ends and `#` comment lines are handled) and which column is which (by header
+//! name and unit, e.g. `rate_cmd [deg/s]`, `Time (s)`, `Uout [mV]`, `T_gyro [°C]`;
+//! overridable with [`TurntableMapping`] / [`ThermostatMapping`]). Units in headers are
+//! converted to s, deg/s, V and °C.
+//!
+//! Turntable logs are streamed ([`stream_turntable`]): memory does not grow with the
+//! number of rows. Thermostat logs are small and read whole ([`read_thermostat`]).
+//! Every malformed input is an [`ImportError`] naming file, line and column.
+
+mod dialect;
+mod error;
+mod header;
+mod number;
+mod records;
+mod roles;
+mod source;
+mod thermostat;
+mod turntable;
+
+pub use dialect::{Dialect, sniff};
+pub use error::{ImportError, Role, Span, SpanMismatch};
+pub use header::{Conversion, Header, Unit, UnitKind};
+pub use source::LogSource;
+pub use thermostat::{ThermostatLog, ThermostatMapping, read_thermostat, read_thermostat_from};
+pub use turntable::{
+    ImportSummary, TempSource, TurntableColumns, TurntableMapping, TurntableSample,
+    stream_turntable,
+};
+
+use source::OpenLog;
+
+/// The roles of a turntable log, in the order they are guessed.
+const TURNTABLE_ROLES: [Role; 5] = [
+    Role::Command,
+    Role::Time,
+    Role::Voltage,
+    Role::Temp,
+    Role::Rate,
+];
+
+/// The roles of a thermostat log, in the order they are guessed.
+const THERMOSTAT_ROLES: [Role; 2] = [Role::ThermoTime, Role::ThermoTemp];
+
+/// The start of a log, for a column-mapping view: dialect, headers, the first rows as
+/// text and the role guessed for each column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilePreview {
+    /// The file, as named in messages.
+    pub file: std::path::PathBuf,
+    /// How the file is written.
+    pub dialect: Dialect,
+    /// 1-based line of the header.
+    pub header_line: u64,
+    /// The header cells.
+    pub headers: Vec<Header>,
+    /// The first data rows: line number and cells as text.
+    pub rows: Vec<(u64, Vec<String>)>,
+    /// The role each column would get if the file were read as a turntable log.
+    pub turntable_roles: Vec<Option<Role>>,
+    /// The role each column would get if the file were read as a thermostat log.
+    pub thermostat_roles: Vec<Option<Role>>,
+}
+
+/// Read the header and up to `max_rows` data rows of `source`, and guess column roles.
+/// Rows are shown as they are (not checked); a header-only file previews with no rows.
+pub fn preview(source: &LogSource, max_rows: usize) -> Result<FilePreview, ImportError> {
+    let mut log = OpenLog::open(source)?;
+    let mut rows = Vec::new();
+    while rows.len() < max_rows && log.records.next_record()? {
+        let r = &log.records;
+        let cells = (0..r.len())
+            .map(|i| String::from_utf8_lossy(r.field(i)).into_owned())
+            .collect();
+        rows.push((r.line_no(), cells));
+    }
+    Ok(FilePreview {
+        turntable_roles: roles::guess(&log.headers, &TURNTABLE_ROLES),
+        thermostat_roles: roles::guess(&log.headers, &THERMOSTAT_ROLES),
+        file: log.name,
+        dialect: log.dialect,
+        header_line: log.header_line,
+        headers: log.headers,
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,289 @@
+//! Why a lab log could not be imported: one variant per broken rule, each naming the
+//! file, the line and the column (or header) and what was expected.
+
+use std::fmt;
+use std::io;
+use std::path::PathBuf;
+
+use crate::location::Location;
+
+/// What a column of a lab log means to fogcal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// Turntable log: the time stamp, s.
+    Time,
+    /// Turntable log: the commanded table rate, deg/s.
+    Command,
+    /// Turntable log: the measured table rate (the true input rate ω), deg/s.
+    Rate,
+    /// Turntable log: the gyro output voltage u, V.
+    Voltage,
+    /// Turntable log: the gyro's internal temperature sensor, °C.
+    Temp,
+    /// Thermostat log: the time stamp, s (same clock as the turntable log).
+    ThermoTime,
+    /// Thermostat log: the measured chamber temperature, °C (not the set point).
+    ThermoTemp,
+}
+
+impl Role {
+    /// What the role is, in words, for messages ("the measured table rate").
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Time | Self::ThermoTime => "the time",
+            Self::Command => "the commanded table rate",
+            Self::Rate => "the measured table rate",
+            Self::Voltage => "the gyro output voltage",
+            Self::Temp => "the gyro temperature",
+            Self::ThermoTemp => "the chamber temperature",
+        }
+    }
+
+    /// The command-line flag that maps this role to a named column.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Self::Time => "--time-col",
+            Self::Command => "--command-col",
+            Self::Rate => "--rate-col",
+            Self::Voltage => "--voltage-col",
+            Self::Temp => "--temp-col",
+            Self::ThermoTime => "--thermo-time-col",
+            Self::ThermoTemp => "--thermo-temp-col",
+        }
+    }
+
+    /// Short name of the role, as shown in a column-mapping view.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Time | Self::ThermoTime => "time",
+            Self::Command => "command",
+            Self::Rate => "rate",
+            Self::Voltage => "voltage",
+            Self::Temp => "temperature",
+            Self::ThermoTemp => "chamber temperature",
+        }
+    }
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.describe())
+    }
+}
+
+/// A time span `[start, end]` of a log, s, displayed as `start…end s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Span {
+    /// First time stamp, s.
+    pub start_s: f64,
+    /// Last time stamp, s.
+    pub end_s: f64,
+}
+
+impl fmt::Display for Span {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}…{} s", self.start_s, self.end_s)
+    }
+}
+
+/// Why a turntable or thermostat log could not be imported.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    /// The file could not be opened or read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// The file.
+        file: Location,
+        /// The underlying error.
+        source: io::Error,
+    },
+    /// The file has no lines other than blank lines and `#` comments.
+    #[error("{0}: empty file; expected a header line naming the columns, then data rows")]
+    Empty(Location),
+    /// The file has a header line but no data rows.
+    #[error("{0}: header only; expected data rows after the header line")]
+    HeaderOnly(Location),
+    /// The file is not text (NUL bytes, invalid UTF-8 or control characters).
+    #[error("{at}: not a text CSV file ({what}); is this a binary file?")]
+    Binary {
+        /// The first offending line.
+        at: Location,
+        /// What was found.
+        what: &'static str,
+    },
+    /// A line is implausibly long for a log (no line breaks in a large block of data).
+    #[error("{at}: line longer than {limit} bytes; expected a CSV log with one sample per line")]
+    LineTooLong {
+        /// The line.
+        at: Location,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// A quoted field is not closed on the line where it opens.
+    #[error("{at}: unterminated quote; expected a closing '\"' on the same line")]
+    UnterminatedQuote {
+        /// The line where the quote opens.
+        at: Location,
+    },
+    /// A data row has a different number of fields than the header.
+    #[error(
+        "{at}: expected {expected} fields as in the header (line {header_line}), found {found}"
+    )]
+    FieldCount {
+        /// The row.
+        at: Location,
+        /// Fields in the header.
+        expected: usize,
+        /// Fields in this row.
+        found: usize,
+        /// The header's line number.
+        header_line: u64,
+    },
+    /// A cell that must hold a number does not.
+    #[error("{at}: expected {expected}, found '{found}'")]
+    NotANumber {
+        /// The cell.
+        at: Location,
+        /// What the cell should hold ("a number", "a number with a decimal comma").
+        expected: &'static str,
+        /// The cell's text.
+        found: String,
+    },
+    /// A number is NaN or infinite.
+    #[error("{at}: expected a finite number, found '{found}'")]
+    NotFinite {
+        /// The cell.
+        at: Location,
+        /// The cell's text.
+        found: String,
+    },
+    /// A time stamp is earlier than the one before it.
+    #[error(
+        "{at}: time goes backwards: {found_s} s after {previous_s} s on line {previous_line}; \
+         expected time stamps that never decrease"
+    )]
+    TimeBackwards {
+        /// The cell.
+        at: Location,
+        /// This row's time, s.
+        found_s: f64,
+        /// The previous row's time, s.
+        previous_s: f64,
+        /// The previous row's line.
+        previous_line: u64,
+    },
+    /// Two header cells have the same name.
+    #[error(
+        "{at}: duplicate column '{column}' (columns {first} and {second}); expected unique names"
+    )]
+    DuplicateColumn {
+        /// The header line.
+        at: Location,
+        /// The repeated name.
+        column: String,
+        /// 1-based position of the first occurrence.
+        first: usize,
+        /// 1-based position of the second occurrence.
+        second: usize,
+    },
+    /// No column could be found for a required role.
+    #[error(
+        "{at}: no column for {role}; the columns are {available}; name it with {flag}",
+        flag = role.flag()
+    )]
+    MissingColumn {
+        /// The header line.
+        at: Location,
+        /// The role without a column.
+        role: Role,
+        /// The header names, quoted and comma-separated.
+        available: String,
+    },
+    /// An explicit mapping names a column that is not in the header.
+    #[error(
+        "{at}: no column named '{requested}' (given for {role} with {flag}); the columns are {available}",
+        flag = role.flag()
+    )]
+    NoSuchColumn {
+        /// The header line.
+        at: Location,
+        /// The role being mapped.
+        role: Role,
+        /// The name given.
+        requested: String,
+        /// The header names, quoted and comma-separated.
+        available: String,
+    },
+    /// Several columns look equally like one role.
+    #[error(
+        "{at}: columns {candidates} all look like {role}; name the right one with {flag}",
+        flag = role.flag()
+    )]
+    AmbiguousColumn {
+        /// The header line.
+        at: Location,
+        /// The role.
+        role: Role,
+        /// The candidate names, quoted and comma-separated.
+        candidates: String,
+    },
+    /// One column was mapped to two roles.
+    #[error(
+        "{at}: column '{column}' is mapped to both {first} and {second}; expected one column per role"
+    )]
+    ColumnUsedTwice {
+        /// The header line.
+        at: Location,
+        /// The column.
+        column: String,
+        /// The first role.
+        first: Role,
+        /// The second role.
+        second: Role,
+    },
+    /// A mapped column's header carries a unit fogcal cannot convert for its role.
+    #[error("{at}: unit '{unit}' cannot be used for {role}; expected one of {accepted}")]
+    UnknownUnit {
+        /// The header cell.
+        at: Location,
+        /// The unit text from the header.
+        unit: String,
+        /// The role the column is mapped to.
+        role: Role,
+        /// The units accepted for the role.
+        accepted: &'static str,
+    },
+    /// There is no temperature: no temperature column in the turntable log and no
+    /// thermostat log.
+    #[error(
+        "{0}: no temperature: the turntable log has no temperature column and no thermostat \
+         log was given; expected a gyro temperature column (--temp-col) or a thermostat log (--thermostat)"
+    )]
+    NoTemperature(Location),
+    /// The thermostat log does not cover the turntable log's time span.
+    #[error("{0}")]
+    ThermostatSpan(Box<SpanMismatch>),
+    /// The work was cancelled through its [`CancelToken`](crate::progress::CancelToken).
+    #[error("{0}: import cancelled")]
+    Cancelled(Location),
+}
+
+/// A thermostat log that does not cover the turntable log's time span.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "thermostat log {} covers {thermostat_span} but turntable log {} spans {turntable_span} \
+     (first sample outside at {first_outside}); expected the thermostat log to cover the whole turntable log",
+    thermostat.display(), turntable.display()
+)]
+pub struct SpanMismatch {
+    /// The thermostat log.
+    pub thermostat: PathBuf,
+    /// Its time span.
+    pub thermostat_span: Span,
+    /// The turntable log.
+    pub turntable: PathBuf,
+    /// Its time span.
+    pub turntable_span: Span,
+    /// The first turntable row outside the thermostat span.
+    pub first_outside: Location,
+}

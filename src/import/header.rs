@@ -1,0 +1,263 @@
+//! Header cells: the column's name, its unit, and the unit conversion to fogcal's
+//! base units (s, deg/s, V, °C).
+//!
+//! Lab software writes units in many ways: `Rate [deg/s]`, `Temp (°C)`, `u [V]`,
+//! `Zeit (s)`, `omega [rad/s]`, `Uout [mV]`. A trailing `[...]` or `(...)` is a unit
+//! when it looks like one (it contains `/` or `°`, or is at most three characters);
+//! otherwise, as in `T (sensor 1)`, it is part of the name.
+
+use std::fmt;
+
+/// What a unit measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnitKind {
+    /// Time.
+    Time,
+    /// Angular rate.
+    Rate,
+    /// Voltage.
+    Voltage,
+    /// Temperature.
+    Temperature,
+}
+
+/// A unit fogcal can convert from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    /// Seconds (base unit of time).
+    Seconds,
+    /// Milliseconds.
+    Milliseconds,
+    /// Minutes.
+    Minutes,
+    /// Hours.
+    Hours,
+    /// Degrees per second (base unit of rate).
+    DegPerS,
+    /// Radians per second.
+    RadPerS,
+    /// Revolutions per minute (1 rpm = 6 deg/s).
+    Rpm,
+    /// Volts (base unit of voltage).
+    Volts,
+    /// Millivolts.
+    Millivolts,
+    /// Degrees Celsius (base unit of temperature).
+    Celsius,
+    /// Kelvin (°C = K − 273.15).
+    Kelvin,
+}
+
+impl Unit {
+    /// Parse a unit as written in a header (`deg/s`, `°/s`, `dps`, `rad/s`, `mV`, `°C`, `K`, …).
+    pub fn parse(text: &str) -> Option<Self> {
+        let t: String = text
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .flat_map(char::to_lowercase)
+            .collect::<String>()
+            .replace(['°', 'º'], "deg");
+        Some(match t.as_str() {
+            "s" | "sec" | "secs" | "second" | "seconds" => Self::Seconds,
+            "ms" => Self::Milliseconds,
+            "min" => Self::Minutes,
+            "h" | "hr" => Self::Hours,
+            "deg/s" | "deg/sec" | "dps" | "degs^-1" | "degs-1" | "grd/s" => Self::DegPerS,
+            "rad/s" | "rads^-1" | "rads-1" => Self::RadPerS,
+            "rpm" | "u/min" | "1/min" => Self::Rpm,
+            "v" => Self::Volts,
+            "mv" => Self::Millivolts,
+            "degc" | "c" | "celsius" => Self::Celsius,
+            "k" => Self::Kelvin,
+            _ => return None,
+        })
+    }
+
+    /// What the unit measures.
+    pub fn kind(self) -> UnitKind {
+        match self {
+            Self::Seconds | Self::Milliseconds | Self::Minutes | Self::Hours => UnitKind::Time,
+            Self::DegPerS | Self::RadPerS | Self::Rpm => UnitKind::Rate,
+            Self::Volts | Self::Millivolts => UnitKind::Voltage,
+            Self::Celsius | Self::Kelvin => UnitKind::Temperature,
+        }
+    }
+
+    /// The conversion `base = scale·x + offset` to the base unit of its kind.
+    pub fn conversion(self) -> Conversion {
+        let scale = |scale| Conversion { scale, offset: 0.0 };
+        match self {
+            Self::Seconds | Self::DegPerS | Self::Volts | Self::Celsius => Conversion::IDENTITY,
+            Self::Milliseconds | Self::Millivolts => scale(1e-3),
+            Self::Minutes => scale(60.0),
+            Self::Hours => scale(3600.0),
+            Self::RadPerS => scale(180.0 / std::f64::consts::PI),
+            Self::Rpm => scale(6.0),
+            Self::Kelvin => Conversion {
+                scale: 1.0,
+                offset: -273.15,
+            },
+        }
+    }
+}
+
+/// The units accepted for a kind of quantity, for messages.
+pub fn accepted_units(kind: UnitKind) -> &'static str {
+    match kind {
+        UnitKind::Time => "s, ms, min, h",
+        UnitKind::Rate => "deg/s, °/s, dps, rad/s, rpm",
+        UnitKind::Voltage => "V, mV",
+        UnitKind::Temperature => "°C, degC, C, K",
+    }
+}
+
+/// A linear unit conversion `base = scale·x + offset`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Conversion {
+    /// Factor to the base unit.
+    pub scale: f64,
+    /// Offset added after scaling (non-zero only for Kelvin → °C).
+    pub offset: f64,
+}
+
+impl Conversion {
+    /// No conversion: the column is in the base unit already.
+    pub const IDENTITY: Self = Self {
+        scale: 1.0,
+        offset: 0.0,
+    };
+
+    /// `x` in the base unit.
+    #[inline]
+    pub fn apply(self, x: f64) -> f64 {
+        if self == Self::IDENTITY {
+            x
+        } else {
+            self.scale * x + self.offset
+        }
+    }
+}
+
+/// One header cell, split into name and unit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    /// The cell as written (trimmed), e.g. `Rate [deg/s]`.
+    pub raw: String,
+    /// The name without the unit, e.g. `Rate`.
+    pub name: String,
+    /// The unit text, e.g. `deg/s`, when the header carries one.
+    pub unit_text: Option<String>,
+    /// The parsed unit, when fogcal knows it.
+    pub unit: Option<Unit>,
+    /// The name lowercased and split into alphanumeric words (`T_gyro` → `t`, `gyro`).
+    pub(crate) words: Vec<String>,
+}
+
+impl Header {
+    /// Split a header cell into name and unit.
+    pub fn parse(cell: &str) -> Self {
+        let raw = cell.trim().to_owned();
+        let (name, unit_text) = split_unit(&raw);
+        let unit = unit_text.as_deref().and_then(Unit::parse);
+        let words = words(&name);
+        Self {
+            raw,
+            name,
+            unit_text,
+            unit,
+            words,
+        }
+    }
+
+    /// Whether `requested` (from a mapping) names this column: the whole header, or
+    /// the name without its unit, compared case-insensitively and ignoring
+    /// punctuation (`rate`, `Rate [deg/s]`, `T gyro` all name `T_gyro [°C]`).
+    pub fn is_named(&self, requested: &str) -> bool {
+        let requested = requested.trim();
+        self.raw.eq_ignore_ascii_case(requested)
+            || self.name.eq_ignore_ascii_case(requested)
+            || (!self.words.is_empty() && words(requested) == self.words)
+    }
+}
+
+impl fmt::Display for Header {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.raw)
+    }
+}
+
+/// `(name, unit)` from `name [unit]` or `name (unit)`.
+fn split_unit(raw: &str) -> (String, Option<String>) {
+    let split = |open: char, close: char| {
+        let inner = raw.strip_suffix(close)?;
+        let at = inner.rfind(open)?;
+        let unit = inner[at + open.len_utf8()..].trim();
+        let looks_like_unit = unit.contains('/')
+            || unit.contains('°')
+            || unit.contains('º')
+            || (1..=3).contains(&unit.chars().count());
+        looks_like_unit.then(|| (inner[..at].trim().to_owned(), Some(unit.to_owned())))
+    };
+    split('[', ']')
+        .or_else(|| split('(', ')'))
+        .unwrap_or_else(|| (raw.to_owned(), None))
+}
+
+/// Lowercase alphanumeric words of a name (`ω` reads as `omega`).
+fn words(name: &str) -> Vec<String> {
+    name.replace(['ω', 'Ω'], " omega ")
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(str::to_lowercase)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splits_units_in_brackets_and_parentheses() {
+        let h = Header::parse(" Rate [deg/s] ");
+        assert_eq!((h.name.as_str(), h.unit), ("Rate", Some(Unit::DegPerS)));
+        let h = Header::parse("Temp (°C)");
+        assert_eq!((h.name.as_str(), h.unit), ("Temp", Some(Unit::Celsius)));
+        let h = Header::parse("u [V]");
+        assert_eq!((h.name.as_str(), h.unit), ("u", Some(Unit::Volts)));
+        let h = Header::parse("Uout [mV]");
+        assert_eq!(h.unit, Some(Unit::Millivolts));
+        assert_eq!(h.unit.unwrap().conversion().apply(1500.0), 1.5);
+    }
+
+    #[test]
+    fn keeps_a_descriptive_parenthesis_in_the_name() {
+        let h = Header::parse("T (sensor 1)");
+        assert_eq!((h.name.as_str(), h.unit_text), ("T (sensor 1)", None));
+        assert_eq!(h.words, ["t", "sensor", "1"]);
+    }
+
+    #[test]
+    fn records_an_unknown_unit_without_parsing_it() {
+        let h = Header::parse("rate (rad/min)");
+        assert_eq!(h.unit_text.as_deref(), Some("rad/min"));
+        assert_eq!(h.unit, None);
+    }
+
+    #[test]
+    fn converts_kelvin_radians_and_rpm_to_base_units() {
+        let k = Unit::parse("K").unwrap().conversion();
+        assert!((k.apply(293.15) - 20.0).abs() < 1e-12);
+        let r = Unit::parse("rad/s").unwrap().conversion();
+        assert!((r.apply(std::f64::consts::PI) - 180.0).abs() < 1e-12);
+        assert_eq!(Unit::parse("rpm").unwrap().conversion().apply(50.0), 300.0);
+    }
+
+    #[test]
+    fn a_mapping_names_a_column_with_or_without_its_unit() {
+        let h = Header::parse("T_gyro [°C]");
+        assert!(h.is_named("T_gyro [°C]"));
+        assert!(h.is_named("t_gyro"));
+        assert!(h.is_named("T gyro"));
+        assert!(!h.is_named("T"));
+    }
+}

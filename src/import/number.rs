@@ -1,0 +1,228 @@
+//! Parsing numbers from log cells without allocating, with a decimal point or a
+//! decimal comma.
+//!
+//! Lab logs hold short decimals (`12.345678`, `-0,0421`). Those are parsed on a fast
+//! path that is still correctly rounded: when the digits form an integer `m < 2^53` and
+//! the decimal exponent `e` satisfies `|e| ≤ 22`, both `m` and `10^|e|` are exact `f64`
+//! values, so the single IEEE multiplication or division `m·10^e` is the correctly
+//! rounded result (Clinger's fast path, W. D. Clinger, "How to read floating point
+//! numbers accurately", PLDI 1990). Everything else (more digits, large exponents,
+//! `inf`, `NaN`) goes to the standard library's parser, which is correctly rounded too.
+
+/// Why a cell is not a usable number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum NumberError {
+    /// Not a number at all.
+    Invalid,
+    /// NaN or ±infinity.
+    NotFinite,
+}
+
+/// Exact powers of ten representable as `f64`.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Largest integer below which every integer is exact in an `f64`.
+const MAX_EXACT: u64 = 1 << 53;
+
+/// Parse `cell` (surrounding ASCII whitespace allowed) as a finite `f64`. With
+/// `decimal_comma` the decimal separator is `,` (and `.` is rejected); otherwise `.`.
+pub(crate) fn parse_number(cell: &[u8], decimal_comma: bool) -> Result<f64, NumberError> {
+    let cell = cell.trim_ascii();
+    let sep = if decimal_comma { b',' } else { b'.' };
+    if let Some(x) = fast_path(cell, sep) {
+        return Ok(x);
+    }
+    slow_path(cell, decimal_comma)
+}
+
+/// `[+-]digits[sep digits][(e|E)[+-]digits]` with few enough digits for an exact
+/// result; `None` sends the cell to the slow path (which also finds the errors).
+#[inline]
+fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
+    let mut i = 0;
+    let negative = match s.first()? {
+        b'-' => {
+            i += 1;
+            true
+        }
+        b'+' => {
+            i += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    let mut any_digit = false;
+    let mut frac_digits: i32 = 0;
+    while i < s.len() && s[i].is_ascii_digit() {
+        any_digit = true;
+        if mantissa != 0 || s[i] != b'0' {
+            digits += 1;
+        }
+        mantissa = mantissa
+            .wrapping_mul(10)
+            .wrapping_add(u64::from(s[i] - b'0'));
+        i += 1;
+    }
+    if i < s.len() && s[i] == sep {
+        i += 1;
+        while i < s.len() && s[i].is_ascii_digit() {
+            any_digit = true;
+            if mantissa != 0 || s[i] != b'0' {
+                digits += 1;
+            }
+            mantissa = mantissa
+                .wrapping_mul(10)
+                .wrapping_add(u64::from(s[i] - b'0'));
+            frac_digits += 1;
+            i += 1;
+        }
+    }
+    if !any_digit || digits > 19 {
+        return None;
+    }
+    let mut exp10 = -frac_digits;
+    if i < s.len() && (s[i] == b'e' || s[i] == b'E') {
+        i += 1;
+        let exp_negative = match s.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let start = i;
+        let mut e: i32 = 0;
+        while i < s.len() && s[i].is_ascii_digit() && e < 1000 {
+            e = e * 10 + i32::from(s[i] - b'0');
+            i += 1;
+        }
+        if i == start {
+            return None;
+        }
+        exp10 += if exp_negative { -e } else { e };
+    }
+    if i != s.len() || mantissa >= MAX_EXACT {
+        return None;
+    }
+    let m = mantissa as f64;
+    let x = match exp10 {
+        0 => m,
+        1..=22 => m * POW10[exp10 as usize],
+        -22..=-1 => m / POW10[(-exp10) as usize],
+        _ => return None,
+    };
+    Some(if negative { -x } else { x })
+}
+
+/// The standard library's parser; a decimal comma is first mapped to a point in a
+/// stack buffer (no allocation for any cell a log plausibly holds).
+fn slow_path(s: &[u8], decimal_comma: bool) -> Result<f64, NumberError> {
+    let mut buf = [0u8; 64];
+    let text = if decimal_comma {
+        if s.contains(&b'.') {
+            return Err(NumberError::Invalid);
+        }
+        let Some(buf) = buf.get_mut(..s.len()) else {
+            return Err(NumberError::Invalid);
+        };
+        for (dst, &src) in buf.iter_mut().zip(s) {
+            *dst = if src == b',' { b'.' } else { src };
+        }
+        &buf[..]
+    } else {
+        s
+    };
+    let text = std::str::from_utf8(text).map_err(|_| NumberError::Invalid)?;
+    let x: f64 = text.parse().map_err(|_| NumberError::Invalid)?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(NumberError::NotFinite)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn parses_short_decimals_exactly_as_the_standard_library() {
+        for s in [
+            "0",
+            "-0",
+            "1",
+            "+2.5",
+            "12.345678",
+            "-0.0421",
+            "1e3",
+            "2.5E-4",
+            "300",
+            "0.1",
+            "123456789012345678",
+            "1.",
+            ".5",
+            " 7.25 ",
+        ] {
+            let expected: f64 = s.trim().parse().unwrap();
+            assert_eq!(parse_number(s.as_bytes(), false), Ok(expected), "{s}");
+        }
+    }
+
+    #[test]
+    fn reads_a_decimal_comma_and_rejects_a_point_in_that_dialect() {
+        assert_eq!(parse_number(b"-0,0421", true), Ok(-0.0421));
+        assert_eq!(parse_number(b"1,5e-3", true), Ok(1.5e-3));
+        assert_eq!(parse_number(b"1.5", true), Err(NumberError::Invalid));
+        assert_eq!(parse_number(b"1,5", false), Err(NumberError::Invalid));
+    }
+
+    #[test]
+    fn tells_non_numbers_from_non_finite_numbers() {
+        for s in ["", "abc", "1.2.3", "--1", "1e", "0x10", "1 2"] {
+            assert_eq!(
+                parse_number(s.as_bytes(), false),
+                Err(NumberError::Invalid),
+                "{s}"
+            );
+        }
+        for s in ["NaN", "nan", "inf", "-inf", "infinity", "1e400"] {
+            assert_eq!(
+                parse_number(s.as_bytes(), false),
+                Err(NumberError::NotFinite),
+                "{s}"
+            );
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn agrees_with_the_standard_library_bit_for_bit(x in proptest::num::f64::NORMAL) {
+            let s = format!("{x}");
+            prop_assert_eq!(parse_number(s.as_bytes(), false), Ok(s.parse::<f64>().unwrap()));
+            let s = format!("{x:e}");
+            prop_assert_eq!(parse_number(s.as_bytes(), false), Ok(s.parse::<f64>().unwrap()));
+        }
+
+        #[test]
+        fn agrees_on_fixed_point_decimals(
+            negative: bool, int in 0u64..10_000_000, frac in 0u64..10_000_000_000_000, width in 0usize..13,
+        ) {
+            let frac = format!("{frac:0>13}");
+            let s = format!("{}{int}.{}", if negative { "-" } else { "" }, &frac[..width]);
+            let expected: f64 = s.parse().unwrap();
+            prop_assert_eq!(parse_number(s.as_bytes(), false), Ok(expected));
+            let comma = s.replace('.', ",");
+            prop_assert_eq!(parse_number(comma.as_bytes(), true), Ok(expected));
+        }
+    }
+}
