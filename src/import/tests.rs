@@ -39,10 +39,20 @@ fn guesses_the_simulator_headers() {
     assert_eq!(c.temp.as_deref(), Some("T_gyro [°C]"));
 }
 
+/// Header line, then the columns expected for time, command, rate, voltage, temperature.
+type Expected<'a> = (
+    &'a str,
+    &'a str,
+    Option<&'a str>,
+    &'a str,
+    &'a str,
+    Option<&'a str>,
+);
+
 #[test]
 fn guesses_other_plausible_lab_headers() {
     // (header line, expected time, command, rate, voltage, temperature)
-    let cases: [(&str, &str, Option<&str>, &str, &str, Option<&str>); 6] = [
+    let cases: [Expected; 6] = [
         (
             "Time (s),cmd,omega,Uout,gyro temp",
             "Time (s)",
