@@ -8,6 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::line::{count_distinct, fit_line};
 use super::temperature::{DEFAULT_GROUP_TOL_C, group_by_temperature, nearest_group};
 use crate::points::CalibrationPoint;
 
@@ -240,19 +241,10 @@ impl ValidNominalFitParams {
             .copied()
             .filter(|&i| selection_rate_dps(&points[i]).abs() <= limit)
             .collect();
-        let mut rates: Vec<f64> = used
-            .iter()
-            .map(|&i| selection_rate_dps(&points[i]))
-            .collect();
-        rates.sort_by(f64::total_cmp);
-        let distinct = if rates.is_empty() {
-            0
-        } else {
-            1 + rates
-                .windows(2)
-                .filter(|w| w[1] - w[0] > p.rate_tol_dps)
-                .count()
-        };
+        let distinct = count_distinct(
+            used.iter().map(|&i| selection_rate_dps(&points[i])),
+            p.rate_tol_dps,
+        );
         if distinct < 2 {
             return Err(NominalError::TooFewRates {
                 reference_temp_c: p.reference_temp_c,
@@ -262,16 +254,16 @@ impl ValidNominalFitParams {
                 distinct,
             });
         }
-        let (k0, u0, rms) = fit_line(
+        let line = fit_line(
             used.iter()
                 .map(|&i| (points[i].rate_dps, points[i].voltage_v)),
         );
-        let nominal = Nominal::new(k0, u0)?;
+        let nominal = Nominal::new(line.slope, line.intercept)?;
         Ok(NominalFit {
             nominal,
             temp_c: group.temp_c,
             used,
-            residual_rms_v: rms,
+            residual_rms_v: line.rms_residual,
         })
     }
 }
@@ -280,22 +272,6 @@ impl ValidNominalFitParams {
 /// known (exact by construction), else the measured rate, deg/s.
 pub fn selection_rate_dps(point: &CalibrationPoint) -> f64 {
     point.command_dps.unwrap_or(point.rate_dps)
-}
-
-/// Least-squares line y = a + b·x through `(x, y)` pairs, on centred sums for
-/// conditioning. Returns (slope b, intercept a, RMS residual). Needs two distinct x;
-/// otherwise the slope is NaN.
-pub(crate) fn fit_line(xy: impl Iterator<Item = (f64, f64)> + Clone) -> (f64, f64, f64) {
-    let n = xy.clone().count() as f64;
-    let (sx, sy) = xy.clone().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
-    let (mx, my) = (sx / n, sy / n);
-    let (sxx, sxy) = xy.clone().fold((0.0, 0.0), |(a, b), (x, y)| {
-        (a + (x - mx) * (x - mx), b + (x - mx) * (y - my))
-    });
-    let slope = sxy / sxx;
-    let intercept = my - slope * mx;
-    let sse: f64 = xy.map(|(x, y)| (y - intercept - slope * x).powi(2)).sum();
-    (slope, intercept, (sse / n).sqrt())
 }
 
 #[cfg(test)]
