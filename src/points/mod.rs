@@ -2,9 +2,18 @@
 //!
 //! [`CalibrationPoint`] is the unit every later step works on (nominal calibration,
 //! Δω, splits, model training). [`table`] reads and writes the points CSV that
-//! `fogcal points` produces and `fogcal fit` consumes.
+//! `fogcal points` produces and `fogcal fit` consumes. [`PlateauDetector`] finds the
+//! plateaus in a stream of turntable samples; [`extract_points`] runs import and
+//! detection together.
 
+mod accumulator;
+mod extract;
+mod plateau;
 mod point;
 pub mod table;
 
+pub use extract::{
+    ExtractError, ExtractInput, ExtractSummary, Extraction, ThermostatSummary, extract_points,
+};
+pub use plateau::{PlateauDetector, PlateauOptions, PlateauOptionsError, PlateauParams};
 pub use point::{CalibrationPoint, SetRole};
