@@ -12,6 +12,7 @@
 //! - [`points`]: rate plateaus → calibration points, and the points CSV format;
 //! - [`calib`]: nominal calibration (K0, u0), Δω, error statistics, scale-factor
 //!   figures and modelling/verification splits;
+//! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
@@ -23,6 +24,7 @@ pub mod fsio;
 pub mod import;
 pub mod location;
 pub mod points;
+pub mod poly;
 pub mod progress;
 pub mod rbf;
 pub mod sim;
