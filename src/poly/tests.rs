@@ -16,7 +16,7 @@ fn grid(nu: usize, nt: usize) -> Vec<[f64; 2]> {
 }
 
 /// Σ c_k·uⁱ·Tʲ over the monomials of total degree ≤ d, in `basis::terms` order, and
-/// the same sum of absolute values (the scale for a tolerance).
+/// the same sum of absolute values.
 fn monomial(c: &[f64], d: usize, u: f64, t: f64) -> (f64, f64) {
     basis::terms(d)
         .iter()
@@ -37,8 +37,11 @@ proptest! {
         let y: Vec<f64> = x.iter().map(|p| monomial(c, d, p[0], p[1]).0).collect();
         let model = PolyParams::new(d).fit(&x, &y).unwrap();
         prop_assert_eq!(model.rank(), term_count(d));
+        // The tolerance is relative to the size of the terms over the domain: an
+        // exact zero at a probe can be the difference of terms of order 10⁶.
+        let scale = x.iter().map(|p| monomial(c, d, p[0], p[1]).1).fold(0.0, f64::max);
         for (u, t) in probe {
-            let (exact, scale) = monomial(c, d, u, t);
+            let exact = monomial(c, d, u, t).0;
             let got = model.predict(u, t);
             prop_assert!((got - exact).abs() <= 1e-9 * (1.0 + scale), "{got} vs {exact}");
         }
