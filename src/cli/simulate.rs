@@ -1,22 +1,82 @@
-//! `fogcal simulate --out DIR [--seed N]`.
+//! `fogcal simulate --out DIR [--seed N] [--gyro default|alt] [--rate-hz F] [--force]`.
 
 use std::path::PathBuf;
+
+use anyhow::Context;
+use fogcal::fsio::Overwrite;
+use fogcal::sim::{self, ExperimentPlan, GyroModel};
+
+/// Which simulated gyro to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum GyroPreset {
+    /// kg = 2.104e-3 rad per deg/s: Δω ≈ ±19.5 deg/s at ±300 deg/s, as in the paper.
+    Default,
+    /// kg = 1.8e-3 rad per deg/s, stronger temperature coefficients, twice the noise.
+    #[value(alias = "alternate")]
+    Alt,
+}
 
 /// Arguments of `fogcal simulate`.
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// Directory to write the session into.
+    /// Directory to write the session into (created if missing).
     #[arg(long)]
     pub out: PathBuf,
     /// Seed of the noise generator; the same seed gives the same files.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The simulated gyro.
+    #[arg(long, value_enum, default_value_t = GyroPreset::Default)]
+    pub gyro: GyroPreset,
+    /// Turntable log sample rate, Hz.
+    #[arg(long, default_value_t = 20.0)]
+    pub rate_hz: f64,
+    /// Replace existing files in DIR.
+    #[arg(long)]
+    pub force: bool,
 }
 
+/// Simulate the paper's session and write it; print what was written.
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
-    anyhow::bail!(
-        "simulate {} --seed {}: not built yet",
-        args.out.display(),
-        args.seed
-    )
+    let gyro = match args.gyro {
+        GyroPreset::Default => GyroModel::default(),
+        GyroPreset::Alt => GyroModel::alternate(),
+    };
+    let plan = ExperimentPlan::paper().with_sample_rate_hz(args.rate_hz);
+    let session = sim::simulate(&gyro, &plan, args.seed)?;
+    let paths = session
+        .write_dir(&args.out, Overwrite::from_force(args.force))
+        .with_context(|| format!("simulate --out {}", args.out.display()))?;
+    let f = &session.truth.factory;
+    println!(
+        "simulated gyro '{}' (seed {}): data sheet K0 = {:.6} mV/(deg/s), u0 = {:.6} mV",
+        gyro.name,
+        args.seed,
+        f.k0_v_per_dps * 1e3,
+        f.u0_v * 1e3
+    );
+    for run in &session.truth.runs {
+        let (lo, hi) = run
+            .plateaus
+            .iter()
+            .map(|p| p.rate_error_dps)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+                (lo.min(e), hi.max(e))
+            });
+        println!(
+            "{}: {} plateaus at {} set points, {} turntable rows, {} thermostat rows; \
+             true Δω of the data sheet calibration {:.2} … {:.2} deg/s",
+            run.name,
+            run.plateaus.len(),
+            run.setpoints.len(),
+            run.turntable_rows,
+            run.thermostat_rows,
+            lo,
+            hi
+        );
+    }
+    for p in paths {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
 }
