@@ -6,8 +6,8 @@ use fogcal::sim::{
     write_turntable_log,
 };
 
-fn session(gyro: &GyroModel, seed: u64) -> Session {
-    sim::simulate(gyro, &ExperimentPlan::paper(), seed).unwrap()
+fn session(gyro: &GyroModel, seed: u64) -> Result<Session, sim::SimError> {
+    sim::simulate(gyro, &ExperimentPlan::paper(), seed)
 }
 
 /// Δω = ω − (u − u0)/K0 at 20 °C, from Eq. 1 and the ±10 deg/s least-squares line
@@ -20,7 +20,7 @@ fn rate_error_at_20c(gyro: &GyroModel, rate_dps: f64) -> f64 {
 
 #[test]
 fn default_gyro_leaves_about_19_5_deg_per_s_of_error_at_300_deg_per_s() {
-    let s = session(&GyroModel::default(), 1);
+    let s = session(&GyroModel::default(), 1).unwrap();
     let g = &s.truth.gyro;
     let up = rate_error_at_20c(g, 300.0);
     let down = rate_error_at_20c(g, -300.0);
@@ -31,7 +31,9 @@ fn default_gyro_leaves_about_19_5_deg_per_s_of_error_at_300_deg_per_s() {
     assert_abs_diff_eq!(s.truth.factory.k0_v_per_dps, k0, epsilon = 1e-15);
     assert_abs_diff_eq!(s.truth.factory.u0_v, g.u0.at_20c_v, epsilon = 1e-15);
     assert_abs_diff_eq!(
-        s.truth.factory.rate_error_dps(300.0, g.voltage_v(300.0, 20.0)),
+        s.truth
+            .factory
+            .rate_error_dps(300.0, g.voltage_v(300.0, 20.0)),
         up,
         epsilon = 1e-9
     );
@@ -64,7 +66,7 @@ fn check_run_follows_plan(run: &RunTruth, plan: &ExperimentPlan, rates: &[f64]) 
 
 #[test]
 fn set_points_rates_and_plateau_counts_equal_the_plan() {
-    let s = session(&GyroModel::default(), 3);
+    let s = session(&GyroModel::default(), 3).unwrap();
     let plan = &s.truth.plan;
     let m = s.truth.run("modelling").unwrap();
     let v = s.truth.run("verification").unwrap();
@@ -72,52 +74,66 @@ fn set_points_rates_and_plateau_counts_equal_the_plan() {
     assert_eq!(v.plateaus.len(), 9 * 18);
     check_run_follows_plan(m, plan, &plan.modelling.rates_dps);
     check_run_follows_plan(v, plan, &plan.verification.rates_dps);
-    let mut mags: Vec<f64> = plan.verification.rates_dps.iter().map(|r| r.abs()).collect();
+    let mut mags: Vec<f64> = plan
+        .verification
+        .rates_dps
+        .iter()
+        .map(|r| r.abs())
+        .collect();
     mags.dedup();
-    assert_eq!(
-        mags,
-        [1.0, 5.0, 8.0, 15.0, 20.0, 40.0, 120.0, 180.0, 280.0]
-    );
+    assert_eq!(mags, [1.0, 5.0, 8.0, 15.0, 20.0, 40.0, 120.0, 180.0, 280.0]);
 }
 
-fn write_all(s: &Session) -> Vec<Vec<u8>> {
+fn write_all(s: &Session) -> std::io::Result<Vec<Vec<u8>>> {
     let mut out = Vec::new();
     for run in s.runs() {
         let mut a = Vec::new();
-        write_turntable_log(&mut a, run.turntable_rows()).unwrap();
+        write_turntable_log(&mut a, run.turntable_rows())?;
         let mut b = Vec::new();
-        write_thermostat_log(&mut b, run.thermostat_rows()).unwrap();
+        write_thermostat_log(&mut b, run.thermostat_rows())?;
         out.push(a);
         out.push(b);
     }
-    out
+    Ok(out)
 }
 
 #[test]
 fn the_same_seed_gives_the_same_bytes_and_another_seed_does_not() {
     let g = GyroModel::default();
-    let a = write_all(&session(&g, 42));
-    let b = write_all(&session(&g, 42));
-    let c = write_all(&session(&g, 43));
+    let a = write_all(&session(&g, 42).unwrap()).unwrap();
+    let b = write_all(&session(&g, 42).unwrap()).unwrap();
+    let c = write_all(&session(&g, 43).unwrap()).unwrap();
     assert!(a == b, "same seed, different logs");
     for (x, y) in a.iter().zip(&c) {
         let ratio = x.len() as f64 / y.len() as f64;
-        assert!((0.99..1.01).contains(&ratio), "sizes {} and {}", x.len(), y.len());
+        assert!(
+            (0.99..1.01).contains(&ratio),
+            "sizes {} and {}",
+            x.len(),
+            y.len()
+        );
         assert!(x != y, "different seeds, identical log");
     }
-    assert_eq!(session(&g, 42).truth, session(&g, 42).truth);
+    assert_eq!(
+        session(&g, 42).unwrap().truth,
+        session(&g, 42).unwrap().truth
+    );
 }
 
 #[test]
 fn thermostat_covers_the_turntable_span_and_the_table_idles_while_soaking() {
-    let s = session(&GyroModel::default(), 5);
+    let s = session(&GyroModel::default(), 5).unwrap();
     for (run, truth) in s.runs().into_iter().zip(&s.truth.runs) {
         let rows: Vec<TurntableRow> = run.turntable_rows().collect();
         assert_eq!(rows.len() as u64, truth.turntable_rows);
         let thermo: Vec<_> = run.thermostat_rows().collect();
         assert_eq!(thermo.len() as u64, truth.thermostat_rows);
         let (first, last) = (rows[0].time_s, rows[rows.len() - 1].time_s);
-        assert!(thermo[0].time_s <= first - 60.0, "{} vs {first}", thermo[0].time_s);
+        assert!(
+            thermo[0].time_s <= first - 60.0,
+            "{} vs {first}",
+            thermo[0].time_s
+        );
         assert!(thermo[thermo.len() - 1].time_s >= last + 30.0);
         for w in thermo.windows(2) {
             assert_abs_diff_eq!(w[1].time_s - w[0].time_s, 1.0, epsilon = 1e-9);
@@ -136,7 +152,7 @@ fn thermostat_covers_the_turntable_span_and_the_table_idles_while_soaking() {
 
 #[test]
 fn measured_rate_reaches_the_command_only_after_the_ramp() {
-    let s = session(&GyroModel::default(), 7);
+    let s = session(&GyroModel::default(), 7).unwrap();
     let truth = s.truth.run("modelling").unwrap();
     // The last step of the first sweep: +300 → −300 deg/s at 60 deg/s² takes 10 s.
     let p = &truth.plateaus[14];
@@ -164,7 +180,7 @@ fn measured_rate_reaches_the_command_only_after_the_ramp() {
 
 #[test]
 fn plateau_means_agree_with_the_truth_within_the_noise_of_a_mean() {
-    let s = session(&GyroModel::default(), 11);
+    let s = session(&GyroModel::default(), 11).unwrap();
     let truth = s.truth.run("verification").unwrap();
     let rows: Vec<TurntableRow> = s.verification.turntable_rows().collect();
     for p in &truth.plateaus {
@@ -175,11 +191,19 @@ fn plateau_means_agree_with_the_truth_within_the_noise_of_a_mean() {
         assert_eq!(held.len() as u64, p.samples);
         let n = held.len() as f64;
         let mean_u = held.iter().map(|r| r.voltage_v).sum::<f64>() / n;
-        let var = held.iter().map(|r| (r.voltage_v - mean_u).powi(2)).sum::<f64>() / (n - 1.0);
+        let var = held
+            .iter()
+            .map(|r| (r.voltage_v - mean_u).powi(2))
+            .sum::<f64>()
+            / (n - 1.0);
         // 5 standard errors of the mean (plus the 0.5 µV of the printed digits).
         let tol = 5.0 * p.noise_sigma_v / n.sqrt() + 0.5e-6;
         assert_abs_diff_eq!(mean_u, p.voltage_v, epsilon = tol);
-        assert!((0.7..1.3).contains(&(var.sqrt() / p.noise_sigma_v)), "σ = {}", var.sqrt());
+        assert!(
+            (0.7..1.3).contains(&(var.sqrt() / p.noise_sigma_v)),
+            "σ = {}",
+            var.sqrt()
+        );
         let mean_t = held.iter().map(|r| r.temp_gyro_c).sum::<f64>() / n;
         assert_abs_diff_eq!(mean_t, p.temp_gyro_c, epsilon = 0.03);
     }
@@ -187,7 +211,7 @@ fn plateau_means_agree_with_the_truth_within_the_noise_of_a_mean() {
 
 #[test]
 fn the_gyro_sensor_reads_in_sixteenths_of_a_degree_and_runs_warm() {
-    let s = session(&GyroModel::default(), 13);
+    let s = session(&GyroModel::default(), 13).unwrap();
     for r in s.modelling.turntable_rows().step_by(97) {
         let steps = r.temp_gyro_c / 0.0625;
         assert_abs_diff_eq!(steps, steps.round(), epsilon = 1e-9);
@@ -203,7 +227,7 @@ fn the_gyro_sensor_reads_in_sixteenths_of_a_degree_and_runs_warm() {
 
 #[test]
 fn the_verification_run_is_a_separate_acquisition() {
-    let s = session(&GyroModel::default(), 17);
+    let s = session(&GyroModel::default(), 17).unwrap();
     let (m, v) = (&s.truth.runs[0], &s.truth.runs[1]);
     assert_ne!(m.day, v.day);
     assert_ne!(m.thermostat_start_s, v.thermostat_start_s);
@@ -215,21 +239,17 @@ fn the_verification_run_is_a_separate_acquisition() {
 
 #[test]
 fn benchmark_rows_come_in_the_requested_number_with_rising_time() {
-    let rows: Vec<TurntableRow> = sim::benchmark_turntable_rows(
-        &GyroModel::default(),
-        &ExperimentPlan::paper(),
-        1,
-        100_000,
-    )
-    .unwrap()
-    .collect();
+    let rows: Vec<TurntableRow> =
+        sim::benchmark_turntable_rows(&GyroModel::default(), &ExperimentPlan::paper(), 1, 100_000)
+            .unwrap()
+            .collect();
     assert_eq!(rows.len(), 100_000);
     assert!(rows.windows(2).all(|w| w[1].time_s > w[0].time_s));
 }
 
 #[test]
 fn truth_json_round_trips() {
-    let s = session(&GyroModel::alternate(), 19);
+    let s = session(&GyroModel::alternate(), 19).unwrap();
     let text = serde_json::to_string(&s.truth).unwrap();
     let back = sim::SessionTruth::from_json(&text).unwrap();
     assert!(back == s.truth, "truth changed in a JSON round trip");

@@ -14,17 +14,11 @@ const FILES: [&str; 5] = [
     "truth.json",
 ];
 
-fn fogcal() -> Command {
-    Command::cargo_bin("fogcal").unwrap()
-}
-
-fn simulate(out: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
-    fogcal()
-        .arg("simulate")
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .assert()
+/// `fogcal simulate --out OUT EXTRA…`, ready to run.
+fn simulate(out: &Path, extra: &[&str]) -> Command {
+    let mut cmd = assert_cmd::cargo::cargo_bin_cmd!("fogcal");
+    cmd.arg("simulate").arg("--out").arg(out).args(extra);
+    cmd
 }
 
 #[test]
@@ -32,6 +26,7 @@ fn writes_both_runs_logs_with_headers_and_the_truth() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("session");
     simulate(&out, &["--seed", "4"])
+        .assert()
         .success()
         .stdout(contains("modelling: 135 plateaus"))
         .stdout(contains("verification: 162 plateaus"));
@@ -44,7 +39,10 @@ fn writes_both_runs_logs_with_headers_and_the_truth() {
         Some("time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]")
     );
     let th = fs::read_to_string(out.join("verification_thermostat.csv")).unwrap();
-    assert_eq!(th.lines().next(), Some("time [s],setpoint [°C],T_chamber [°C]"));
+    assert_eq!(
+        th.lines().next(),
+        Some("time [s],setpoint [°C],T_chamber [°C]")
+    );
     let truth = fs::read_to_string(out.join("truth.json")).unwrap();
     let truth = fogcal::sim::SessionTruth::from_json(&truth).unwrap();
     assert_eq!(truth.seed, 4);
@@ -55,21 +53,39 @@ fn writes_both_runs_logs_with_headers_and_the_truth() {
 fn refuses_to_overwrite_an_existing_session_without_force_and_leaves_it_untouched() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path();
-    simulate(out, &["--seed", "1"]).success();
-    // Only one of the five files is in the way: nothing at all may be written.
-    fs::write(out.join("truth.json"), b"precious").unwrap();
-    fs::remove_file(out.join("modelling_turntable.csv")).unwrap();
-    let before: Vec<Vec<u8>> = FILES[1..].iter().map(|f| fs::read(out.join(f)).unwrap()).collect();
+    simulate(out, &["--seed", "1"]).assert().success();
+    let before: Vec<Vec<u8>> = FILES
+        .iter()
+        .map(|f| fs::read(out.join(f)).unwrap())
+        .collect();
     simulate(out, &["--seed", "2"])
+        .assert()
         .failure()
-        .stderr(contains("truth.json"))
+        .stderr(contains("file exists"))
         .stderr(contains("--force"));
-    assert!(!out.join("modelling_turntable.csv").exists());
-    let after: Vec<Vec<u8>> = FILES[1..].iter().map(|f| fs::read(out.join(f)).unwrap()).collect();
+    let after: Vec<Vec<u8>> = FILES
+        .iter()
+        .map(|f| fs::read(out.join(f)).unwrap())
+        .collect();
     assert!(before == after, "an existing file changed");
-    simulate(out, &["--seed", "2", "--force"]).success();
+    simulate(out, &["--seed", "2", "--force"])
+        .assert()
+        .success();
     let truth = fs::read_to_string(out.join("truth.json")).unwrap();
     assert!(truth.contains("\"seed\": 2"));
+}
+
+#[test]
+fn writes_nothing_when_only_the_last_file_is_in_the_way() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    fs::write(out.join("truth.json"), b"precious").unwrap();
+    simulate(out, &[])
+        .assert()
+        .failure()
+        .stderr(contains("truth.json: file exists"));
+    assert_eq!(fs::read(out.join("truth.json")).unwrap(), b"precious");
+    assert_eq!(fs::read_dir(out).unwrap().count(), 1, "a log was written");
 }
 
 #[test]
@@ -77,6 +93,7 @@ fn rejects_a_zero_sample_rate_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
     simulate(&out, &["--rate-hz", "0"])
+        .assert()
         .failure()
         .stderr(contains("sample_rate_hz = 0"));
     assert!(!out.exists());
@@ -85,20 +102,27 @@ fn rejects_a_zero_sample_rate_and_writes_nothing() {
 #[test]
 fn the_alternate_gyro_and_sample_rate_are_selectable() {
     let dir = tempfile::tempdir().unwrap();
-    simulate(dir.path(), &["--gyro", "alt", "--rate-hz", "50"]).success();
+    simulate(dir.path(), &["--gyro", "alt", "--rate-hz", "50"])
+        .assert()
+        .success();
     let truth = fs::read_to_string(dir.path().join("truth.json")).unwrap();
     let truth = fogcal::sim::SessionTruth::from_json(&truth).unwrap();
     assert_eq!(truth.gyro.name, "alternate");
     assert_eq!(truth.plan.sample_rate_hz, 50.0);
     // 8 s holds at 50 Hz.
-    assert!(truth.runs[0].plateaus.iter().all(|p| (399..=401).contains(&p.samples)));
+    assert!(
+        truth.runs[0]
+            .plateaus
+            .iter()
+            .all(|p| (399..=401).contains(&p.samples))
+    );
 }
 
 #[test]
 fn regenerating_the_sample_session_reproduces_the_committed_files_byte_for_byte() {
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("sample_data");
     let dir = tempfile::tempdir().unwrap();
-    simulate(dir.path(), &["--seed", "2015"]).success();
+    simulate(dir.path(), &["--seed", "2015"]).assert().success();
     for f in FILES {
         let want = fs::read(committed.join(f)).unwrap();
         let got = fs::read(dir.path().join(f)).unwrap();

@@ -229,7 +229,10 @@ impl GyroModel {
             ("kd.at_20c", self.kd.at_20c),
             ("kg.at_20c", self.kg.at_20c),
             ("thermal.time_constant_s", self.thermal.time_constant_s),
-            ("thermal.sensor_resolution_c", self.thermal.sensor_resolution_c),
+            (
+                "thermal.sensor_resolution_c",
+                self.thermal.sensor_resolution_c,
+            ),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

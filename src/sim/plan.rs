@@ -171,7 +171,10 @@ impl ExperimentPlan {
         let non_negative = [
             ("encoder_noise_dps", self.encoder_noise_dps),
             ("thermostat_tail_s", self.thermostat_tail_s),
-            ("chamber.control_offset_max_c", self.chamber.control_offset_max_c),
+            (
+                "chamber.control_offset_max_c",
+                self.chamber.control_offset_max_c,
+            ),
             ("chamber.sensor_noise_c", self.chamber.sensor_noise_c),
         ];
         for (field, v) in non_negative {
@@ -180,10 +183,18 @@ impl ExperimentPlan {
             }
         }
         if !self.chamber.ambient_c.is_finite() {
-            return Err(bad("chamber.ambient_c", self.chamber.ambient_c, "a finite number"));
+            return Err(bad(
+                "chamber.ambient_c",
+                self.chamber.ambient_c,
+                "a finite number",
+            ));
         }
         if self.sample_rate_hz > 10_000.0 {
-            return Err(bad("sample_rate_hz", self.sample_rate_hz, "at most 10000 Hz"));
+            return Err(bad(
+                "sample_rate_hz",
+                self.sample_rate_hz,
+                "at most 10000 Hz",
+            ));
         }
         if self.setpoints_c.is_empty() {
             return Err(SimError::Plan {
@@ -194,7 +205,11 @@ impl ExperimentPlan {
         }
         for (i, &t) in self.setpoints_c.iter().enumerate() {
             if !(-100.0..=150.0).contains(&t) {
-                return Err(bad(&format!("setpoints_c[{i}]"), t, "a temperature in −100…150 °C"));
+                return Err(bad(
+                    &format!("setpoints_c[{i}]"),
+                    t,
+                    "a temperature in −100…150 °C",
+                ));
             }
         }
         for run in self.runs() {
