@@ -3,6 +3,8 @@
 
 use clap::{Parser, Subcommand};
 
+mod import_args;
+mod points;
 mod simulate;
 
 /// fogcal: calibration workbench for open-loop fiber-optic gyros.
@@ -19,6 +21,8 @@ pub struct Cli {
 enum Command {
     /// Simulate a calibration session (turntable + thermostat logs) like the paper's.
     Simulate(simulate::SimulateArgs),
+    /// Segment a turntable log into rate plateaus and write the calibration points.
+    Points(Box<points::PointsArgs>),
     /// Open the desktop workbench (the default with no subcommand).
     Gui,
 }
@@ -27,6 +31,7 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Simulate(args)) => simulate::run(args),
+        Some(Command::Points(args)) => points::run(*args),
         Some(Command::Gui) | None => gui(),
     }
 }

@@ -1,0 +1,194 @@
+//! `fogcal points --turntable F [--thermostat F] [mapping and plateau flags] --out points.csv`.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+use fogcal::fsio::{Overwrite, ensure_writable, write_atomic_with};
+use fogcal::import::{LogSource, TempSource};
+use fogcal::points::table::write_points;
+use fogcal::points::{ExtractInput, Extraction, PlateauParams, extract_points};
+use fogcal::progress::{CancelToken, Progress};
+
+use super::import_args::{MappingArgs, PlateauArgs};
+
+/// Turntable logs smaller than this are read without a progress display, bytes.
+const PROGRESS_FROM_BYTES: u64 = 8 << 20;
+
+/// Unstable-temperature warnings listed one by one before summarising the rest.
+const MAX_WARNINGS: usize = 10;
+
+/// Arguments of `fogcal points`.
+#[derive(Debug, clap::Args)]
+pub struct PointsArgs {
+    /// Turntable log (CSV: time, commanded rate, measured rate, gyro voltage, temperature).
+    #[arg(long, value_name = "FILE")]
+    pub turntable: PathBuf,
+    /// Thermostat log (CSV: time, set point, chamber temperature), joined by time when
+    /// the turntable log has no temperature column.
+    #[arg(long, value_name = "FILE")]
+    pub thermostat: Option<PathBuf>,
+    #[command(flatten)]
+    pub mapping: MappingArgs,
+    #[command(flatten)]
+    pub plateau: PlateauArgs,
+    /// Points file to write (CSV).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Replace `--out` if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn run(args: PointsArgs) -> anyhow::Result<()> {
+    let overwrite = Overwrite::from_force(args.force);
+    ensure_writable(&args.out, overwrite)?;
+    let params = args.plateau.params()?;
+    let turntable = LogSource::file(&args.turntable);
+    let thermostat = args.thermostat.as_ref().map(LogSource::file);
+    let (turntable_mapping, thermostat_mapping) =
+        (args.mapping.turntable(), args.mapping.thermostat());
+    let input = ExtractInput {
+        turntable: &turntable,
+        turntable_mapping: &turntable_mapping,
+        thermostat: thermostat.as_ref(),
+        thermostat_mapping: &thermostat_mapping,
+    };
+    let mut shown = ProgressLine::new(args.turntable.display().to_string());
+    let extraction = extract_points(
+        &input,
+        params,
+        &mut |p| shown.update(p),
+        &CancelToken::new(),
+    );
+    shown.finish();
+    let extraction = extraction?;
+    let comments = provenance(&extraction, params);
+    write_atomic_with(&args.out, overwrite, |w| {
+        write_points(w, &extraction.points, &comments)
+    })?;
+    report(&extraction, params, &args.out);
+    Ok(())
+}
+
+/// The `#` comment lines recording where the points came from.
+fn provenance(x: &Extraction, params: PlateauParams) -> Vec<String> {
+    let s = &x.summary;
+    let c = &s.import.columns;
+    let mut lines = vec![
+        format!("fogcal {} points", env!("CARGO_PKG_VERSION")),
+        format!(
+            "turntable log: {} ({}; {} rows, {} s)",
+            s.import.file.display(),
+            s.import.dialect,
+            s.import.rows,
+            s.import.span
+        ),
+        format!(
+            "columns: time '{}', command {}, rate '{}', voltage '{}'",
+            c.time,
+            c.command
+                .as_deref()
+                .map_or("none".to_owned(), |h| format!("'{h}'")),
+            c.rate,
+            c.voltage
+        ),
+    ];
+    if let Some(t) = &s.thermostat {
+        lines.push(format!(
+            "thermostat log: {} ({} rows, {})",
+            t.file.display(),
+            t.rows,
+            t.span
+        ));
+    }
+    lines.push(match &s.import.temperature {
+        TempSource::Column(h) => format!("temperature: turntable log column '{h}'"),
+        TempSource::Thermostat { file, column } => format!(
+            "temperature: thermostat log {} column '{column}', interpolated in time",
+            file.display()
+        ),
+    });
+    lines.push(format!(
+        "plateaus: settle {} s, min dwell {} s, rate tolerance {} deg/s, temperature tolerance {} °C, max gap {} s",
+        params.settle_s(),
+        params.min_dwell_s(),
+        params.rate_tol_dps(),
+        params.temp_tol_c(),
+        params.max_gap_s()
+    ));
+    lines.push(format!(
+        "{} plateaus ({} too short dropped, {} with unstable temperature)",
+        s.plateaus, s.rejected_short, s.unstable
+    ));
+    lines
+}
+
+/// The summary on stdout and the unstable-temperature warnings on stderr.
+fn report(x: &Extraction, params: PlateauParams, out: &std::path::Path) {
+    let s = &x.summary;
+    println!(
+        "{}: {} rows → {} plateaus ({} too short dropped) → {}",
+        s.import.file.display(),
+        s.import.rows,
+        s.plateaus,
+        s.rejected_short,
+        out.display()
+    );
+    let unstable: Vec<_> = x.points.iter().filter(|p| !p.temp_stable).collect();
+    for p in unstable.iter().take(MAX_WARNINGS) {
+        eprintln!(
+            "fogcal: warning: temperature not stable on the plateau at {:.3} deg/s, {:.2} °C \
+             (t = {}…{} s): it moved {:.2} °C (tolerance {} °C); the chamber had not settled",
+            p.rate_dps,
+            p.temperature_c,
+            p.t_start_s,
+            p.t_end_s,
+            p.temp_span_c,
+            params.temp_tol_c()
+        );
+    }
+    if unstable.len() > MAX_WARNINGS {
+        eprintln!(
+            "fogcal: warning: … and {} more plateaus with unstable temperature (see the temp_stable column)",
+            unstable.len() - MAX_WARNINGS
+        );
+    }
+}
+
+/// A one-line percentage on stderr for large files.
+struct ProgressLine {
+    name: String,
+    last_percent: Option<u64>,
+}
+
+impl ProgressLine {
+    fn new(name: String) -> Self {
+        Self {
+            name,
+            last_percent: None,
+        }
+    }
+
+    fn update(&mut self, p: Progress) {
+        let (Some(total), Some(fraction)) = (p.total, p.fraction()) else {
+            return;
+        };
+        if total < PROGRESS_FROM_BYTES {
+            return;
+        }
+        let percent = (fraction * 100.0) as u64;
+        if self.last_percent == Some(percent) {
+            return;
+        }
+        self.last_percent = Some(percent);
+        let mut err = std::io::stderr();
+        let end = if err.is_terminal() { "\r" } else { "\n" };
+        let _ = write!(err, "reading {}: {percent:>3}%{end}", self.name);
+    }
+
+    fn finish(&self) {
+        if self.last_percent.is_some() && std::io::stderr().is_terminal() {
+            eprintln!();
+        }
+    }
+}
