@@ -2,6 +2,9 @@
 //! the line and the column (or header) and what was expected; nothing is written and
 //! the input is left as it was.
 
+// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use assert_cmd::cargo::cargo_bin_cmd;
