@@ -20,16 +20,16 @@ pub enum GyroPreset {
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
     /// Directory to write the session into (created if missing).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Seed of the noise generator; the same seed gives the same files.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
     /// The simulated gyro.
     #[arg(long, value_enum, default_value_t = GyroPreset::Default)]
     pub gyro: GyroPreset,
     /// Turntable log sample rate, Hz.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, value_name = "HZ", default_value_t = 20.0)]
     pub rate_hz: f64,
     /// Replace existing files in DIR.
     #[arg(long)]
