@@ -77,7 +77,7 @@ fn provenance(x: &Extraction, params: PlateauParams) -> Vec<String> {
     let mut lines = vec![
         format!("fogcal {} points", env!("CARGO_PKG_VERSION")),
         format!(
-            "turntable log: {} ({}; {} rows, {} s)",
+            "turntable log: {} ({}; {} rows, {})",
             s.import.file.display(),
             s.import.dialect,
             s.import.rows,
