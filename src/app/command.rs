@@ -1,10 +1,16 @@
 //! What buttons ask for. Panels push commands while they lay out; the workbench applies
 //! them after the frame's layout, so drawing never changes the data it is drawing.
 
+use std::path::PathBuf;
+
+use super::flow::data::Slot;
+use super::session::SourceSpec;
+use super::session::settings::{NominalChoice, PlateauSettings, SplitSettings};
 use super::state::Step;
 use super::theme::ThemeChoice;
+use crate::import::Role;
 
-/// A request from the UI, applied after layout by [`WorkbenchApp::apply`](super::WorkbenchApp).
+/// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     /// Show another workflow step.
@@ -15,4 +21,20 @@ pub enum Command {
     CancelWork,
     /// Remove a notice (index as listed by the notices).
     Dismiss(usize),
+    /// Use this log (or none) for a slot, and import the run again.
+    SetSource(Slot, Option<SourceSpec>),
+    /// Open the file dialog for a slot.
+    Browse(Slot),
+    /// Map a role of a slot's log to a column header (`None`: guess).
+    SetRole(Slot, Role, Option<String>),
+    /// Files dropped on the window.
+    DropFiles(Vec<PathBuf>),
+    /// Reload the bundled sample session.
+    LoadSample,
+    /// New plateau-detection settings: re-segment both runs.
+    SetPlateau(PlateauSettings),
+    /// New source of K0/u0.
+    SetNominal(NominalChoice),
+    /// New split settings.
+    SetSplit(SplitSettings),
 }

@@ -5,11 +5,16 @@
 //! background [`worker`] thread; panels push [`command`]s that are applied after layout.
 
 mod command;
+mod flow;
 mod frame_time;
 pub mod notice;
 mod panels;
+pub mod plots;
+pub mod session;
 mod state;
 pub mod theme;
+mod view;
+pub mod widgets;
 mod workbench;
 pub mod worker;
 

@@ -6,6 +6,11 @@ use std::time::Instant;
 use egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::command::Command;
+use super::flow::data::DataState;
+use super::flow::points::PointsState;
+use super::plots::figure::PlotRegistry;
+use super::view::ViewState;
+use super::session::{LogKind, RunKind};
 use super::frame_time::FrameTimes;
 use super::notice::Notices;
 use super::state::{PersistedState, STORAGE_KEY, Step};
@@ -28,6 +33,16 @@ pub struct WorkbenchApp {
     pub(super) notices: Notices,
     /// Frame-time statistics for the status bar.
     pub(super) frame_times: FrameTimes,
+    /// The egui context, for workers to request a repaint when they have news.
+    pub(crate) ctx: egui::Context,
+    /// The Data step: chosen logs, previews, imports.
+    pub(crate) data: DataState,
+    /// The Points and Split steps: settings and results.
+    pub(crate) points: PointsState,
+    /// Choices that only affect what is shown (which run, which temperature).
+    pub(crate) view: ViewState,
+    /// The plots on screen, for reset and PNG export.
+    pub(crate) plots: PlotRegistry,
 }
 
 impl WorkbenchApp {
@@ -44,12 +59,19 @@ impl WorkbenchApp {
     pub fn with_state(ctx: &egui::Context, state: PersistedState) -> Self {
         theme::install(ctx);
         state.settings.theme.apply(ctx);
-        Self {
+        let mut app = Self {
             state,
             commands: Vec::new(),
             notices: Notices::default(),
             frame_times: FrameTimes::default(),
-        }
+            ctx: ctx.clone(),
+            data: DataState::default(),
+            points: PointsState::default(),
+            view: ViewState::default(),
+            plots: PlotRegistry::default(),
+        };
+        app.load_sample();
+        app
     }
 
     /// The step currently shown.
@@ -59,7 +81,12 @@ impl WorkbenchApp {
 
     /// Whether any background job (import, training, tuning) is running.
     pub fn is_busy(&self) -> bool {
-        false
+        self.data.importing()
+    }
+
+    /// Data rows of a run's last successful import.
+    pub fn imported_rows(&self, run: RunKind) -> Option<u64> {
+        self.data.run(run).map(|r| r.summary.rows)
     }
 
     /// The text of every error notice currently shown, oldest first.
@@ -85,8 +112,25 @@ impl WorkbenchApp {
                 self.state.settings.theme = choice;
                 choice.apply(ctx);
             }
-            Command::CancelWork => {}
+            Command::CancelWork => self.cancel_imports(),
             Command::Dismiss(i) => self.notices.dismiss(i),
+            Command::SetSource(slot, source) => self.set_source(slot, source),
+            Command::Browse(slot) => self.browse(slot),
+            Command::SetRole(slot, role, header) => self.set_role(slot, role, header),
+            Command::DropFiles(paths) => self.drop_files(paths),
+            Command::LoadSample => self.load_sample(),
+            Command::SetPlateau(s) => {
+                self.points.plateau = s;
+                self.recompute_points();
+            }
+            Command::SetNominal(n) => {
+                self.points.nominal_choice = Some(n);
+                self.recompute_nominal();
+            }
+            Command::SetSplit(s) => {
+                self.points.split_settings = s;
+                self.recompute_split();
+            }
         }
     }
 
@@ -100,6 +144,18 @@ impl WorkbenchApp {
         });
         if open {
             self.push(Command::Show(Step::Data));
+            self.push(Command::Browse((RunKind::Modelling, LogKind::Turntable)));
+        }
+        let dropped: Vec<_> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if !dropped.is_empty() {
+            self.push(Command::Show(Step::Data));
+            self.push(Command::DropFiles(dropped));
         }
         if save || export {
             self.push(Command::Show(Step::Export));
@@ -109,15 +165,16 @@ impl WorkbenchApp {
     /// Lay out one frame and apply the commands it produced.
     fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        self.plots.begin_frame();
+        self.poll_data();
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::top("steps").show(ui, |ui| self.steps_ui(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
         egui::Panel::left("workflow")
             .default_size(theme::SIDE_PANEL_WIDTH)
             .min_size(300.0)
             .show(ui, |ui| {
-                self.steps_ui(ui);
-                ui.separator();
                 egui::ScrollArea::vertical()
                     .auto_shrink([false, false])
                     .show(ui, |ui| self.step_controls_ui(ui));
@@ -132,12 +189,26 @@ impl WorkbenchApp {
     fn step_controls_ui(&mut self, ui: &mut egui::Ui) {
         let step = self.state.step;
         self.notices_ui(ui, step);
-        ui.label(step.hint());
+        match step {
+            Step::Data => self.data_ui(ui),
+            Step::Points => self.points_ui(ui),
+            Step::Split => self.split_ui(ui),
+            _ => {
+                ui.label(step.hint());
+            }
+        }
     }
 
     /// The active step's plots and tables, in the central panel.
     fn step_view_ui(&mut self, ui: &mut egui::Ui) {
-        ui.heading(self.state.step.label());
+        match self.state.step {
+            Step::Data => self.mapping_ui(ui),
+            Step::Points => self.points_view_ui(ui),
+            Step::Split => self.split_view_ui(ui),
+            step => {
+                ui.heading(step.label());
+            }
+        }
     }
 }
 

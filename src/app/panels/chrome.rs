@@ -47,12 +47,12 @@ impl WorkbenchApp {
     /// The workflow tabs, left to right: Data → Points → Split → Model → Results → Export.
     pub(crate) fn steps_ui(&mut self, ui: &mut Ui) {
         let palette = Palette::of(ui.ctx());
-        ui.horizontal_wrapped(|ui| {
+        ui.horizontal(|ui| {
             for (i, step) in Step::ALL.into_iter().enumerate() {
                 if i > 0 {
                     ui.label(RichText::new("›").color(palette.weak));
                 }
-                let mut text = RichText::new(step.label());
+                let mut text = RichText::new(step.label()).size(15.0);
                 if self.notices.has_error(step) {
                     text = text.color(palette.error);
                 }
@@ -78,7 +78,7 @@ impl WorkbenchApp {
                 .stroke((1.0, colour))
                 .show(ui, |ui| {
                     ui.horizontal(|ui| {
-                        if ui.small_button("✕").on_hover_text("Dismiss").clicked() {
+                        if ui.small_button("×").on_hover_text("Dismiss").clicked() {
                             dismiss = Some(i);
                         }
                         ui.label(RichText::new(tag).color(colour).strong());

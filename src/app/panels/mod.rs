@@ -2,3 +2,8 @@
 //! `fn xxx_ui(&mut self, ui: &mut egui::Ui)` methods that read state and push commands.
 
 mod chrome;
+mod data;
+mod mapping;
+mod points;
+mod points_view;
+mod split;

@@ -1,0 +1,5 @@
+//! What the workbench does between frames: apply commands, start and collect the
+//! background jobs, and recompute what depends on what changed. One file per step.
+
+pub mod data;
+pub mod points;

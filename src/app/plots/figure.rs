@@ -1,0 +1,174 @@
+//! One figure: a title, a "Reset view" button and an egui_plot with labelled axes
+//! (units in every label), a legend, and a hover readout that names both axes.
+//! Every plot of the workbench goes through [`Figure::show`], which also records
+//! the plot's rectangle for "Export current plot as PNG".
+
+use egui::{Rect, RichText, Ui};
+use egui_plot::{Corner, HoverPosition, Legend, Plot, PlotUi};
+
+/// The plots drawn in the last frame and the one the user last hovered ("current").
+#[derive(Clone, Debug, Default)]
+pub struct PlotRegistry {
+    /// (id, title, screen rectangle) of every plot shown in the last frame.
+    shown: Vec<(String, String, Rect)>,
+    /// The id of the plot the pointer was last over.
+    current: Option<String>,
+    /// Plots whose view should be reset on the next frame.
+    reset: Vec<String>,
+}
+
+impl PlotRegistry {
+    /// Forget last frame's rectangles (call at the start of a frame).
+    pub fn begin_frame(&mut self) {
+        self.shown.clear();
+    }
+
+    /// The title and rectangle of the current plot, if it is on screen.
+    pub fn current(&self) -> Option<(&str, Rect)> {
+        let id = self.current.as_deref();
+        self.shown
+            .iter()
+            .find(|(i, _, _)| Some(i.as_str()) == id)
+            .or_else(|| self.shown.first())
+            .map(|(_, t, r)| (t.as_str(), *r))
+    }
+
+    /// Titles of the plots on screen, in layout order.
+    pub fn titles(&self) -> impl Iterator<Item = &str> {
+        self.shown.iter().map(|(_, t, _)| t.as_str())
+    }
+}
+
+/// A figure's fixed description: id, title, axis labels with units.
+pub struct Figure<'s> {
+    /// Unique id (also the egui_plot id).
+    pub id: &'s str,
+    /// Title above the plot (the paper's figure number where there is one).
+    pub title: &'s str,
+    /// x-axis label with unit, e.g. `ω [deg/s]`.
+    pub x: &'s str,
+    /// y-axis label with unit, e.g. `Δω [deg/s]`.
+    pub y: &'s str,
+    /// Plot height, points.
+    pub height: f32,
+    /// Plots sharing this id pan and zoom together in x.
+    pub link_x: Option<&'s str>,
+    /// The data's x range, kept in view when the plot fits itself to the data (the
+    /// items of a decimated log only cover what was visible).
+    pub x_range: Option<(f64, f64)>,
+}
+
+impl Default for Figure<'_> {
+    fn default() -> Self {
+        Self {
+            id: "",
+            title: "",
+            x: "",
+            y: "",
+            height: super::super::theme::PLOT_HEIGHT,
+            link_x: None,
+            x_range: None,
+        }
+    }
+}
+
+impl Figure<'_> {
+    /// Draw the figure; `build` adds the items. Returns the closure's value.
+    pub fn show<R>(
+        &self,
+        ui: &mut Ui,
+        registry: &mut PlotRegistry,
+        build: impl FnOnce(&mut PlotUi<'_>) -> R,
+    ) -> R {
+        let reset = registry.reset.iter().any(|r| r == self.id);
+        ui.horizontal(|ui| {
+            ui.label(RichText::new(self.title).strong());
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if ui
+                    .small_button("Reset view")
+                    .on_hover_text("Fit the view to the data (also: double-click the plot)")
+                    .clicked()
+                {
+                    registry.reset.push(self.id.to_owned());
+                    ui.ctx().request_repaint();
+                }
+            });
+        });
+        let (x, y) = (self.x.to_owned(), self.y.to_owned());
+        let mut plot = Plot::new(self.id)
+            .height(self.height)
+            .x_axis_label(self.x)
+            .y_axis_label(self.y)
+            .legend(Legend::default().position(Corner::LeftTop))
+            .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
+        if let Some(group) = self.link_x {
+            plot = plot.link_axis(egui::Id::unique(group), [true, false]);
+            plot = plot.link_cursor(egui::Id::unique(group), [true, false]);
+        }
+        if let Some((lo, hi)) = self.x_range {
+            plot = plot.include_x(lo).include_x(hi);
+        }
+        if reset {
+            plot = plot.reset();
+            registry.reset.retain(|r| r != self.id);
+        }
+        let response = plot.show(ui, build);
+        let rect = response.response.rect;
+        if response.response.hovered() {
+            registry.current = Some(self.id.to_owned());
+        }
+        registry
+            .shown
+            .push((self.id.to_owned(), self.title.to_owned(), rect));
+        response.inner
+    }
+}
+
+/// The hover readout: series name, then both coordinates with their axis labels.
+fn hover_text(pos: &HoverPosition<'_>, x: &str, y: &str) -> String {
+    match pos {
+        HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => format!(
+            "{plot_name}\n{x} = {}\n{y} = {}",
+            short(position.x),
+            short(position.y)
+        ),
+        HoverPosition::Elsewhere { position } => {
+            format!("{x} = {}\n{y} = {}", short(position.x), short(position.y))
+        }
+    }
+}
+
+/// A number with four significant digits, in scientific notation when very small or large.
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{v:.3e}")
+    } else {
+        let digits = if a >= 100.0 {
+            1
+        } else if a >= 1.0 {
+            3
+        } else {
+            5
+        };
+        format!("{v:.digits$}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_naturally_at_every_magnitude() {
+        assert_eq!(short(19.5123), "19.512");
+        assert_eq!(short(300.0), "300.0");
+        assert_eq!(short(0.00345), "0.00345");
+        assert_eq!(short(5e-6), "5.000e-6");
+        assert_eq!(short(0.0), "0.00000");
+    }
+}

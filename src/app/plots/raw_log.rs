@@ -1,0 +1,100 @@
+//! The raw turntable log over time — measured rate, gyro output u and temperature —
+//! with the detected plateaus shaded (the part averaged into each point). Long logs are
+//! drawn as a min/max envelope of what is visible.
+
+use egui::Ui;
+use egui_plot::{Line, PlotPoints, PlotUi, Span};
+
+use super::decimate::envelope;
+use super::figure::{Figure, PlotRegistry};
+use crate::app::flow::points::RunPoints;
+use crate::app::session::ImportedRun;
+use crate::app::theme::Palette;
+use crate::import::TurntableSample;
+
+/// Draw the three stacked, x-linked plots of a run's log.
+pub fn raw_log_ui(
+    ui: &mut Ui,
+    registry: &mut PlotRegistry,
+    run: &ImportedRun,
+    points: Option<&RunPoints>,
+    height: f32,
+) {
+    let palette = Palette::of(ui.ctx());
+    let times = &run.times_s;
+    let range = times.first().copied().zip(times.last().copied());
+    let traces: [(&str, &str, &str, fn(&TurntableSample) -> f64, egui::Color32); 3] = [
+        ("raw_rate", "Measured table rate", "ω [deg/s]", |s| s.rate_dps, palette.rate_trace),
+        ("raw_u", "Gyro output", "u [V]", |s| s.voltage_v, palette.voltage_trace),
+        ("raw_t", "Temperature", "T [°C]", |s| s.temp_c, palette.model),
+    ];
+    for (id, title, y, value, colour) in traces {
+        Figure {
+            id,
+            title,
+            x: "time [s]",
+            y,
+            height,
+            link_x: Some("raw_log"),
+            x_range: range,
+        }
+        .show(ui, registry, |plot_ui| {
+            shade_plateaus(plot_ui, points, palette);
+            for segment in visible_envelope(plot_ui, times, &run.samples, value) {
+                plot_ui.line(Line::new(title, PlotPoints::from(segment)).color(colour).width(1.2));
+            }
+        });
+    }
+}
+
+/// The envelope of the samples in the plot's current x range, one bucket per pixel.
+fn visible_envelope(
+    plot_ui: &PlotUi<'_>,
+    times: &[f64],
+    samples: &[TurntableSample],
+    value: fn(&TurntableSample) -> f64,
+) -> Vec<Vec<[f64; 2]>> {
+    let (Some(&t0), Some(&t1)) = (times.first(), times.last()) else {
+        return Vec::new();
+    };
+    let b = plot_ui.plot_bounds();
+    let (mut lo, mut hi) = (b.min()[0], b.max()[0]);
+    if !(lo.is_finite() && hi.is_finite()) || hi <= t0 || lo >= t1 || hi - lo <= 0.0 {
+        (lo, hi) = (t0, t1);
+    }
+    let pixels = plot_ui.response().rect.width().max(100.0) as usize;
+    envelope_by(times, |i| value(&samples[i]), lo, hi, pixels)
+}
+
+/// [`envelope`] over a value computed per sample index.
+fn envelope_by(
+    times: &[f64],
+    y: impl Fn(usize) -> f64,
+    lo: f64,
+    hi: f64,
+    buckets: usize,
+) -> Vec<Vec<[f64; 2]>> {
+    let start = times.partition_point(|&t| t < lo).saturating_sub(1);
+    let end = (times.partition_point(|&t| t <= hi) + 1).min(times.len());
+    let ys: Vec<f64> = (start..end).map(y).collect();
+    envelope(&times[start..end], &ys, lo, hi, buckets)
+}
+
+/// Shade the averaged part of every plateau.
+fn shade_plateaus(plot_ui: &mut PlotUi<'_>, points: Option<&RunPoints>, palette: Palette) {
+    let Some(rp) = points else {
+        return;
+    };
+    for p in &rp.points {
+        let fill = if p.temp_stable {
+            palette.plateau
+        } else {
+            palette.warning.gamma_multiply(0.3)
+        };
+        plot_ui.add(
+            Span::new("plateaus (averaged)", p.t_start_s..=p.t_end_s)
+                .fill(fill)
+                .border_width(0.0),
+        );
+    }
+}
