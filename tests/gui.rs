@@ -1,6 +1,8 @@
 //! The workbench driven headlessly by widget label (egui_kittest), asserting on the
 //! app's state.
 #![cfg(feature = "gui")]
+// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -47,7 +49,9 @@ impl egui::DroppedFile for Dropped {
 
 fn drop_files(h: &mut Harness<'static, WorkbenchApp>, paths: &[PathBuf]) {
     for p in paths {
-        h.input_mut().dropped_files.push(Arc::new(Dropped(p.clone())));
+        h.input_mut()
+            .dropped_files
+            .push(Arc::new(Dropped(p.clone())));
     }
     h.step();
     settle(h);
@@ -99,10 +103,19 @@ fn dropping_a_turntable_log_replaces_the_modelling_data() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = workbench();
     settle(&mut h);
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     drop_files(&mut h, &[log]);
     assert_eq!(h.state().imported_rows(RunKind::Modelling), Some(5000));
-    assert!(h.state().imported_rows(RunKind::Verification).is_some_and(|r| r > 30_000));
+    assert!(
+        h.state()
+            .imported_rows(RunKind::Verification)
+            .is_some_and(|r| r > 30_000)
+    );
 }
 
 #[test]
@@ -119,7 +132,9 @@ fn a_bad_file_shows_where_it_is_wrong_and_keeps_the_previous_data() {
     drop_files(&mut h, &[bad]);
     let errors = h.state().errors();
     assert!(
-        errors.iter().any(|e| e.contains("table_broken.csv:5") && e.contains("zero")),
+        errors
+            .iter()
+            .any(|e| e.contains("table_broken.csv:5") && e.contains("zero")),
         "{errors:?}"
     );
     assert_eq!(h.state().imported_rows(RunKind::Modelling), before);

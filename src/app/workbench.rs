@@ -8,13 +8,13 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 use super::command::Command;
 use super::flow::data::DataState;
 use super::flow::points::PointsState;
-use super::plots::figure::PlotRegistry;
-use super::view::ViewState;
-use super::session::{LogKind, RunKind};
 use super::frame_time::FrameTimes;
 use super::notice::Notices;
+use super::plots::figure::PlotRegistry;
+use super::session::{LogKind, RunKind};
 use super::state::{PersistedState, STORAGE_KEY, Step};
 use super::theme;
+use super::view::ViewState;
 
 /// Ctrl+O: open (import) a log.
 pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);

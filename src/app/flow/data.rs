@@ -9,8 +9,8 @@ use crate::app::command::Command;
 use crate::app::session::import::preview_log;
 use crate::app::session::{ImportedRun, LogKind, RunKind, RunSpec, SourceSpec, import_run, sample};
 use crate::app::state::Step;
-use crate::app::worker::{Poll, Worker};
 use crate::app::workbench::WorkbenchApp;
+use crate::app::worker::{Poll, Worker};
 use crate::import::{FilePreview, LogSource, Role, preview};
 
 /// A dialog that returns faster than this was not shown (no portal, no zenity).
@@ -83,9 +83,14 @@ impl WorkbenchApp {
         let spec = &self.data.specs[slot.0.index()];
         match preview_log(spec, slot.1) {
             Some(p) => {
-                let text = spec.source(slot.1).map(SourceSpec::display).unwrap_or_default();
+                let text = spec
+                    .source(slot.1)
+                    .map(SourceSpec::display)
+                    .unwrap_or_default();
                 self.data.path_text.insert(slot, text);
-                self.data.previews.insert(slot, p.map_err(|e| format!("{e:#}")));
+                self.data
+                    .previews
+                    .insert(slot, p.map_err(|e| format!("{e:#}")));
             }
             None => {
                 self.data.previews.remove(&slot);
@@ -112,7 +117,12 @@ impl WorkbenchApp {
     /// Open the native file dialog for a slot on a worker.
     pub(crate) fn browse(&mut self, slot: Slot) {
         let title = format!("{} — {}", slot.0.label(), slot.1.label());
-        let start = self.state.recent_files.first().and_then(|p| p.parent()).map(Path::to_path_buf);
+        let start = self
+            .state
+            .recent_files
+            .first()
+            .and_then(|p| p.parent())
+            .map(Path::to_path_buf);
         let ctx = self.ctx.clone();
         let worker = Worker::spawn(
             "file dialog",
@@ -217,7 +227,10 @@ impl WorkbenchApp {
                     self.data.imports[run.index()] = None;
                     self.notices.error(
                         Step::Data,
-                        format!("{}: {e}\nThe previously imported data is kept.", run.label()),
+                        format!(
+                            "{}: {e}\nThe previously imported data is kept.",
+                            run.label()
+                        ),
                     );
                 }
             }
@@ -229,7 +242,9 @@ impl WorkbenchApp {
                     let (slot, quick) = (job.slot, job.opened.elapsed() < NO_DIALOG_WITHIN);
                     self.data.dialog = None;
                     match choice {
-                        Some(path) => self.push(Command::SetSource(slot, Some(SourceSpec::File(path)))),
+                        Some(path) => {
+                            self.push(Command::SetSource(slot, Some(SourceSpec::File(path))))
+                        }
                         None if quick => self.notices.info(
                             Step::Data,
                             "No file dialog is available on this desktop. Drop the file on \

@@ -49,18 +49,6 @@ pub struct SplitSets {
     pub split: Split,
 }
 
-impl SplitSets {
-    /// The modelling points.
-    pub fn modelling(&self) -> Vec<CalibrationPoint> {
-        self.split.modelling.iter().map(|&i| self.points[i].clone()).collect()
-    }
-
-    /// The verification points.
-    pub fn verification(&self) -> Vec<CalibrationPoint> {
-        self.split.verification.iter().map(|&i| self.points[i].clone()).collect()
-    }
-}
-
 /// Settings and results of the Points and Split steps.
 #[derive(Default)]
 pub struct PointsState {
@@ -81,7 +69,9 @@ pub struct PointsState {
 impl PointsState {
     /// The points of a run, when they were extracted.
     pub fn run(&self, run: RunKind) -> Option<&RunPoints> {
-        self.runs[run.index()].as_ref().and_then(|r| r.as_ref().ok())
+        self.runs[run.index()]
+            .as_ref()
+            .and_then(|r| r.as_ref().ok())
     }
 
     /// K0/u0, when available.
@@ -91,17 +81,13 @@ impl PointsState {
             .and_then(|n| n.as_ref().ok())
             .map(NominalInUse::nominal)
     }
-
-    /// The split sets, when the split succeeded.
-    pub fn sets(&self) -> Option<&SplitSets> {
-        self.split.as_ref().and_then(|s| s.as_ref().ok())
-    }
 }
 
 /// Segment a run's samples into plateaus.
 pub fn detect(samples: &[TurntableSample], params: PlateauParams) -> RunPoints {
     let mut detector = PlateauDetector::new(params);
-    let mut points: Vec<CalibrationPoint> = samples.iter().filter_map(|s| detector.push(s)).collect();
+    let mut points: Vec<CalibrationPoint> =
+        samples.iter().filter_map(|s| detector.push(s)).collect();
     points.extend(detector.finish());
     RunPoints {
         points,
@@ -136,7 +122,11 @@ impl WorkbenchApp {
     pub(crate) fn recompute_nominal(&mut self) {
         let choice = self.points.nominal_choice.unwrap_or(NominalChoice::Fitted);
         self.points.nominal = match choice.data_sheet() {
-            Some(given) => Some(given.map(NominalInUse::DataSheet).map_err(|e| e.to_string())),
+            Some(given) => Some(
+                given
+                    .map(NominalInUse::DataSheet)
+                    .map_err(|e| e.to_string()),
+            ),
             None => self.points.run(RunKind::Modelling).map(|rp| {
                 NominalFitParams::new()
                     .fit(&rp.points)
@@ -149,16 +139,24 @@ impl WorkbenchApp {
 
     /// Recompute the split from the runs' points.
     pub(crate) fn recompute_split(&mut self) {
-        let m = self.points.run(RunKind::Modelling).map(|r| r.points.clone());
-        let v = self.points.run(RunKind::Verification).map(|r| r.points.clone());
+        let m = self
+            .points
+            .run(RunKind::Modelling)
+            .map(|r| r.points.clone());
+        let v = self
+            .points
+            .run(RunKind::Verification)
+            .map(|r| r.points.clone());
         let settings = &self.points.split_settings;
         self.points.split = m.map(|m| {
             let mut pool = match (&settings.strategy, v) {
                 (SplitStrategy::SeparateRuns, Some(v)) => split::join_runs(m, v),
                 (SplitStrategy::SeparateRuns, None) => {
-                    return Err("split 'separate runs' needs a verification run: import one in \
+                    return Err(
+                        "split 'separate runs' needs a verification run: import one in \
                                 Data, or choose another strategy"
-                        .to_owned());
+                            .to_owned(),
+                    );
                 }
                 (_, Some(v)) if settings.pool_both_runs => split::join_runs(m, v),
                 (_, _) => m,

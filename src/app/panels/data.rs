@@ -100,7 +100,11 @@ impl WorkbenchApp {
                         .show_percentage()
                         .animate(true),
                 );
-                if ui.button("Cancel").on_hover_text("Stop this import; the previous data stays").clicked() {
+                if ui
+                    .button("Cancel")
+                    .on_hover_text("Stop this import; the previous data stays")
+                    .clicked()
+                {
                     self.push(Command::CancelWork);
                 }
             });

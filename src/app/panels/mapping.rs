@@ -11,7 +11,13 @@ use crate::app::workbench::WorkbenchApp;
 use crate::import::{FilePreview, Role};
 
 /// Roles a turntable-log column can take.
-const TURNTABLE_ROLES: [Role; 5] = [Role::Time, Role::Command, Role::Rate, Role::Voltage, Role::Temp];
+const TURNTABLE_ROLES: [Role; 5] = [
+    Role::Time,
+    Role::Command,
+    Role::Rate,
+    Role::Voltage,
+    Role::Temp,
+];
 /// Roles a thermostat-log column can take.
 const THERMOSTAT_ROLES: [Role; 2] = [Role::ThermoTime, Role::ThermoTemp];
 
@@ -24,32 +30,41 @@ impl WorkbenchApp {
              role with its menu; the run is imported again.",
         );
         let palette = Palette::of(ui.ctx());
-        egui::ScrollArea::both().auto_shrink([false, false]).show(ui, |ui| {
-            for run in RunKind::ALL {
-                for log in [LogKind::Turntable, LogKind::Thermostat] {
-                    let slot = (run, log);
-                    let Some(preview) = self.data.previews.get(&slot).cloned() else {
-                        continue;
-                    };
-                    ui.add_space(8.0);
-                    ui.label(RichText::new(format!("{} — {}", run.label(), log.label())).strong());
-                    match preview {
-                        Ok(p) => self.preview_table_ui(ui, slot, &p),
-                        Err(e) => {
-                            ui.label(RichText::new(e).color(palette.error));
+        egui::ScrollArea::both()
+            .auto_shrink([false, false])
+            .show(ui, |ui| {
+                for run in RunKind::ALL {
+                    for log in [LogKind::Turntable, LogKind::Thermostat] {
+                        let slot = (run, log);
+                        let Some(preview) = self.data.previews.get(&slot).cloned() else {
+                            continue;
+                        };
+                        ui.add_space(8.0);
+                        ui.label(
+                            RichText::new(format!("{} — {}", run.label(), log.label())).strong(),
+                        );
+                        match preview {
+                            Ok(p) => self.preview_table_ui(ui, slot, &p),
+                            Err(e) => {
+                                ui.label(RichText::new(e).color(palette.error));
+                            }
                         }
                     }
                 }
-            }
-        });
+            });
     }
 
     /// One preview table with a role menu per column.
     fn preview_table_ui(&mut self, ui: &mut Ui, slot: Slot, p: &FilePreview) {
         let palette = Palette::of(ui.ctx());
         ui.label(
-            RichText::new(format!("{} — {}, header on line {}", p.file.display(), p.dialect, p.header_line))
-                .color(palette.weak),
+            RichText::new(format!(
+                "{} — {}, header on line {}",
+                p.file.display(),
+                p.dialect,
+                p.header_line
+            ))
+            .color(palette.weak),
         );
         let (roles, guessed): (&[Role], &[Option<Role>]) = match slot.1 {
             LogKind::Turntable => (&TURNTABLE_ROLES, &p.turntable_roles),
@@ -78,46 +93,62 @@ impl WorkbenchApp {
                     .iter()
                     .copied()
                     .find(|&r| chosen(r).as_deref() == Some(h.raw.as_str()))
-                    .or_else(|| guessed.get(i).copied().flatten().filter(|&r| chosen(r).is_none()))
+                    .or_else(|| {
+                        guessed
+                            .get(i)
+                            .copied()
+                            .flatten()
+                            .filter(|&r| chosen(r).is_none())
+                    })
             })
             .collect();
         let id = ui.scope_id().with(("mapping", slot));
-        egui::Grid::new(id).striped(true).min_col_width(90.0).show(ui, |ui| {
-            for (i, h) in p.headers.iter().enumerate() {
-                let current = shown[i];
-                let text = current.map_or("— unused", Role::label);
-                egui::ComboBox::from_id_salt((id, i))
-                    .selected_text(text)
-                    .show_ui(ui, |ui| {
-                        for &role in roles {
-                            if ui.selectable_label(current == Some(role), role.label()).clicked() {
-                                self.commands.push(Command::SetRole(slot, role, Some(h.raw.clone())));
+        egui::Grid::new(id)
+            .striped(true)
+            .min_col_width(90.0)
+            .show(ui, |ui| {
+                for (i, h) in p.headers.iter().enumerate() {
+                    let current = shown[i];
+                    let text = current.map_or("— unused", Role::label);
+                    egui::ComboBox::from_id_salt((id, i))
+                        .selected_text(text)
+                        .show_ui(ui, |ui| {
+                            for &role in roles {
+                                if ui
+                                    .selectable_label(current == Some(role), role.label())
+                                    .clicked()
+                                {
+                                    self.commands.push(Command::SetRole(
+                                        slot,
+                                        role,
+                                        Some(h.raw.clone()),
+                                    ));
+                                }
                             }
-                        }
-                        if let Some(role) = current
-                            && ui.selectable_label(false, "— guess again").clicked()
-                        {
-                            self.commands.push(Command::SetRole(slot, role, None));
-                        }
-                    })
-                    .response
-                    .on_hover_text(role_hint(current));
-            }
-            ui.end_row();
-            for h in &p.headers {
-                ui.label(RichText::new(&h.raw).strong());
-            }
-            ui.end_row();
-            for (line, cells) in &p.rows {
-                for (i, c) in cells.iter().enumerate() {
-                    let r = ui.label(RichText::new(c).monospace());
-                    if i == 0 {
-                        r.on_hover_text(format!("line {line}"));
-                    }
+                            if let Some(role) = current
+                                && ui.selectable_label(false, "— guess again").clicked()
+                            {
+                                self.commands.push(Command::SetRole(slot, role, None));
+                            }
+                        })
+                        .response
+                        .on_hover_text(role_hint(current));
                 }
                 ui.end_row();
-            }
-        });
+                for h in &p.headers {
+                    ui.label(RichText::new(&h.raw).strong());
+                }
+                ui.end_row();
+                for (line, cells) in &p.rows {
+                    for (i, c) in cells.iter().enumerate() {
+                        let r = ui.label(RichText::new(c).monospace());
+                        if i == 0 {
+                            r.on_hover_text(format!("line {line}"));
+                        }
+                    }
+                    ui.end_row();
+                }
+            });
     }
 }
 

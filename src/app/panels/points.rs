@@ -17,10 +17,20 @@ impl WorkbenchApp {
         let palette = Palette::of(ui.ctx());
         ui.label(RichText::new("Plateau detection").strong());
         let mut s = self.points.plateau;
-        ui.add(Slider::new(&mut s.settle_s, 0.0..=30.0).text("settle time").suffix(" s"))
-            .on_hover_text("Dropped at the start of each plateau while the table and the gyro settle, s");
-        ui.add(Slider::new(&mut s.min_dwell_s, 0.0..=60.0).text("minimum dwell").suffix(" s"))
-            .on_hover_text("Shortest averaged part (after the settle time) that makes a point, s");
+        ui.add(
+            Slider::new(&mut s.settle_s, 0.0..=30.0)
+                .text("settle time")
+                .suffix(" s"),
+        )
+        .on_hover_text(
+            "Dropped at the start of each plateau while the table and the gyro settle, s",
+        );
+        ui.add(
+            Slider::new(&mut s.min_dwell_s, 0.0..=60.0)
+                .text("minimum dwell")
+                .suffix(" s"),
+        )
+        .on_hover_text("Shortest averaged part (after the settle time) that makes a point, s");
         ui.add(
             Slider::new(&mut s.rate_tol_dps, 0.01..=5.0)
                 .logarithmic(true)
@@ -52,7 +62,11 @@ impl WorkbenchApp {
                         rp.rejected_short,
                         unsettled
                     );
-                    let colour = if unsettled > 0 { palette.warning } else { palette.ok };
+                    let colour = if unsettled > 0 {
+                        palette.warning
+                    } else {
+                        palette.ok
+                    };
                     ui.label(RichText::new(text).color(colour));
                 }
                 Some(Err(e)) => {
@@ -106,16 +120,29 @@ impl WorkbenchApp {
             let mut u0_mv = u0_v * 1e3;
             ui.horizontal(|ui| {
                 ui.label("K0");
-                ui.add(egui::DragValue::new(&mut k0_mv).speed(1e-4).max_decimals(6).suffix(" mV/(deg/s)"))
-                    .on_hover_text("Nominal scale factor K0 = kd·kg, millivolts per deg/s");
+                ui.add(
+                    egui::DragValue::new(&mut k0_mv)
+                        .speed(1e-4)
+                        .max_decimals(6)
+                        .suffix(" mV/(deg/s)"),
+                )
+                .on_hover_text("Nominal scale factor K0 = kd·kg, millivolts per deg/s");
                 ui.label("u0");
-                ui.add(egui::DragValue::new(&mut u0_mv).speed(1e-2).max_decimals(4).suffix(" mV"))
-                    .on_hover_text("Zero-rate output voltage u0, millivolts");
+                ui.add(
+                    egui::DragValue::new(&mut u0_mv)
+                        .speed(1e-2)
+                        .max_decimals(4)
+                        .suffix(" mV"),
+                )
+                .on_hover_text("Zero-rate output voltage u0, millivolts");
             });
             if k0_mv != k0_v_per_dps * 1e3 || u0_mv != u0_v * 1e3 {
                 k0_v_per_dps = k0_mv * 1e-3;
                 u0_v = u0_mv * 1e-3;
-                self.push(Command::SetNominal(NominalChoice::DataSheet { k0_v_per_dps, u0_v }));
+                self.push(Command::SetNominal(NominalChoice::DataSheet {
+                    k0_v_per_dps,
+                    u0_v,
+                }));
             }
         }
         match &self.points.nominal {

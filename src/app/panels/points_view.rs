@@ -12,14 +12,46 @@ use crate::points::CalibrationPoint;
 
 /// Columns of the points table.
 const COLUMNS: [Column<'static>; 8] = [
-    Column { header: "#", hint: "Point number in time order", width: 40.0 },
-    Column { header: "T [°C]", hint: "Mean temperature over the plateau, °C", width: 70.0 },
-    Column { header: "ω [deg/s]", hint: "Mean measured table rate (true input rate), deg/s", width: 90.0 },
-    Column { header: "u [V]", hint: "Mean gyro output voltage, V", width: 90.0 },
-    Column { header: "σu [mV]", hint: "Standard deviation of u over the plateau, mV", width: 70.0 },
-    Column { header: "samples", hint: "Samples averaged", width: 70.0 },
-    Column { header: "dwell [s]", hint: "Duration of the averaged part, s", width: 70.0 },
-    Column { header: "flags", hint: "T unsettled: the temperature moved more than the tolerance during the plateau", width: 190.0 },
+    Column {
+        header: "#",
+        hint: "Point number in time order",
+        width: 40.0,
+    },
+    Column {
+        header: "T [°C]",
+        hint: "Mean temperature over the plateau, °C",
+        width: 70.0,
+    },
+    Column {
+        header: "ω [deg/s]",
+        hint: "Mean measured table rate (true input rate), deg/s",
+        width: 90.0,
+    },
+    Column {
+        header: "u [V]",
+        hint: "Mean gyro output voltage, V",
+        width: 90.0,
+    },
+    Column {
+        header: "σu [mV]",
+        hint: "Standard deviation of u over the plateau, mV",
+        width: 70.0,
+    },
+    Column {
+        header: "samples",
+        hint: "Samples averaged",
+        width: 70.0,
+    },
+    Column {
+        header: "dwell [s]",
+        hint: "Duration of the averaged part, s",
+        width: 70.0,
+    },
+    Column {
+        header: "flags",
+        hint: "T unsettled: the temperature moved more than the tolerance during the plateau",
+        width: 190.0,
+    },
 ];
 
 impl WorkbenchApp {
@@ -34,7 +66,13 @@ impl WorkbenchApp {
         });
         let run = self.view.points_run;
         let Some(imported) = self.data.run(run) else {
-            ui.label(RichText::new(format!("The {} is not imported (see Data).", run.label().to_lowercase())).color(palette.weak));
+            ui.label(
+                RichText::new(format!(
+                    "The {} is not imported (see Data).",
+                    run.label().to_lowercase()
+                ))
+                .color(palette.weak),
+            );
             return;
         };
         let points = self.points.run(run);
@@ -45,9 +83,14 @@ impl WorkbenchApp {
             return;
         };
         ui.label(RichText::new(format!("{} calibration points", rp.points.len())).strong());
-        table(ui, ("points", run), &COLUMNS, rp.points.len(), table_height, |i| {
-            point_row(i, &rp.points[i], palette)
-        });
+        table(
+            ui,
+            ("points", run),
+            &COLUMNS,
+            rp.points.len(),
+            table_height,
+            |i| point_row(i, &rp.points[i], palette),
+        );
     }
 }
 
@@ -59,7 +102,9 @@ fn point_row(i: usize, p: &CalibrationPoint, palette: Palette) -> Vec<Cell> {
         Cell {
             text: format!("T unsettled ({:.2} °C span)", p.temp_span_c),
             colour: Some(palette.warning),
-            hint: Some("The chamber had not soaked: the temperature moved during the plateau".into()),
+            hint: Some(
+                "The chamber had not soaked: the temperature moved during the plateau".into(),
+            ),
         }
     };
     vec![

@@ -60,13 +60,11 @@ pub fn envelope(
 }
 
 /// The samples as points, in a new segment wherever consecutive x differ by more than
-/// `gap` (and more than ten times the typical step).
+/// `gap` (and more than ten times the median step).
 fn with_breaks(xs: &[f64], ys: &[f64], gap: f64) -> Vec<Vec<[f64; 2]>> {
-    let typical = if xs.len() > 1 {
-        (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64
-    } else {
-        0.0
-    };
+    let mut steps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let typical = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
     let gap = gap.max(10.0 * typical);
     let mut out = vec![Vec::with_capacity(xs.len())];
     for i in 0..xs.len() {

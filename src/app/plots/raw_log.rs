@@ -12,6 +12,18 @@ use crate::app::session::ImportedRun;
 use crate::app::theme::Palette;
 use crate::import::TurntableSample;
 
+/// One trace: plot id, title, y label with unit, the sample's value, colour.
+type Trace = (
+    &'static str,
+    &'static str,
+    &'static str,
+    SampleValue,
+    egui::Color32,
+);
+
+/// Which value of a sample a trace shows.
+type SampleValue = fn(&TurntableSample) -> f64;
+
 /// Draw the three stacked, x-linked plots of a run's log.
 pub fn raw_log_ui(
     ui: &mut Ui,
@@ -23,10 +35,28 @@ pub fn raw_log_ui(
     let palette = Palette::of(ui.ctx());
     let times = &run.times_s;
     let range = times.first().copied().zip(times.last().copied());
-    let traces: [(&str, &str, &str, fn(&TurntableSample) -> f64, egui::Color32); 3] = [
-        ("raw_rate", "Measured table rate", "ω [deg/s]", |s| s.rate_dps, palette.rate_trace),
-        ("raw_u", "Gyro output", "u [V]", |s| s.voltage_v, palette.voltage_trace),
-        ("raw_t", "Temperature", "T [°C]", |s| s.temp_c, palette.model),
+    let traces: [Trace; 3] = [
+        (
+            "raw_rate",
+            "Measured table rate",
+            "ω [deg/s]",
+            |s| s.rate_dps,
+            palette.rate_trace,
+        ),
+        (
+            "raw_u",
+            "Gyro output",
+            "u [V]",
+            |s| s.voltage_v,
+            palette.voltage_trace,
+        ),
+        (
+            "raw_t",
+            "Temperature",
+            "T [°C]",
+            |s| s.temp_c,
+            palette.model,
+        ),
     ];
     for (id, title, y, value, colour) in traces {
         Figure {
@@ -41,7 +71,11 @@ pub fn raw_log_ui(
         .show(ui, registry, |plot_ui| {
             shade_plateaus(plot_ui, points, palette);
             for segment in visible_envelope(plot_ui, times, &run.samples, value) {
-                plot_ui.line(Line::new(title, PlotPoints::from(segment)).color(colour).width(1.2));
+                plot_ui.line(
+                    Line::new(title, PlotPoints::from(segment))
+                        .color(colour)
+                        .width(1.2),
+                );
             }
         });
     }
@@ -52,7 +86,7 @@ fn visible_envelope(
     plot_ui: &PlotUi<'_>,
     times: &[f64],
     samples: &[TurntableSample],
-    value: fn(&TurntableSample) -> f64,
+    value: SampleValue,
 ) -> Vec<Vec<[f64; 2]>> {
     let (Some(&t0), Some(&t1)) = (times.first(), times.last()) else {
         return Vec::new();

@@ -200,7 +200,13 @@ impl RunSpec {
         match log {
             LogKind::Turntable => {
                 let c = &mut self.turntable_columns;
-                for r in [Role::Time, Role::Command, Role::Rate, Role::Voltage, Role::Temp] {
+                for r in [
+                    Role::Time,
+                    Role::Command,
+                    Role::Rate,
+                    Role::Voltage,
+                    Role::Temp,
+                ] {
                     if let Some(slot) = c.slot(r)
                         && header.is_some()
                         && *slot == header

@@ -46,8 +46,11 @@ pub fn table(
     let row_height = ui.text_style_height(&egui::TextStyle::Body) + 4.0;
     ui.horizontal(|ui| {
         for c in columns {
-            ui.add_sized([c.width, row_height], egui::Label::new(RichText::new(c.header).strong()))
-                .on_hover_text(c.hint);
+            ui.add_sized(
+                [c.width, row_height],
+                egui::Label::new(RichText::new(c.header).strong()),
+            )
+            .on_hover_text(c.hint);
         }
     });
     ui.separator();
