@@ -21,5 +21,5 @@ pub use scale_factor::{
     scale_factor_report,
 };
 pub use split::{Split, SplitError, SplitStrategy, apply as apply_split, join_runs};
-pub use stats::{ErrorStats, Reduction, StatsError};
+pub use stats::{ErrorStats, Reduction, StatsError, TemperatureStats, stats_per_temperature};
 pub use temperature::{DEFAULT_GROUP_TOL_C, TemperatureGroup, group_by_temperature, nearest_group};

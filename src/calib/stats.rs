@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::nominal::Nominal;
+use super::temperature::group_by_temperature;
 use crate::points::CalibrationPoint;
 
 /// Summary of a set of angular-rate errors e_i (deg/s), as in the paper's tables.
@@ -53,6 +54,48 @@ pub enum StatsError {
         /// `max`, `min` or `rms`.
         which: &'static str,
     },
+    /// Errors and points do not pair up.
+    #[error("{errors} errors for {points} points: expected one error per point")]
+    LengthMismatch {
+        /// Points given.
+        points: usize,
+        /// Errors given.
+        errors: usize,
+    },
+}
+
+/// The error statistics of one temperature group.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TemperatureStats {
+    /// Mean temperature of the group, °C.
+    pub temp_c: f64,
+    /// Statistics of the group's errors.
+    pub stats: ErrorStats,
+}
+
+/// Statistics of `errors_dps[i]` (the error at `points[i]`) per temperature group
+/// ([`group_by_temperature`] within `group_tol_c`, °C), in ascending temperature.
+pub fn stats_per_temperature(
+    points: &[CalibrationPoint],
+    errors_dps: &[f64],
+    group_tol_c: f64,
+) -> Result<Vec<TemperatureStats>, StatsError> {
+    if points.len() != errors_dps.len() {
+        return Err(StatsError::LengthMismatch {
+            points: points.len(),
+            errors: errors_dps.len(),
+        });
+    }
+    group_by_temperature(points, group_tol_c)
+        .into_iter()
+        .map(|g| {
+            let e: Vec<f64> = g.indices.iter().map(|&i| errors_dps[i]).collect();
+            Ok(TemperatureStats {
+                temp_c: g.temp_c,
+                stats: ErrorStats::from_errors_dps(&e)?,
+            })
+        })
+        .collect()
 }
 
 impl ErrorStats {
@@ -212,6 +255,26 @@ mod tests {
         assert_eq!(
             serde_json::to_value(r).unwrap(),
             serde_json::json!({"max": 1.0, "min": 2.0, "rms": 3.0})
+        );
+    }
+
+    #[test]
+    fn splits_statistics_by_temperature_group() {
+        use crate::calib::temperature::tests::pt;
+        let points = [pt(20.0, 0.0, 0.0), pt(40.0, 0.0, 0.0), pt(20.2, 0.0, 0.0)];
+        let per = stats_per_temperature(&points, &[1.0, 5.0, -3.0], 2.0).unwrap();
+        assert_eq!(per.len(), 2);
+        assert_abs_diff_eq!(per[0].temp_c, 20.1, epsilon = 1e-12);
+        assert_eq!((per[0].stats.max_dps, per[0].stats.min_dps), (1.0, -3.0));
+        assert_abs_diff_eq!(per[0].stats.rms_dps, 5f64.sqrt(), epsilon = 1e-15);
+        assert_eq!(per[1].stats.count, 1);
+        let err = stats_per_temperature(&points, &[1.0], 2.0).unwrap_err();
+        assert_eq!(
+            err,
+            StatsError::LengthMismatch {
+                points: 3,
+                errors: 1
+            }
         );
     }
 
