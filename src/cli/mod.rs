@@ -4,8 +4,10 @@
 use clap::{Parser, Subcommand};
 
 mod import_args;
+mod nominal;
 mod points;
 mod simulate;
+mod split;
 
 /// fogcal: calibration workbench for open-loop fiber-optic gyros.
 ///
@@ -23,6 +25,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Segment a turntable log into rate plateaus and write the calibration points.
     Points(Box<points::PointsArgs>),
+    /// Nominal calibration K0/u0, Δω statistics and scale-factor figures of a points file.
+    Nominal(nominal::NominalArgs),
+    /// Assign points to the modelling and verification sets and write them.
+    Split(split::SplitArgs),
     /// Open the desktop workbench (the default with no subcommand).
     Gui,
 }
@@ -32,6 +38,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Simulate(args)) => simulate::run(args),
         Some(Command::Points(args)) => points::run(*args),
+        Some(Command::Nominal(args)) => nominal::run(args),
+        Some(Command::Split(args)) => split::run(args),
         Some(Command::Gui) | None => gui(),
     }
 }

@@ -72,10 +72,7 @@ pub fn run(args: NominalArgs) -> anyhow::Result<()> {
     let points = read_points_file(&args.points)?;
     let src = args.points.display();
     let (nominal, source) = match (args.k0, args.u0) {
-        (Some(k0), Some(u0)) => (
-            Nominal::new(k0, u0).context("--k0/--u0")?,
-            Source::Given,
-        ),
+        (Some(k0), Some(u0)) => (Nominal::new(k0, u0).context("--k0/--u0")?, Source::Given),
         _ => {
             let fit = NominalFitParams::new()
                 .group_tol_c(args.group_tol)
@@ -156,7 +153,13 @@ fn render(s: &Summary) -> String {
     let _ = writeln!(
         o,
         "  {:>11} {:>13} {:>11} {:>10} {:>14} {:>10} {:>12}",
-        "temperature", "K [V/(deg/s)]", "bias [V]", "bias [°/s]", "nonlin. [ppm]", "nonlin. %", "asym. [ppm]"
+        "temperature",
+        "K [V/(deg/s)]",
+        "bias [V]",
+        "bias [°/s]",
+        "nonlin. [ppm]",
+        "nonlin. %",
+        "asym. [ppm]"
     );
     for t in &sf.per_temperature {
         let asym = t
@@ -175,7 +178,11 @@ fn render(s: &Summary) -> String {
         );
     }
     for t in &sf.skipped_temps_c {
-        let _ = writeln!(o, "  {:>11} (fewer than two distinct rates; not fitted)", format!("{t:.1} °C"));
+        let _ = writeln!(
+            o,
+            "  {:>11} (fewer than two distinct rates; not fitted)",
+            format!("{t:.1} °C")
+        );
     }
     match &sf.coefficients {
         Some(c) => {

@@ -42,7 +42,12 @@ pub struct SplitArgs {
     #[arg(long, value_name = "N")]
     pub offset: Option<usize>,
     /// hold-out: temperatures held out for verification, °C, comma-separated.
-    #[arg(long, value_name = "T,T,…", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "T,T,…",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
     pub hold_out_temps: Option<Vec<f64>>,
     /// hold-out: a point within this many °C of a held-out temperature verifies
     /// [default: 2].
@@ -84,7 +89,11 @@ pub fn run(args: SplitArgs) -> anyhow::Result<()> {
     let split = calib::apply_split(&strategy, &mut points)?;
     let names: Vec<String> = inputs.iter().map(|p| p.display().to_string()).collect();
     let comments = vec![
-        format!("fogcal {} split of {}", env!("CARGO_PKG_VERSION"), names.join(" + ")),
+        format!(
+            "fogcal {} split of {}",
+            env!("CARGO_PKG_VERSION"),
+            names.join(" + ")
+        ),
         format!("split: {}", serde_json::to_string(&strategy)?),
         format!(
             "{} modelling, {} verification points",
@@ -115,12 +124,37 @@ fn strategy(a: &SplitArgs) -> anyhow::Result<SplitStrategy> {
         }
         Ok(())
     };
-    only(a.verification.is_some(), "--verification", StrategyName::Separate, "separate")?;
+    only(
+        a.verification.is_some(),
+        "--verification",
+        StrategyName::Separate,
+        "separate",
+    )?;
     only(a.k.is_some(), "--k", StrategyName::EveryKth, "every-kth")?;
-    only(a.offset.is_some(), "--offset", StrategyName::EveryKth, "every-kth")?;
-    only(a.hold_out_temps.is_some(), "--hold-out-temps", StrategyName::HoldOut, "hold-out")?;
-    only(a.hold_out_tol.is_some(), "--hold-out-tol", StrategyName::HoldOut, "hold-out")?;
-    only(a.fraction.is_some(), "--fraction", StrategyName::Random, "random")?;
+    only(
+        a.offset.is_some(),
+        "--offset",
+        StrategyName::EveryKth,
+        "every-kth",
+    )?;
+    only(
+        a.hold_out_temps.is_some(),
+        "--hold-out-temps",
+        StrategyName::HoldOut,
+        "hold-out",
+    )?;
+    only(
+        a.hold_out_tol.is_some(),
+        "--hold-out-tol",
+        StrategyName::HoldOut,
+        "hold-out",
+    )?;
+    only(
+        a.fraction.is_some(),
+        "--fraction",
+        StrategyName::Random,
+        "random",
+    )?;
     only(a.seed.is_some(), "--seed", StrategyName::Random, "random")?;
     Ok(match s {
         StrategyName::Separate => SplitStrategy::SeparateRuns,
