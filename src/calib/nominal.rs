@@ -16,6 +16,11 @@ use crate::points::CalibrationPoint;
 /// 1e-2 V/(deg/s); anything this small would turn microvolts of noise into kilo-deg/s.
 pub const MIN_ABS_K0_V_PER_DPS: f64 = 1e-12;
 
+/// Default rate tolerance, deg/s: slack on a rate-range boundary, and the spacing below
+/// which two plateau rates count as one rate (a plateau measured at 10.02 deg/s is a
+/// 10 deg/s point). Matches `fogcal points`' default tolerance on the table rate.
+pub const DEFAULT_RATE_TOL_DPS: f64 = 0.5;
+
 /// The nominal (factory) calibration of paper Eq. 2: scale factor K0 and zero-rate
 /// output u0.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -130,14 +135,14 @@ impl Default for NominalFitParams {
 }
 
 impl NominalFitParams {
-    /// The paper's convention: points with |rate| ≤ 10 deg/s (± 0.5 deg/s) at the
+    /// The paper's convention: points with |rate| ≤ 10 deg/s (± [`DEFAULT_RATE_TOL_DPS`]) at the
     /// temperature nearest 20 °C, temperatures grouped within
     /// [`DEFAULT_GROUP_TOL_C`].
     pub fn new() -> Self {
         Self {
             reference_temp_c: 20.0,
             max_rate_dps: 10.0,
-            rate_tol_dps: 0.5,
+            rate_tol_dps: DEFAULT_RATE_TOL_DPS,
             group_tol_c: DEFAULT_GROUP_TOL_C,
         }
     }
@@ -155,7 +160,7 @@ impl NominalFitParams {
     }
 
     /// Slack on the range boundary and the spacing below which two rates count as the
-    /// same, deg/s (default 0.5): a plateau measured at 10.02 deg/s is a 10 deg/s point.
+    /// same, deg/s (default [`DEFAULT_RATE_TOL_DPS`]): a plateau measured at 10.02 deg/s is a 10 deg/s point.
     pub fn rate_tol_dps(mut self, w: f64) -> Self {
         self.rate_tol_dps = w;
         self
