@@ -15,7 +15,10 @@ pub mod split;
 pub mod stats;
 pub mod temperature;
 
-pub use nominal::{DEFAULT_RATE_TOL_DPS, Nominal, NominalError, NominalFit, NominalFitParams, ValidNominalFitParams};
+pub use nominal::{
+    DEFAULT_RATE_TOL_DPS, Nominal, NominalError, NominalFit, NominalFitParams,
+    ValidNominalFitParams,
+};
 pub use scale_factor::{
     ScaleFactorAtTemp, ScaleFactorError, ScaleFactorReport, TemperatureCoefficients,
     scale_factor_report,

@@ -85,8 +85,9 @@ pub fn run(args: NominalArgs) -> anyhow::Result<()> {
     let overall = ErrorStats::from_errors_dps(&errors).with_context(|| format!("{src}: Δω"))?;
     let per_temperature = calib::stats_per_temperature(&points, &errors, args.group_tol)
         .with_context(|| format!("{src}: Δω per temperature"))?;
-    let scale_factor = calib::scale_factor_report(&points, args.group_tol, calib::DEFAULT_RATE_TOL_DPS)
-        .with_context(|| format!("{src}: scale factor"))?;
+    let scale_factor =
+        calib::scale_factor_report(&points, args.group_tol, calib::DEFAULT_RATE_TOL_DPS)
+            .with_context(|| format!("{src}: scale factor"))?;
     let summary = Summary {
         points_file: args.points.display().to_string(),
         nominal,
