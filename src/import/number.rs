@@ -29,6 +29,7 @@ const MAX_EXACT: u64 = 1 << 53;
 
 /// Parse `cell` (surrounding ASCII whitespace allowed) as a finite `f64`. With
 /// `decimal_comma` the decimal separator is `,` (and `.` is rejected); otherwise `.`.
+#[inline]
 pub(crate) fn parse_number(cell: &[u8], decimal_comma: bool) -> Result<f64, NumberError> {
     let cell = cell.trim_ascii();
     let sep = if decimal_comma { b',' } else { b'.' };
@@ -40,7 +41,7 @@ pub(crate) fn parse_number(cell: &[u8], decimal_comma: bool) -> Result<f64, Numb
 
 /// `[+-]digits[sep digits][(e|E)[+-]digits]` with few enough digits for an exact
 /// result; `None` sends the cell to the slow path (which also finds the errors).
-#[inline]
+#[inline(always)]
 fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
     let mut i = 0;
     let negative = match s.first()? {
@@ -54,35 +55,31 @@ fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
         }
         _ => false,
     };
+    // At most 19 digits (leading zeros included) fit a u64 without overflow; longer
+    // cells take the slow path.
     let mut mantissa: u64 = 0;
-    let mut digits = 0usize;
-    let mut any_digit = false;
-    let mut frac_digits: i32 = 0;
+    let int_start = i;
     while i < s.len() && s[i].is_ascii_digit() {
-        any_digit = true;
-        if mantissa != 0 || s[i] != b'0' {
-            digits += 1;
-        }
         mantissa = mantissa
             .wrapping_mul(10)
             .wrapping_add(u64::from(s[i] - b'0'));
         i += 1;
     }
+    let mut digits = i - int_start;
+    let mut frac_digits: i32 = 0;
     if i < s.len() && s[i] == sep {
         i += 1;
+        let frac_start = i;
         while i < s.len() && s[i].is_ascii_digit() {
-            any_digit = true;
-            if mantissa != 0 || s[i] != b'0' {
-                digits += 1;
-            }
             mantissa = mantissa
                 .wrapping_mul(10)
                 .wrapping_add(u64::from(s[i] - b'0'));
-            frac_digits += 1;
             i += 1;
         }
+        frac_digits = (i - frac_start) as i32;
+        digits += i - frac_start;
     }
-    if !any_digit || digits > 19 {
+    if digits == 0 || digits > 19 {
         return None;
     }
     let mut exp10 = -frac_digits;

@@ -3,7 +3,7 @@
 
 use std::borrow::Cow;
 use std::fs::File;
-use std::io::{self, BufRead, BufReader, Read, Seek, SeekFrom};
+use std::io::{self, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use crate::location::Location;
@@ -17,9 +17,6 @@ use super::roles::{Found, check_unique};
 
 /// Bytes looked at to guess the dialect.
 const SNIFF_BYTES: usize = 64 * 1024;
-
-/// Read buffer for files, bytes.
-const BUFFER_BYTES: usize = 256 * 1024;
 
 /// A log to import: a file on disk or bytes in memory.
 #[derive(Clone, Debug)]
@@ -84,7 +81,7 @@ pub(crate) struct OpenLog<'a> {
     /// 1-based line of the header.
     pub header_line: u64,
     /// The data rows.
-    pub records: Records<Box<dyn BufRead + 'a>>,
+    pub records: Records<Box<dyn Read + 'a>>,
 }
 
 impl<'a> OpenLog<'a> {
@@ -95,7 +92,7 @@ impl<'a> OpenLog<'a> {
             file: Location::file(&name),
             source,
         };
-        let (dialect, total_bytes, reader): (_, _, Box<dyn BufRead + 'a>) = match source {
+        let (dialect, total_bytes, reader): (_, _, Box<dyn Read + 'a>) = match source {
             LogSource::File(path) => {
                 let mut file = File::open(path).map_err(io_err)?;
                 let total = file.metadata().map_err(io_err)?.len();
@@ -105,8 +102,7 @@ impl<'a> OpenLog<'a> {
                     .read_to_end(&mut head)
                     .map_err(io_err)?;
                 file.seek(SeekFrom::Start(0)).map_err(io_err)?;
-                let reader = BufReader::with_capacity(BUFFER_BYTES, file);
-                (sniff(&head), total, Box::new(reader))
+                (sniff(&head), total, Box::new(file))
             }
             LogSource::Bytes { bytes, .. } => {
                 let head = &bytes[..bytes.len().min(SNIFF_BYTES)];

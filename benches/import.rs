@@ -1,0 +1,66 @@
+//! Import and plateau extraction of a 1,000,000-row turntable log (the simulator's
+//! modelling run repeated, 20 Hz with soak gaps), throughput in rows/s.
+//!
+//! `cargo bench --no-default-features --bench import -- --warm-up-time 1 --measurement-time 3`
+
+use std::hint::black_box;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::points::{ExtractInput, PlateauParams, extract_points};
+use fogcal::progress::CancelToken;
+use fogcal::sim::{ExperimentPlan, GyroModel, benchmark_turntable_rows, write_turntable_log};
+
+/// Rows in the benchmark log.
+const ROWS: u64 = 1_000_000;
+
+/// Write the benchmark log to `path`.
+fn write_log(path: &Path) -> std::io::Result<()> {
+    let rows = benchmark_turntable_rows(&GyroModel::default(), &ExperimentPlan::paper(), 1, ROWS)
+        .map_err(std::io::Error::other)?;
+    let mut w = BufWriter::new(std::fs::File::create(path)?);
+    let n = write_turntable_log(&mut w, rows)?;
+    assert_eq!(n, ROWS);
+    w.flush()
+}
+
+fn extract(source: &LogSource) -> usize {
+    let x = extract_points(
+        &ExtractInput {
+            turntable: source,
+            turntable_mapping: &TurntableMapping::default(),
+            thermostat: None,
+            thermostat_mapping: &ThermostatMapping::default(),
+        },
+        PlateauParams::default(),
+        &mut |_| {},
+        &CancelToken::new(),
+    )
+    .expect("the benchmark log imports");
+    assert_eq!(x.summary.import.rows, ROWS);
+    x.points.len()
+}
+
+fn import(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let path = dir.path().join("turntable_1M.csv");
+    write_log(&path).expect("the benchmark log is written");
+    let bytes = std::fs::read(&path).expect("the benchmark log reads back");
+    let mut group = c.benchmark_group("import");
+    group.throughput(Throughput::Elements(ROWS));
+    group.sample_size(10);
+    let file = LogSource::file(&path);
+    group.bench_function("file_1M_rows_to_points", |b| {
+        b.iter(|| black_box(extract(&file)))
+    });
+    let memory = LogSource::bytes("turntable_1M.csv", bytes);
+    group.bench_function("memory_1M_rows_to_points", |b| {
+        b.iter(|| black_box(extract(&memory)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, import);
+criterion_main!(benches);
