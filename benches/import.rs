@@ -3,6 +3,9 @@
 //!
 //! `cargo bench --no-default-features --bench import -- --warm-up-time 1 --measurement-time 3`
 
+// Benchmark code: a failed setup step should stop the run with its message.
+#![allow(clippy::expect_used)]
+
 use std::hint::black_box;
 use std::io::{BufWriter, Write};
 use std::path::Path;
