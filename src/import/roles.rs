@@ -55,9 +55,11 @@ const MEASURED_WORDS: &[&str] = &[
 const VOLTAGE_WORDS: &[&str] = &[
     "voltage", "volt", "volts", "spannung", "uout", "vout", "ugyro",
 ];
-const OUTPUT_WORDS: &[&str] = &["output", "out", "signal"];
+const OUTPUT_WORDS: &[&str] = &["output", "out", "signal", "ausgang"];
 const TEMP_WORDS: &[&str] = &["temp", "temperature", "temperatur", "tgyro", "tchamber"];
-const GYRO_WORDS: &[&str] = &["gyro", "sensor", "internal", "int", "fog", "ofog", "imu"];
+const GYRO_WORDS: &[&str] = &[
+    "gyro", "sensor", "internal", "int", "fog", "ofog", "imu", "kreisel",
+];
 const CHAMBER_WORDS: &[&str] = &[
     "chamber", "ambient", "amb", "room", "oven", "kammer", "klima",
 ];
@@ -126,8 +128,12 @@ fn name_score(role: Role, h: &Header) -> u32 {
                 3
             } else if has(TEMP_WORDS) || (first_is_t && has(far)) {
                 2
-            } else if first_is_t && w.len() > 1 && role == Role::ThermoTemp {
-                u32::from(has(&["ist", "actual", "measured", "pv"]))
+            } else if role == Role::ThermoTemp {
+                // In a thermostat log a chamber or "actual value" column is the
+                // chamber temperature even without a temperature word.
+                u32::from(
+                    has(CHAMBER_WORDS) || has(&["ist", "istwert", "actual", "measured", "pv"]),
+                )
             } else {
                 u32::from(only("t"))
             }

@@ -52,7 +52,15 @@ type Expected<'a> = (
 #[test]
 fn guesses_other_plausible_lab_headers() {
     // (header line, expected time, command, rate, voltage, temperature)
-    let cases: [Expected; 6] = [
+    let cases: [Expected; 7] = [
+        (
+            "Zeit (s),Soll,Ist,Ausgang,Temp Kreisel",
+            "Zeit (s)",
+            Some("Soll"),
+            "Ist",
+            "Ausgang",
+            Some("Temp Kreisel"),
+        ),
         (
             "Time (s),cmd,omega,Uout,gyro temp",
             "Time (s)",

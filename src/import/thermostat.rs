@@ -224,17 +224,24 @@ mod tests {
 
     #[test]
     fn recognises_other_lab_names_for_the_chamber_temperature() {
-        for head in [
-            "Zeit (s);Kammer Temp (°C)",
-            "Time;chamber temp",
-            "t;T",
-            "time;temperature;set temp",
-        ] {
-            let text = format!(
-                "{head}\n0;20{}\n1;21{}\n",
-                ";0".repeat(head.matches(';').count() - 1),
-                ";0".repeat(head.matches(';').count() - 1)
-            );
+        // (header, column of the chamber temperature); time is the first column.
+        let cases = [
+            ("Zeit (s);Kammer Temp (°C)", 1),
+            ("Time;chamber temp", 1),
+            ("t;T", 1),
+            ("time;temperature;set temp", 1),
+            ("Zeit;Sollwert;Kammer", 2),
+            ("time;SP;PV", 2),
+        ];
+        for (head, col) in cases {
+            let n = head.split(';').count();
+            let row = |t: u32, temp: u32| {
+                let mut cells = vec!["7".to_owned(); n];
+                cells[0] = t.to_string();
+                cells[col] = temp.to_string();
+                cells.join(";")
+            };
+            let text = format!("{head}\n{}\n{}\n", row(0, 20), row(1, 21));
             let source = LogSource::bytes("c.csv", text.into_bytes());
             let t = read_thermostat_from(&source, &ThermostatMapping::default()).unwrap();
             assert_eq!(t.temp_at(0.5), Some(20.5), "{head}");
