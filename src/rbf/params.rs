@@ -1,0 +1,201 @@
+//! Training settings: a builder checked once, then used to fit.
+//!
+//! ```
+//! use fogcal::progress::CancelToken;
+//! use fogcal::rbf::{Input, InputMode, RbfParams};
+//!
+//! let inputs: Vec<Input> = (0..20).map(|i| Input::new(i as f64 * 0.1, 20.0)).collect();
+//! let targets: Vec<f64> = inputs.iter().map(|p| p.voltage_v.sin()).collect();
+//! let model = RbfParams::new()
+//!     .spread(0.5)
+//!     .goal(1e-6)
+//!     .inputs(InputMode::Scaled)
+//!     .check()?
+//!     .fit(&inputs, &targets, |_| {}, &CancelToken::new())?;
+//! assert!(model.training().train_mse < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{FitError, ParamError};
+use super::model::RbfModel;
+use super::scaling::{Input, InputMode};
+use super::train;
+use crate::progress::{CancelToken, Progress};
+
+/// Largest training set accepted: the kernel matrix holds `Q²` doubles (800 MB here).
+pub const MAX_SAMPLES: usize = 10_000;
+
+/// Settings of MATLAB's `newrb(P, T, goal, spread, MN)` plus fogcal's input scaling.
+///
+/// Defaults are MATLAB's: `spread = 1`, `goal = 0`, `MN = Q` (the number of samples),
+/// and fogcal's [`InputMode::Scaled`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RbfParams {
+    spread: f64,
+    goal: f64,
+    max_neurons: Option<usize>,
+    inputs: InputMode,
+}
+
+impl Default for RbfParams {
+    fn default() -> Self {
+        Self {
+            spread: 1.0,
+            goal: 0.0,
+            max_neurons: None,
+            inputs: InputMode::Scaled,
+        }
+    }
+}
+
+impl RbfParams {
+    /// MATLAB's defaults (see the type's docs).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Distance at which a neuron's output falls to 0.5, in network input units
+    /// (volts and °C in [`InputMode::Raw`], fractions of the half-range in
+    /// [`InputMode::Scaled`]). The paper uses 0.96.
+    pub fn spread(mut self, spread: f64) -> Self {
+        self.spread = spread;
+        self
+    }
+
+    /// Mean squared error goal over the training set, in target units squared
+    /// ((deg/s)²); training stops at the first neuron count (from two on) whose MSE is
+    /// strictly below it. The paper uses 5e-6.
+    pub fn goal(mut self, goal: f64) -> Self {
+        self.goal = goal;
+        self
+    }
+
+    /// Most neurons to add (MATLAB's `MN`). A value above the number of samples means
+    /// "up to one per sample", as in MATLAB.
+    pub fn max_neurons(mut self, n: usize) -> Self {
+        self.max_neurons = Some(n);
+        self
+    }
+
+    /// How inputs are scaled before training (default [`InputMode::Scaled`]).
+    pub fn inputs(mut self, mode: InputMode) -> Self {
+        self.inputs = mode;
+        self
+    }
+
+    /// Check every setting once; the result can train any number of networks.
+    pub fn check(self) -> Result<CheckedParams, ParamError> {
+        if !(self.spread.is_finite() && self.spread > 0.0) {
+            return Err(ParamError::Spread(self.spread));
+        }
+        if !(self.goal.is_finite() && self.goal >= 0.0) {
+            return Err(ParamError::Goal(self.goal));
+        }
+        if self.max_neurons == Some(0) {
+            return Err(ParamError::MaxNeurons);
+        }
+        Ok(CheckedParams(self))
+    }
+}
+
+/// Settings that passed [`RbfParams::check`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckedParams(RbfParams);
+
+/// Where training stands, reported after every added neuron.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrainProgress {
+    /// Neurons in the network so far.
+    pub neurons: usize,
+    /// The most neurons this run may add (`min(MN, Q)`).
+    pub max_neurons: usize,
+    /// Mean squared training error with these neurons, target units squared.
+    pub mse: f64,
+}
+
+impl TrainProgress {
+    /// As generic [`Progress`] (neurons of the maximum), for a progress bar.
+    pub fn progress(&self) -> Progress {
+        Progress {
+            done: self.neurons as u64,
+            total: Some(self.max_neurons as u64),
+        }
+    }
+}
+
+impl CheckedParams {
+    /// The spread, network input units.
+    pub fn spread(&self) -> f64 {
+        self.0.spread
+    }
+
+    /// The MSE goal, target units squared.
+    pub fn goal(&self) -> f64 {
+        self.0.goal
+    }
+
+    /// The neuron limit, if one was set (otherwise the number of samples).
+    pub fn max_neurons(&self) -> Option<usize> {
+        self.0.max_neurons
+    }
+
+    /// The input scaling mode.
+    pub fn input_mode(&self) -> InputMode {
+        self.0.inputs
+    }
+
+    /// The settings as they were given.
+    pub fn params(&self) -> RbfParams {
+        self.0
+    }
+
+    /// Train a network on `inputs` → `targets` with MATLAB's `newrb` rule (see
+    /// [`train`](super::train) for the rule and how it is computed).
+    ///
+    /// `progress` is called after every added neuron; `cancel` is checked as often,
+    /// and a set token ends training with [`FitError::Cancelled`]. The same inputs and
+    /// settings give a bitwise identical model.
+    pub fn fit(
+        &self,
+        inputs: &[Input],
+        targets: &[f64],
+        mut progress: impl FnMut(TrainProgress),
+        cancel: &CancelToken,
+    ) -> Result<RbfModel, FitError> {
+        train::fit(self, inputs, targets, &mut progress, cancel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_a_non_positive_spread_a_negative_goal_and_zero_neurons() {
+        assert_eq!(
+            RbfParams::new().spread(0.0).check(),
+            Err(ParamError::Spread(0.0))
+        );
+        assert!(RbfParams::new().spread(f64::NAN).check().is_err());
+        assert_eq!(
+            RbfParams::new().goal(-1e-9).check(),
+            Err(ParamError::Goal(-1e-9))
+        );
+        assert!(RbfParams::new().goal(f64::INFINITY).check().is_err());
+        assert_eq!(
+            RbfParams::new().max_neurons(0).check(),
+            Err(ParamError::MaxNeurons)
+        );
+    }
+
+    #[test]
+    fn defaults_are_matlabs_with_scaled_inputs() {
+        let p = RbfParams::new().check().unwrap();
+        assert_eq!(p.spread(), 1.0);
+        assert_eq!(p.goal(), 0.0);
+        assert_eq!(p.max_neurons(), None);
+        assert_eq!(p.input_mode(), InputMode::Scaled);
+    }
+}

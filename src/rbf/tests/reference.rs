@@ -1,0 +1,113 @@
+//! A literal, dense transcription of MATLAB's `newrb`/`designrb`, for comparison only.
+//!
+//! It keeps the full matrix `P` of candidate columns, orthogonalises every remaining
+//! column against the last chosen one at each step (`P = P − wj·(wjᵀP)/(wjᵀwj)`),
+//! recomputes all scores from the columns, and re-solves the full least-squares problem
+//! `t = [w b2]·[a1; 1]` after every neuron. Besides MATLAB's rule it applies fogcal's
+//! documented dependency rule (a column whose squared norm fell to
+//! `DEPENDENT_REL_NORM2` of its original counts as score 0 and is not projected
+//! out) and, with as many neurons as samples, the minimum-norm weights.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::rbf::DEPENDENT_REL_NORM2;
+
+/// What the reference produced.
+pub struct RefRun {
+    pub picked: Vec<usize>,
+    pub weights: Vec<f64>,
+    pub bias: f64,
+    pub mse_history: Vec<f64>,
+}
+
+/// MATLAB's `radbas(dist(w, p)·b)` for one pair of inputs.
+fn radbas_dist(b: f64, a: [f64; 2], c: [f64; 2]) -> f64 {
+    let dist = ((a[0] - c[0]).powi(2) + (a[1] - c[1]).powi(2)).sqrt();
+    (-(dist * b).powi(2)).exp()
+}
+
+/// MATLAB's `solvelin2` (`x = t/[a1; ones]`): Householder QR least squares while
+/// there are more samples than unknowns, and the minimum-norm solution
+/// `x = Mᵀ(MMᵀ)⁻¹t` (Cholesky) once there are not (`Q` neurons and a bias).
+fn solve(x: &[[f64; 2]], t: &[f64], centres: &[[f64; 2]], b: f64) -> (Vec<f64>, f64, f64) {
+    let (q, k) = (x.len(), centres.len());
+    let m = DMatrix::from_fn(q, k + 1, |i, j| {
+        if j < k {
+            radbas_dist(b, x[i], centres[j])
+        } else {
+            1.0
+        }
+    });
+    let td = DVector::from_column_slice(t);
+    let sol = if k < q {
+        let qr = m.clone().qr();
+        qr.r()
+            .solve_upper_triangular(&(qr.q().transpose() * &td))
+            .unwrap()
+    } else {
+        let gram = &m * m.transpose();
+        m.transpose() * gram.cholesky().unwrap().solve(&td)
+    };
+    let fitted = &m * &sol;
+    let mse = t
+        .iter()
+        .zip(fitted.iter())
+        .map(|(ti, fi)| (ti - fi).powi(2))
+        .sum::<f64>()
+        / q as f64;
+    (sol.rows(0, k).iter().copied().collect(), sol[k], mse)
+}
+
+/// `newrb(p, t, goal, spread, mn)` on network inputs `x`.
+pub fn reference_newrb(x: &[[f64; 2]], t: &[f64], goal: f64, spread: f64, mn: usize) -> RefRun {
+    let q = x.len();
+    let b = (-(0.5f64).ln()).sqrt() / spread;
+    let mut p = DMatrix::from_fn(q, q, |i, j| radbas_dist(b, x[i], x[j]));
+    let mut pp0: Vec<f64> = (0..q).map(|j| p.column(j).norm_squared()).collect();
+    let d = DVector::from_column_slice(t);
+    let dd = d.dot(&d);
+    let mut left: Vec<usize> = (0..q).collect();
+    let mut last_w: Option<DVector<f64>> = None;
+    let mean = t.iter().sum::<f64>() / q as f64;
+    let mut run = RefRun {
+        picked: Vec::new(),
+        weights: Vec::new(),
+        bias: 0.0,
+        mse_history: vec![t.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / q as f64],
+    };
+    for k in 1..=mn.min(q) {
+        if let Some(wj) = &last_w {
+            let a = (wj.transpose() * &p) / wj.dot(wj);
+            p -= wj * a;
+        }
+        // e = ((P'·d)'.^2) ./ (dd·PP'), NaN → 0, first maximum.
+        let mut pick = 0;
+        let mut best = f64::NEG_INFINITY;
+        for j in 0..left.len() {
+            let pp = p.column(j).norm_squared();
+            let mut e = p.column(j).dot(&d).powi(2) / (dd * pp);
+            if e.is_nan() || pp <= DEPENDENT_REL_NORM2 * pp0[j] {
+                e = 0.0;
+            }
+            if e > best {
+                best = e;
+                pick = j;
+            }
+        }
+        let col = p.column(pick).clone_owned();
+        let independent = col.norm_squared() > DEPENDENT_REL_NORM2 * pp0[pick];
+        last_w = independent.then_some(col);
+        p = p.remove_column(pick);
+        pp0.remove(pick);
+        run.picked.push(left.remove(pick));
+        let centres: Vec<[f64; 2]> = run.picked.iter().map(|&i| x[i]).collect();
+        let (w, b2, mse) = solve(x, t, &centres, b);
+        run.weights = w;
+        run.bias = b2;
+        run.mse_history.push(mse);
+        if k >= 2 && mse < goal {
+            break;
+        }
+    }
+    run
+}

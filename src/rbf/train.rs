@@ -1,0 +1,227 @@
+//! MATLAB's `newrb` training rule, computed incrementally.
+//!
+//! The rule (`newrb(P, T, goal, spread, MN)` and its `designrb`, as documented):
+//! 1. Every training input is a candidate centre; candidate `j`'s column is
+//!    `g_j = [a_j(x_1) … a_j(x_Q)]ᵀ` with `a_j(x) = exp(−(b·‖x − x_j‖)²)` and
+//!    `b = sqrt(−ln 0.5)/spread` ([`kernel`](super::kernel)).
+//! 2. Each step orthogonalises the remaining candidates against the chosen columns
+//!    and adds the one with the largest score `(g_j'ᵀd)²/((dᵀd)(g_j'ᵀg_j'))`, `d` the raw
+//!    target; NaN scores count as 0 and ties go to the lowest index
+//!    ([`select`](super::select)).
+//! 3. After each neuron, the weights `w` and output bias `b2` are the least-squares
+//!    solution over all training samples; from the second neuron on, training stops
+//!    as soon as the mean squared error is strictly below `goal`, or at `MN` neurons
+//!    (at most `Q`).
+//!
+//! How it is computed: the kernel matrix is built once (`Q×Q`, the only large
+//! allocation); a step costs one pass `A·q_k` over the live candidates plus O(Q·k)
+//! to orthogonalise the chosen column ([`basis`](super::basis)), and the MSE with bias
+//! is updated in O(Q), so nothing is re-solved from scratch. The final weights come
+//! from the triangular factor by back-substitution, or, when the design is rank
+//! deficient (a dependent pick, or `Q` neurons and a bias for `Q` samples), as the
+//! minimum-norm least-squares solution ([`min_norm`](super::min_norm)). Everything
+//! runs on one thread in a fixed order, so equal inputs give bitwise equal weights.
+
+use serde::{Deserialize, Serialize};
+
+use super::basis::Basis;
+use super::error::FitError;
+use super::kernel::{bias_from_spread, kernel_matrix};
+use super::min_norm::min_norm_weights;
+use super::model::{RbfModel, TrainingRecord};
+use super::params::{CheckedParams, MAX_SAMPLES, TrainProgress};
+use super::scaling::{Input, InputScaling};
+use super::select::Candidates;
+use crate::progress::CancelToken;
+
+/// Why training stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The training MSE fell strictly below the goal.
+    Goal,
+    /// The neuron limit `min(MN, Q)` was reached first.
+    MaxNeurons,
+}
+
+/// The outcome of the selection loop, before it becomes a model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// Training indices of the chosen centres, in the order chosen.
+    pub picked: Vec<usize>,
+    /// Weights of the neurons, in the order chosen.
+    pub weights: Vec<f64>,
+    /// Output bias `b2`.
+    pub bias: f64,
+    /// `mse_history[k]`: training MSE with `k` neurons (`[0]` is the MSE of the mean).
+    pub mse_history: Vec<f64>,
+    /// Mean squared error of the final weights over the training set.
+    pub train_mse: f64,
+    /// Why the loop ended.
+    pub stop: StopReason,
+    /// Whether the weights are the minimum-norm solution of a rank-deficient design.
+    pub min_norm: bool,
+}
+
+/// Run `newrb` on network inputs `x` (already scaled) and targets `t`, with shared
+/// bias `b`, MSE `goal` and at most `mn` neurons (`1 ≤ mn ≤ Q`).
+pub fn newrb(
+    x: &[[f64; 2]],
+    t: &[f64],
+    b: f64,
+    goal: f64,
+    mn: usize,
+    progress: &mut dyn FnMut(TrainProgress),
+    cancel: &CancelToken,
+) -> Result<Run, FitError> {
+    let q = t.len();
+    let mean = t.iter().sum::<f64>() / q as f64;
+    let mut mse_history = vec![t.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / q as f64];
+    let mut candidates = Candidates::new(kernel_matrix(x, b), t);
+    let mut basis = Basis::new(t);
+    let mut picked = Vec::with_capacity(mn);
+    let mut any_dependent = false;
+    let mut h = Vec::new();
+    let mut stop = StopReason::MaxNeurons;
+    while picked.len() < mn {
+        if cancel.is_cancelled() {
+            return Err(FitError::Cancelled {
+                neurons: picked.len(),
+            });
+        }
+        // `mn ≤ Q` and each step removes one of the Q candidates, so one remains.
+        let Some(pick) = candidates.pick() else { break };
+        picked.push(pick.index);
+        candidates.take(pick);
+        let added = if pick.dependent {
+            None
+        } else {
+            candidates.coefficients(pick.index, basis.len(), &mut h);
+            let g = candidates.row(pick.index);
+            basis.add(g, &h, candidates.norm2_0(pick.index))
+        };
+        match added {
+            Some((q_k, beta)) => candidates.project_out(q_k, beta),
+            None => any_dependent = true,
+        }
+        let mse = basis.mse();
+        mse_history.push(mse);
+        progress(TrainProgress {
+            neurons: picked.len(),
+            max_neurons: mn,
+            mse,
+        });
+        if picked.len() >= 2 && mse < goal {
+            stop = StopReason::Goal;
+            break;
+        }
+    }
+    let solved = if any_dependent { None } else { basis.solve() };
+    let rows: Vec<&[f64]> = picked.iter().map(|&c| candidates.row(c)).collect();
+    let (weights, bias, min_norm) = match solved {
+        Some((w, b2)) => (w, b2, false),
+        None => {
+            let (w, b2) = min_norm_weights(&rows, t);
+            (w, b2, true)
+        }
+    };
+    // The network's outputs at the training inputs: kernel rows are bitwise the values
+    // `predict` computes, summed in the same order (centres in turn, then the bias).
+    let mut out = vec![0.0; q];
+    for (row, &w) in rows.iter().zip(&weights) {
+        for (o, a) in out.iter_mut().zip(row.iter()) {
+            *o += w * a;
+        }
+    }
+    let train_mse = out
+        .iter()
+        .zip(t)
+        .map(|(o, ti)| {
+            let e = ti - (o + bias);
+            e * e
+        })
+        .sum::<f64>()
+        / q as f64;
+    Ok(Run {
+        picked,
+        weights,
+        bias,
+        mse_history,
+        train_mse,
+        stop,
+        min_norm,
+    })
+}
+
+/// Check the data, scale the inputs, train and assemble the model (behind
+/// [`CheckedParams::fit`]).
+pub(super) fn fit(
+    params: &CheckedParams,
+    inputs: &[Input],
+    targets: &[f64],
+    progress: &mut dyn FnMut(TrainProgress),
+    cancel: &CancelToken,
+) -> Result<RbfModel, FitError> {
+    if inputs.len() != targets.len() {
+        return Err(FitError::LengthMismatch {
+            inputs: inputs.len(),
+            targets: targets.len(),
+        });
+    }
+    if inputs.is_empty() {
+        return Err(FitError::NoSamples);
+    }
+    if inputs.len() > MAX_SAMPLES {
+        return Err(FitError::TooManySamples {
+            samples: inputs.len(),
+            max: MAX_SAMPLES,
+        });
+    }
+    for (index, (p, &t)) in inputs.iter().zip(targets).enumerate() {
+        for (field, value) in [
+            ("voltage_v", p.voltage_v),
+            ("temperature_c", p.temperature_c),
+            ("target", t),
+        ] {
+            if !value.is_finite() {
+                return Err(FitError::NonFinite {
+                    index,
+                    field,
+                    value,
+                });
+            }
+        }
+    }
+    let scaling = InputScaling::fit(params.input_mode(), inputs);
+    let x: Vec<[f64; 2]> = inputs.iter().map(|&p| scaling.apply(p)).collect();
+    if let Some(index) = x
+        .iter()
+        .position(|v| !(v[0].is_finite() && v[1].is_finite()))
+    {
+        return Err(FitError::ScaledNonFinite { index });
+    }
+    let q = inputs.len();
+    let mn = params.max_neurons().unwrap_or(q).min(q);
+    let b = bias_from_spread(params.spread());
+    let run = newrb(&x, targets, b, params.goal(), mn, progress, cancel)?;
+    let centres: Vec<[f64; 2]> = run.picked.iter().map(|&i| x[i]).collect();
+    let training = TrainingRecord {
+        spread: params.spread(),
+        goal: params.goal(),
+        max_neurons: mn,
+        samples: q,
+        centre_indices: run.picked,
+        mse_history: run.mse_history,
+        train_mse: run.train_mse,
+        stop: run.stop,
+        min_norm: run.min_norm,
+    };
+    Ok(RbfModel::new(
+        scaling,
+        b,
+        centres,
+        run.weights,
+        run.bias,
+        training,
+    ))
+}
