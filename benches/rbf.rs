@@ -4,6 +4,9 @@
 //! ±20 deg/s, growing with |u| and drifting with T) plus 0.02 deg/s of noise, on
 //! random (u, T) in [−1.2, 1.2] V × [−30, 50] °C, fixed seed.
 
+// A benchmark stops at the first broken setup step; that is what `expect` does here.
+#![allow(clippy::expect_used)]
+
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -78,8 +78,8 @@ impl Basis {
             let c: [f64; BLOCK] = std::array::from_fn(|l| h[m0 + l]);
             sub_combination(&mut self.work, c, std::array::from_fn(|l| vec(m0 + l)));
         }
-        for m in full..k {
-            sub_scaled(&mut self.work, h[m], vec(m));
+        for (m, &hm) in h.iter().enumerate().skip(full) {
+            sub_scaled(&mut self.work, hm, vec(m));
         }
         self.coef_sum.clear();
         self.coef_sum.extend_from_slice(h);
@@ -87,8 +87,8 @@ impl Basis {
             let xs: [&[f64]; BLOCK] = std::array::from_fn(|l| vec(m0 + l));
             let c = dots(xs, &self.work);
             sub_combination(&mut self.work, c, xs);
-            for l in 0..BLOCK {
-                self.coef_sum[m0 + l] += c[l];
+            for (sum, cl) in self.coef_sum[m0..m0 + BLOCK].iter_mut().zip(c) {
+                *sum += cl;
             }
         }
         for m in full..k {
@@ -97,7 +97,9 @@ impl Basis {
             self.coef_sum[m] += c;
         }
         let norm2 = dot(&self.work, &self.work);
-        if !(norm2 > DEPENDENT_REL_NORM2 * norm2_0) {
+        // NaN-safe: anything but a clearly positive remainder is dependent.
+        if norm2.partial_cmp(&(DEPENDENT_REL_NORM2 * norm2_0)) != Some(std::cmp::Ordering::Greater)
+        {
             return None;
         }
         let rkk = norm2.sqrt();

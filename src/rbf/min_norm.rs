@@ -51,7 +51,7 @@ pub fn min_norm_lstsq(a: DMatrix<f64>, rhs: &[f64]) -> Vec<f64> {
         if i == 0 {
             tol = m.max(n) as f64 * f64::EPSILON * norm;
         }
-        if !(norm > tol) {
+        if norm.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
             break;
         }
         if best.0 != i {

@@ -83,10 +83,10 @@ pub fn reference_newrb(x: &[[f64; 2]], t: &[f64], goal: f64, spread: f64, mn: us
         // e = ((P'·d)'.^2) ./ (dd·PP'), NaN → 0, first maximum.
         let mut pick = 0;
         let mut best = f64::NEG_INFINITY;
-        for j in 0..left.len() {
+        for (j, &pp0_j) in pp0.iter().enumerate() {
             let pp = p.column(j).norm_squared();
             let mut e = p.column(j).dot(&d).powi(2) / (dd * pp);
-            if e.is_nan() || pp <= DEPENDENT_REL_NORM2 * pp0[j] {
+            if e.is_nan() || pp <= DEPENDENT_REL_NORM2 * pp0_j {
                 e = 0.0;
             }
             if e > best {
