@@ -8,8 +8,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use fogcal::app::results::table::ModelKind;
 use fogcal::app::session::RunKind;
 use fogcal::app::{PersistedState, Step, WorkbenchApp};
 
@@ -85,6 +87,18 @@ fn every_step_lays_out_on_the_sample_session() {
         h.run();
         assert_eq!(h.state().step(), step);
     }
+    h.get_by_label("Results").click();
+    h.run();
+    for page in [
+        "Figs. 6–7: output at one temperature",
+        "Figs. 8–9: rate error per temperature",
+        "Figs. 10–11: fitting error, estimate",
+        "Fig. 12: residual after compensation",
+        "Map of the learned Δω over (u, T)",
+    ] {
+        h.get_by_label(page).click();
+        h.run();
+    }
 }
 
 #[test]
@@ -96,6 +110,43 @@ fn opens_with_both_runs_of_the_sample_session_imported() {
         assert!(rows.is_some_and(|r| r > 30_000), "{run:?}: {rows:?}");
     }
     assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
+}
+
+#[test]
+fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
+    let mut h = workbench();
+    settle(&mut h);
+    assert_eq!(h.state().step(), Step::Results);
+    let t = h.state().trained().expect("a model is trained at start");
+    assert_eq!(t.table.modelling.before.count, 135);
+    assert_eq!(t.table.verification.before.count, 162);
+    h.get_by_label("Verification set (162 points)");
+    assert_eq!(h.get_all_by_label("RBF Δω").count(), 2, "one row per set");
+    assert_eq!(h.get_all_by_label("polynomial").count(), 2);
+}
+
+#[test]
+fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
+    let mut h = workbench();
+    settle(&mut h);
+    let before = h.state().trained().map(|t| (t.model.neurons(), t.table.verification.of(ModelKind::RbfError).unwrap().stats.rms_dps)).unwrap();
+    h.get_by_label("Model").click();
+    h.run();
+    let new_spread = h.state().model_settings().spread * 4.0;
+    h.get_by_role_and_label(Role::Slider, "spread")
+        .set_value_accesskit(new_spread);
+    settle(&mut h);
+    assert!((h.state().model_settings().spread - new_spread).abs() < 1e-9 * new_spread);
+    let t = h.state().trained().unwrap();
+    assert_eq!(t.settings.spread, h.state().model_settings().spread, "the shown model is the new one");
+    let rbf = t.table.verification.of(ModelKind::RbfError).unwrap();
+    let after = (t.model.neurons(), rbf.stats.rms_dps);
+    let cell = format!("{:.4} ({:.1}%)", rbf.stats.rms_dps, rbf.reduction.rms_pct);
+    assert_ne!(after.0, before.0, "neurons {after:?} vs {before:?}");
+    assert_ne!(after.1, before.1);
+    h.get_by_label("Results").click();
+    h.run();
+    h.get_by_label(&cell);
 }
 
 #[test]

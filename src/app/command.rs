@@ -4,8 +4,10 @@
 use std::path::PathBuf;
 
 use super::flow::data::Slot;
+use super::flow::dialog::Purpose;
+use super::flow::export::Artifact;
 use super::session::SourceSpec;
-use super::session::settings::{NominalChoice, PlateauSettings, SplitSettings};
+use super::session::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
 use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::Role;
@@ -23,8 +25,8 @@ pub enum Command {
     Dismiss(usize),
     /// Use this log (or none) for a slot, and import the run again.
     SetSource(Slot, Option<SourceSpec>),
-    /// Open the file dialog for a slot.
-    Browse(Slot),
+    /// Open the file dialog.
+    Browse(Purpose),
     /// Map a role of a slot's log to a column header (`None`: guess).
     SetRole(Slot, Role, Option<String>),
     /// Files dropped on the window.
@@ -37,4 +39,14 @@ pub enum Command {
     SetNominal(NominalChoice),
     /// New split settings.
     SetSplit(SplitSettings),
+    /// Reopen a saved session file.
+    OpenSession(PathBuf),
+    /// Write an artefact (asking before replacing a file).
+    Export(Artifact),
+    /// The user confirmed replacing the files of the pending export.
+    ConfirmOverwrite,
+    /// The user declined replacing them.
+    CancelOverwrite,
+    /// New RBF settings; `true`: retrain now (released, typed), `false`: debounced.
+    SetModel(ModelSettings, bool),
 }

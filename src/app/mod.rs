@@ -10,6 +10,7 @@ mod frame_time;
 pub mod notice;
 mod panels;
 pub mod plots;
+pub mod results;
 pub mod session;
 mod state;
 pub mod theme;

@@ -84,6 +84,10 @@ pub struct Settings {
     pub retrain_debounce_ms: u64,
     /// Show the frame-time readout in the status bar.
     pub show_frame_time: bool,
+    /// Folder the Export step writes to.
+    pub export_dir: String,
+    /// Start of the exported files' names (`<base>_model.json`, …).
+    pub export_base: String,
 }
 
 impl Default for Settings {
@@ -92,6 +96,10 @@ impl Default for Settings {
             theme: ThemeChoice::System,
             retrain_debounce_ms: 120,
             show_frame_time: true,
+            export_dir: std::env::current_dir()
+                .map(|d| d.display().to_string())
+                .unwrap_or_else(|_| ".".into()),
+            export_base: "fogcal".into(),
         }
     }
 }

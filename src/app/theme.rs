@@ -136,6 +136,14 @@ impl Palette {
     }
 }
 
+/// Marker per set, so the sets differ in shape as well as colour.
+pub fn marker(role: SetRole) -> egui_plot::MarkerShape {
+    match role {
+        SetRole::Modelling => egui_plot::MarkerShape::Circle,
+        SetRole::Verification => egui_plot::MarkerShape::Diamond,
+    }
+}
+
 /// A colour for a temperature, on a cold-blue → hot-red ramp over `[lo_c, hi_c]` °C
 /// (the chamber's range in the session). Each colour keeps enough contrast on both
 /// the light and the dark background.

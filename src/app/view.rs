@@ -8,12 +8,76 @@ use super::session::RunKind;
 pub struct ViewState {
     /// The run shown in the Points step's raw-log plot.
     pub points_run: RunKind,
+    /// The figure page of the Results step.
+    pub figure: ResultsFigure,
+    /// The temperature group of Figs. 6–7.
+    pub group: usize,
 }
 
 impl Default for ViewState {
     fn default() -> Self {
         Self {
             points_run: RunKind::Modelling,
+            figure: ResultsFigure::Error,
+            group: 5,
+        }
+    }
+}
+
+/// The figure pages of the Results step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResultsFigure {
+    /// Figs. 6–7: u against ω and against Δω at one temperature.
+    Output,
+    /// Figs. 8–9: Δω against ω per temperature, both sets.
+    Error,
+    /// Figs. 10–11: fitting error; estimated against actual Δω.
+    Fit,
+    /// Fig. 12: residual after compensation (with Fig. 9 for comparison).
+    Residual,
+    /// The learned Δω over (u, T).
+    Map,
+}
+
+impl ResultsFigure {
+    /// Every page, in the paper's order.
+    pub const ALL: [Self; 5] = [
+        Self::Output,
+        Self::Error,
+        Self::Fit,
+        Self::Residual,
+        Self::Map,
+    ];
+
+    /// Label in the chooser.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Output => "Figs. 6–7: output at one temperature",
+            Self::Error => "Figs. 8–9: rate error per temperature",
+            Self::Fit => "Figs. 10–11: fitting error, estimate",
+            Self::Residual => "Fig. 12: residual after compensation",
+            Self::Map => "Map of the learned Δω over (u, T)",
+        }
+    }
+
+    /// Tooltip in the chooser.
+    pub fn hint(self) -> &'static str {
+        match self {
+            Self::Output => {
+                "Gyro output u against the rate ω and against the rate error Δω at a chosen temperature"
+            }
+            Self::Error => {
+                "Δω = ω − ω_c of the nominal calibration against ω, one curve per temperature, for the modelling and the verification set"
+            }
+            Self::Fit => {
+                "Residual ω − ω̂ of the model on the modelling set, and estimated against actual Δω at the verification points"
+            }
+            Self::Residual => {
+                "Residual ω − ω̂ on the verification set after compensation, beside the error before it"
+            }
+            Self::Map => {
+                "The model's Δω̂ over the (u, T) plane the data covers, with the calibration points"
+            }
         }
     }
 }

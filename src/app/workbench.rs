@@ -7,6 +7,9 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 
 use super::command::Command;
 use super::flow::data::DataState;
+use super::flow::dialog::{DialogJob, Purpose};
+use super::flow::export::{Artifact, ExportState};
+use super::flow::model::ModelState;
 use super::flow::points::PointsState;
 use super::frame_time::FrameTimes;
 use super::notice::Notices;
@@ -15,6 +18,7 @@ use super::session::{LogKind, RunKind};
 use super::state::{PersistedState, STORAGE_KEY, Step};
 use super::theme;
 use super::view::ViewState;
+use crate::fsio::Overwrite;
 
 /// Ctrl+O: open (import) a log.
 pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
@@ -39,10 +43,16 @@ pub struct WorkbenchApp {
     pub(crate) data: DataState,
     /// The Points and Split steps: settings and results.
     pub(crate) points: PointsState,
+    /// The Model step: settings, training job, trained model.
+    pub(crate) model: ModelState,
     /// Choices that only affect what is shown (which run, which temperature).
     pub(crate) view: ViewState,
     /// The plots on screen, for reset and PNG export.
     pub(crate) plots: PlotRegistry,
+    /// The file dialog, while it is open.
+    pub(crate) dialog: Option<DialogJob>,
+    /// The Export step: pending confirmation, screenshot in flight, files written.
+    pub(crate) export: ExportState,
 }
 
 impl WorkbenchApp {
@@ -67,8 +77,11 @@ impl WorkbenchApp {
             ctx: ctx.clone(),
             data: DataState::default(),
             points: PointsState::default(),
+            model: ModelState::default(),
             view: ViewState::default(),
             plots: PlotRegistry::default(),
+            dialog: None,
+            export: ExportState::default(),
         };
         app.load_sample();
         app
@@ -81,12 +94,27 @@ impl WorkbenchApp {
 
     /// Whether any background job (import, training, tuning) is running.
     pub fn is_busy(&self) -> bool {
-        self.data.importing()
+        self.data.importing() || self.model.busy()
     }
 
     /// Data rows of a run's last successful import.
     pub fn imported_rows(&self, run: RunKind) -> Option<u64> {
         self.data.run(run).map(|r| r.summary.rows)
+    }
+
+    /// Neurons of the trained model, if one is trained.
+    pub fn neurons(&self) -> Option<usize> {
+        self.model.trained.as_ref().map(|t| t.model.neurons())
+    }
+
+    /// The RBF settings in use.
+    pub fn model_settings(&self) -> crate::app::session::settings::ModelSettings {
+        self.model.settings
+    }
+
+    /// The trained model and what was computed from it, if one is trained.
+    pub fn trained(&self) -> Option<&crate::app::results::train::Trained> {
+        self.model.trained.as_ref()
     }
 
     /// The text of every error notice currently shown, oldest first.
@@ -112,10 +140,23 @@ impl WorkbenchApp {
                 self.state.settings.theme = choice;
                 choice.apply(ctx);
             }
-            Command::CancelWork => self.cancel_imports(),
+            Command::CancelWork => {
+                self.cancel_imports();
+                if let Some(job) = &self.model.job {
+                    job.worker.cancel();
+                }
+            }
             Command::Dismiss(i) => self.notices.dismiss(i),
             Command::SetSource(slot, source) => self.set_source(slot, source),
-            Command::Browse(slot) => self.browse(slot),
+            Command::Browse(purpose) => self.browse(purpose),
+            Command::OpenSession(path) => self.open_session(&path),
+            Command::Export(artifact) => self.export(artifact, Overwrite::Refuse),
+            Command::ConfirmOverwrite => {
+                if let Some(c) = self.export.confirm.take() {
+                    self.export(c.artifact, Overwrite::Allow);
+                }
+            }
+            Command::CancelOverwrite => self.export.confirm = None,
             Command::SetRole(slot, role, header) => self.set_role(slot, role, header),
             Command::DropFiles(paths) => self.drop_files(paths),
             Command::LoadSample => self.load_sample(),
@@ -131,6 +172,7 @@ impl WorkbenchApp {
                 self.points.split_settings = s;
                 self.recompute_split();
             }
+            Command::SetModel(s, immediate) => self.set_model(s, immediate),
         }
     }
 
@@ -144,7 +186,13 @@ impl WorkbenchApp {
         });
         if open {
             self.push(Command::Show(Step::Data));
-            self.push(Command::Browse((RunKind::Modelling, LogKind::Turntable)));
+            self.push(Command::Browse(Purpose::Log((
+                RunKind::Modelling,
+                LogKind::Turntable,
+            ))));
+        }
+        if save {
+            self.push(Command::Export(Artifact::Session));
         }
         let dropped: Vec<_> = ctx.input(|i| {
             i.raw
@@ -157,7 +205,7 @@ impl WorkbenchApp {
             self.push(Command::Show(Step::Data));
             self.push(Command::DropFiles(dropped));
         }
-        if save || export {
+        if export {
             self.push(Command::Show(Step::Export));
         }
     }
@@ -167,6 +215,9 @@ impl WorkbenchApp {
         let ctx = ui.ctx().clone();
         self.plots.begin_frame();
         self.poll_data();
+        self.poll_dialog();
+        self.poll_model();
+        self.poll_export();
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("steps").show(ui, |ui| self.steps_ui(ui));
@@ -180,6 +231,10 @@ impl WorkbenchApp {
                     .show(ui, |ui| self.step_controls_ui(ui));
             });
         egui::CentralPanel::default_margins().show(ui, |ui| self.step_view_ui(ui));
+        self.confirm_ui(&ctx);
+        for id in self.plots.take_png_requests() {
+            self.push(Command::Export(Artifact::Plot(id)));
+        }
         for command in std::mem::take(&mut self.commands) {
             self.apply(&ctx, command);
         }
@@ -193,9 +248,9 @@ impl WorkbenchApp {
             Step::Data => self.data_ui(ui),
             Step::Points => self.points_ui(ui),
             Step::Split => self.split_ui(ui),
-            _ => {
-                ui.label(step.hint());
-            }
+            Step::Model => self.model_ui(ui),
+            Step::Results => self.results_ui(ui),
+            Step::Export => self.export_ui(ui),
         }
     }
 
@@ -205,9 +260,9 @@ impl WorkbenchApp {
             Step::Data => self.mapping_ui(ui),
             Step::Points => self.points_view_ui(ui),
             Step::Split => self.split_view_ui(ui),
-            step => {
-                ui.heading(step.label());
-            }
+            Step::Model => self.model_view_ui(ui),
+            Step::Results => self.results_view_ui(ui),
+            Step::Export => self.export_view_ui(ui),
         }
     }
 }

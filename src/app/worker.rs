@@ -18,6 +18,9 @@ pub struct Status {
     pub progress: Option<Progress>,
     /// A human-readable line for the status bar.
     pub message: String,
+    /// A curve the work grows as it goes (training MSE against neurons, tuning error
+    /// against spread), for a live plot.
+    pub series: Vec<[f64; 2]>,
 }
 
 /// The worker's side of the progress channel: cheap to clone, safe to call from the
@@ -64,6 +67,20 @@ impl Reporter {
     /// Replace the status line.
     pub fn message(&self, message: impl Into<String>) {
         self.report(None, Some(message.into()));
+    }
+
+    /// Add a point to the live curve (cleared with [`clear_series`](Self::clear_series)).
+    pub fn point(&self, xy: [f64; 2]) {
+        if let Ok(mut s) = self.status.lock() {
+            s.series.push(xy);
+        }
+    }
+
+    /// Start a new live curve.
+    pub fn clear_series(&self) {
+        if let Ok(mut s) = self.status.lock() {
+            s.series.clear();
+        }
     }
 }
 

@@ -1,11 +1,9 @@
 //! The Data step's state and work: which logs are chosen, their previews, the import
-//! workers, the file dialog worker, and what dropped files become.
+//! workers, and what dropped files become.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::path::PathBuf;
 
-use crate::app::command::Command;
 use crate::app::session::import::preview_log;
 use crate::app::session::{ImportedRun, LogKind, RunKind, RunSpec, SourceSpec, import_run, sample};
 use crate::app::state::Step;
@@ -13,21 +11,8 @@ use crate::app::workbench::WorkbenchApp;
 use crate::app::worker::{Poll, Worker};
 use crate::import::{FilePreview, LogSource, Role, preview};
 
-/// A dialog that returns faster than this was not shown (no portal, no zenity).
-const NO_DIALOG_WITHIN: Duration = Duration::from_millis(400);
-
 /// A log slot: one of the four logs of a session.
 pub type Slot = (RunKind, LogKind);
-
-/// A running file dialog: the slot it fills and when it was opened.
-pub struct DialogJob {
-    /// The slot the chosen file goes to.
-    pub slot: Slot,
-    /// When the dialog was asked for.
-    pub opened: Instant,
-    /// The dialog, run on its own thread so the UI never waits for it.
-    pub worker: Worker<Option<PathBuf>>,
-}
 
 /// Everything the Data step holds.
 #[derive(Default)]
@@ -43,8 +28,9 @@ pub struct DataState {
     pub previews: HashMap<Slot, Result<FilePreview, String>>,
     /// Text of the path fields.
     pub path_text: HashMap<Slot, String>,
-    /// The file dialog, while it is open.
-    pub dialog: Option<DialogJob>,
+    /// SHA-256 of each run's logs recorded in a reopened session (turntable,
+    /// thermostat), checked when the run is imported.
+    pub expected_sha256: [Option<(Option<String>, Option<String>)>; 2],
 }
 
 impl DataState {
@@ -114,45 +100,55 @@ impl WorkbenchApp {
         self.data.imports[run.index()] = Some(worker);
     }
 
-    /// Open the native file dialog for a slot on a worker.
-    pub(crate) fn browse(&mut self, slot: Slot) {
-        let title = format!("{} — {}", slot.0.label(), slot.1.label());
-        let start = self
-            .state
-            .recent_files
-            .first()
-            .and_then(|p| p.parent())
-            .map(Path::to_path_buf);
-        let ctx = self.ctx.clone();
-        let worker = Worker::spawn(
-            "file dialog",
-            move || ctx.request_repaint(),
-            move |_, _| {
-                let mut d = rfd::FileDialog::new()
-                    .set_title(title)
-                    .add_filter("CSV logs", &["csv", "txt", "tsv", "dat", "log"])
-                    .add_filter("All files", &["*"]);
-                if let Some(dir) = start {
-                    d = d.set_directory(dir);
-                }
-                Ok(d.pick_file())
-            },
-        );
-        self.data.dialog = Some(DialogJob {
-            slot,
-            opened: Instant::now(),
-            worker,
-        });
-    }
-
     /// Put the bundled sample session back.
     pub(crate) fn load_sample(&mut self) {
         self.data.specs = sample::runs();
+        self.data.expected_sha256 = [None, None];
         for run in RunKind::ALL {
-            for log in [LogKind::Turntable, LogKind::Thermostat] {
-                self.refresh_preview((run, log));
-            }
+            self.refresh_previews(run);
             self.start_import(run);
+        }
+    }
+
+    /// Preview both logs of a run.
+    pub(crate) fn refresh_previews(&mut self, run: RunKind) {
+        for log in [LogKind::Turntable, LogKind::Thermostat] {
+            self.refresh_preview((run, log));
+        }
+    }
+
+    /// Warn when a reopened session's log no longer has the bytes it was saved with.
+    fn check_hashes(&mut self, run: RunKind, imported: &ImportedRun) {
+        let Some((turntable, thermostat)) = self.data.expected_sha256[run.index()].take() else {
+            return;
+        };
+        let pairs = [
+            (
+                turntable,
+                Some(imported.turntable_sha256.clone()),
+                LogKind::Turntable,
+            ),
+            (
+                thermostat,
+                imported.thermostat_sha256.clone(),
+                LogKind::Thermostat,
+            ),
+        ];
+        for (expected, actual, log) in pairs {
+            if let (Some(e), Some(a)) = (expected, actual)
+                && e != a
+            {
+                let name = imported
+                    .spec
+                    .source(log)
+                    .map(SourceSpec::display)
+                    .unwrap_or_default();
+                self.notices.push(
+                    crate::app::notice::Level::Warning,
+                    Step::Data,
+                    format!("{name}: the file changed since the session was saved (SHA-256 {a}, recorded {e})"),
+                );
+            }
         }
     }
 
@@ -209,7 +205,7 @@ impl WorkbenchApp {
         }
     }
 
-    /// Collect finished imports and dialogs.
+    /// Collect finished imports.
     pub(crate) fn poll_data(&mut self) {
         for run in RunKind::ALL {
             let Some(worker) = self.data.imports[run.index()].as_mut() else {
@@ -220,6 +216,7 @@ impl WorkbenchApp {
                 Poll::Done(imported) => {
                     self.data.imports[run.index()] = None;
                     self.notices.clear_step(Step::Data);
+                    self.check_hashes(run, &imported);
                     self.data.runs[run.index()] = Some(imported);
                     self.recompute_points();
                 }
@@ -232,30 +229,6 @@ impl WorkbenchApp {
                             run.label()
                         ),
                     );
-                }
-            }
-        }
-        if let Some(job) = self.data.dialog.as_mut() {
-            match job.worker.poll() {
-                Poll::Running => {}
-                Poll::Done(choice) => {
-                    let (slot, quick) = (job.slot, job.opened.elapsed() < NO_DIALOG_WITHIN);
-                    self.data.dialog = None;
-                    match choice {
-                        Some(path) => {
-                            self.push(Command::SetSource(slot, Some(SourceSpec::File(path))))
-                        }
-                        None if quick => self.notices.info(
-                            Step::Data,
-                            "No file dialog is available on this desktop. Drop the file on \
-                             the window, or type its path and press Enter.",
-                        ),
-                        None => {}
-                    }
-                }
-                Poll::Failed(e) => {
-                    self.data.dialog = None;
-                    self.notices.error(Step::Data, format!("file dialog: {e}"));
                 }
             }
         }

@@ -2,4 +2,7 @@
 //! background jobs, and recompute what depends on what changed. One file per step.
 
 pub mod data;
+pub mod dialog;
+pub mod export;
+pub mod model;
 pub mod points;

@@ -8,7 +8,10 @@ use crate::app::session::RunKind;
 use crate::app::session::settings::{NominalChoice, PlateauSettings, SplitSettings};
 use crate::app::workbench::WorkbenchApp;
 use crate::calib::split::{self, Split, SplitStrategy};
-use crate::calib::{Nominal, NominalFit, NominalFitParams};
+use crate::calib::{
+    DEFAULT_GROUP_TOL_C, Nominal, NominalFit, NominalFitParams, ScaleFactorReport,
+    scale_factor_report,
+};
 use crate::import::TurntableSample;
 use crate::points::{CalibrationPoint, PlateauDetector, PlateauParams};
 
@@ -64,6 +67,8 @@ pub struct PointsState {
     pub nominal: Option<Result<NominalInUse, String>>,
     /// The split, or why it failed.
     pub split: Option<Result<SplitSets, String>>,
+    /// Scale-factor figures of the modelling run, or why there are none.
+    pub scale_factor: Option<Result<ScaleFactorReport, String>>,
 }
 
 impl PointsState {
@@ -80,6 +85,11 @@ impl PointsState {
             .as_ref()
             .and_then(|n| n.as_ref().ok())
             .map(NominalInUse::nominal)
+    }
+
+    /// The split sets, when the split succeeded.
+    pub fn sets(&self) -> Option<&SplitSets> {
+        self.split.as_ref().and_then(|s| s.as_ref().ok())
     }
 }
 
@@ -115,6 +125,10 @@ impl WorkbenchApp {
                 Ok(rp)
             });
         }
+        let tol = self.points.plateau.rate_tol_dps;
+        self.points.scale_factor = self.points.run(RunKind::Modelling).map(|rp| {
+            scale_factor_report(&rp.points, DEFAULT_GROUP_TOL_C, tol).map_err(|e| e.to_string())
+        });
         self.recompute_nominal();
     }
 
@@ -137,7 +151,7 @@ impl WorkbenchApp {
         self.recompute_split();
     }
 
-    /// Recompute the split from the runs' points.
+    /// Recompute the split from the runs' points, then retrain.
     pub(crate) fn recompute_split(&mut self) {
         let m = self
             .points
@@ -167,5 +181,6 @@ impl WorkbenchApp {
                 split,
             })
         });
+        self.on_sets_changed();
     }
 }

@@ -5,6 +5,7 @@ use egui::{RichText, Ui};
 
 use crate::app::command::Command;
 use crate::app::flow::data::Slot;
+use crate::app::flow::dialog::Purpose;
 use crate::app::session::{LogKind, RunKind, SourceSpec};
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
@@ -56,13 +57,13 @@ impl WorkbenchApp {
                 let source = (!t.is_empty()).then(|| SourceSpec::File(t.into()));
                 self.push(Command::SetSource(slot, source));
             }
-            let browsing = self.data.dialog.is_some();
+            let browsing = self.dialog.is_some();
             if ui
                 .add_enabled(!browsing, egui::Button::new("Browse…"))
                 .on_hover_text("Open the desktop's file dialog (Ctrl+O)")
                 .clicked()
             {
-                self.push(Command::Browse(slot));
+                self.push(Command::Browse(Purpose::Log(slot)));
             }
             ui.menu_button("Recent", |ui| {
                 if self.state.recent_files.is_empty() {

@@ -3,7 +3,11 @@
 
 mod chrome;
 mod data;
+mod export;
 mod mapping;
+mod model;
 mod points;
 mod points_view;
+mod results;
+mod results_table;
 mod split;

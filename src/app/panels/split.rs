@@ -2,11 +2,11 @@
 //! random) with its parameters, the counts per set, and the points coloured by set.
 
 use egui::{RichText, Ui};
-use egui_plot::{MarkerShape, PlotPoints, Points};
+use egui_plot::{PlotPoints, Points};
 
 use crate::app::command::Command;
 use crate::app::plots::figure::Figure;
-use crate::app::theme::Palette;
+use crate::app::theme::{Palette, marker};
 use crate::app::workbench::WorkbenchApp;
 use crate::calib::SplitStrategy;
 use crate::points::SetRole;
@@ -205,13 +205,5 @@ impl WorkbenchApp {
                 );
             }
         });
-    }
-}
-
-/// Marker per set, so the sets differ in shape as well as colour.
-pub fn marker(role: SetRole) -> MarkerShape {
-    match role {
-        SetRole::Modelling => MarkerShape::Circle,
-        SetRole::Verification => MarkerShape::Diamond,
     }
 }

@@ -15,6 +15,8 @@ pub struct PlotRegistry {
     current: Option<String>,
     /// Plots whose view should be reset on the next frame.
     reset: Vec<String>,
+    /// Plots the user asked to save as PNG this frame.
+    png: Vec<String>,
 }
 
 impl PlotRegistry {
@@ -31,6 +33,19 @@ impl PlotRegistry {
             .find(|(i, _, _)| Some(i.as_str()) == id)
             .or_else(|| self.shown.first())
             .map(|(_, t, r)| (t.as_str(), *r))
+    }
+
+    /// The screen rectangle of a plot shown in this frame.
+    pub fn rect_of(&self, id: &str) -> Option<Rect> {
+        self.shown
+            .iter()
+            .find(|(i, _, _)| i == id)
+            .map(|(_, _, r)| *r)
+    }
+
+    /// Take the plots whose "PNG" button was clicked.
+    pub fn take_png_requests(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.png)
     }
 
     /// Titles of the plots on screen, in layout order.
@@ -85,6 +100,13 @@ impl Figure<'_> {
             ui.label(RichText::new(self.title).strong());
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if ui
+                    .small_button("PNG")
+                    .on_hover_text("Save this plot as a PNG image (in the Export step's folder)")
+                    .clicked()
+                {
+                    registry.png.push(self.id.to_owned());
+                }
+                if ui
                     .small_button("Reset view")
                     .on_hover_text("Fit the view to the data (also: double-click the plot)")
                     .clicked()
@@ -99,7 +121,11 @@ impl Figure<'_> {
             .height(self.height)
             .x_axis_label(self.x)
             .y_axis_label(self.y)
-            .legend(Legend::default().position(Corner::LeftTop))
+            .legend(
+                Legend::default()
+                    .position(Corner::LeftTop)
+                    .follow_insertion_order(true),
+            )
             .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
         if let Some(group) = self.link_x {
             plot = plot.link_axis(egui::Id::unique(group), [true, false]);

@@ -3,4 +3,6 @@
 
 pub mod decimate;
 pub mod figure;
+pub mod map;
+pub mod paper;
 pub mod raw_log;

@@ -2,6 +2,7 @@
 //! mapped ([`spec`]), importing a run on a worker ([`import`]), and the embedded
 //! sample session ([`sample`]).
 
+pub mod file;
 pub mod import;
 pub mod sample;
 pub mod settings;

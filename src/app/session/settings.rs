@@ -1,11 +1,12 @@
 //! The processing settings of a session, as the user set them: plateau detection, the
-//! nominal calibration, the split. Serialisable for the session file; each converts
+//! nominal calibration, the split, the RBF training. Serialisable for the session file; each converts
 //! to the library's checked parameters.
 
 use serde::{Deserialize, Serialize};
 
 use crate::calib::{Nominal, NominalError, SplitStrategy};
 use crate::points::{PlateauOptions, PlateauOptionsError, PlateauParams};
+use crate::rbf::{InputMode, RbfParams};
 
 /// Plateau-detection settings (see [`PlateauOptions`] for their meaning).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,6 +92,78 @@ impl Default for SplitSettings {
         Self {
             strategy: SplitStrategy::SeparateRuns,
             pool_both_runs: false,
+        }
+    }
+}
+
+/// What the RBF network learns.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Target {
+    /// The rate error Δω = f(u, T); ω̂ = ω_c + Δω̂ (the paper's method).
+    #[default]
+    Error,
+    /// The rate itself, ω = f(u, T) (the direct modelling of the paper's reference [3]).
+    Rate,
+}
+
+impl Target {
+    /// Both targets, the paper's first.
+    pub const ALL: [Self; 2] = [Self::Error, Self::Rate];
+
+    /// Label for the UI.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Error => "error Δω (paper)",
+            Self::Rate => "rate ω (direct)",
+        }
+    }
+}
+
+/// The RBF training settings of the Model step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ModelSettings {
+    /// Spread, network input units (see `RbfParams::spread`).
+    pub spread: f64,
+    /// MSE goal, (deg/s)².
+    pub goal: f64,
+    /// Neuron limit (`None`: the number of modelling points).
+    pub max_neurons: Option<usize>,
+    /// Raw or scaled inputs.
+    pub inputs: InputMode,
+    /// What the network learns.
+    pub target: Target,
+}
+
+/// The paper's settings (section 4.4): spread 0.96, goal 5e-6.
+pub const PAPER_SPREAD: f64 = 0.96;
+/// The paper's MSE goal, (deg/s)².
+pub const PAPER_GOAL: f64 = 5e-6;
+
+impl Default for ModelSettings {
+    /// The paper's spread and goal on scaled inputs, error target.
+    fn default() -> Self {
+        Self {
+            spread: PAPER_SPREAD,
+            goal: PAPER_GOAL,
+            max_neurons: None,
+            inputs: InputMode::Scaled,
+            target: Target::Error,
+        }
+    }
+}
+
+impl ModelSettings {
+    /// The library's unchecked parameters.
+    pub fn params(&self) -> RbfParams {
+        let p = RbfParams::new()
+            .spread(self.spread)
+            .goal(self.goal)
+            .inputs(self.inputs);
+        match self.max_neurons {
+            Some(n) => p.max_neurons(n),
+            None => p,
         }
     }
 }

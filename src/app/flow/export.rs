@@ -1,0 +1,214 @@
+//! Writing files: the session (to reopen), a plot as PNG (a crop of the window's own
+//! frame), and the model artefacts. Every write is atomic and never replaces a file
+//! without the user confirming it in a dialog.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, channel};
+
+use egui::{ColorImage, Rect};
+
+use crate::app::session::RunKind;
+use crate::app::session::file::{FORMAT, RecordedRun, SessionFile, VERSION};
+use crate::app::session::settings::NominalChoice;
+use crate::app::state::Step;
+use crate::app::workbench::WorkbenchApp;
+use crate::fsio::{Overwrite, write_atomic};
+
+/// One file (or file pair) the Export step writes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Artifact {
+    /// The session file.
+    Session,
+    /// A plot, by its figure id and title.
+    Plot(String),
+}
+
+impl Artifact {
+    /// The files it writes, in `dir` with the `base` name.
+    pub fn paths(&self, dir: &Path, base: &str) -> Vec<PathBuf> {
+        match self {
+            Self::Session => vec![dir.join(format!("{base}_session.json"))],
+            Self::Plot(id) => vec![dir.join(format!("{base}_{id}.png"))],
+        }
+    }
+}
+
+/// A write waiting for the user to confirm replacing existing files.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Confirm {
+    /// What to write.
+    pub artifact: Artifact,
+    /// The files that exist already.
+    pub existing: Vec<PathBuf>,
+}
+
+/// A screenshot on its way from the renderer, to be cropped to a plot.
+pub struct PendingShot {
+    /// The plot's rectangle, points.
+    pub rect: Rect,
+    /// Where the PNG goes.
+    pub path: PathBuf,
+    /// Whether replacing an existing file was confirmed.
+    pub overwrite: Overwrite,
+    /// The frame, once rendered.
+    pub rx: Receiver<Arc<ColorImage>>,
+}
+
+/// State of the Export step.
+#[derive(Default)]
+pub struct ExportState {
+    /// A write waiting for confirmation.
+    pub confirm: Option<Confirm>,
+    /// A plot screenshot in flight.
+    pub shot: Option<PendingShot>,
+    /// Files written, newest last (shown in the Export step).
+    pub written: Vec<PathBuf>,
+}
+
+impl WorkbenchApp {
+    /// The output folder and base name from the settings.
+    fn out(&self) -> (PathBuf, String) {
+        (
+            PathBuf::from(&self.state.settings.export_dir),
+            self.state.settings.export_base.clone(),
+        )
+    }
+
+    /// Write an artefact, asking first when a file would be replaced.
+    pub(crate) fn export(&mut self, artifact: Artifact, overwrite: Overwrite) {
+        let (dir, base) = self.out();
+        let paths = artifact.paths(&dir, &base);
+        let existing: Vec<PathBuf> = paths.iter().filter(|p| p.exists()).cloned().collect();
+        if overwrite == Overwrite::Refuse && !existing.is_empty() {
+            self.export.confirm = Some(Confirm { artifact, existing });
+            return;
+        }
+        let result = match &artifact {
+            Artifact::Session => self.session_file().save(&paths[0], overwrite),
+            Artifact::Plot(id) => self.request_plot_png(id, paths[0].clone(), overwrite),
+        };
+        match result {
+            Ok(()) if matches!(artifact, Artifact::Plot(_)) => {}
+            Ok(()) => self.wrote(paths),
+            Err(e) => self.notices.error(Step::Export, format!("{e:#}")),
+        }
+    }
+
+    fn wrote(&mut self, paths: Vec<PathBuf>) {
+        for p in &paths {
+            self.notices
+                .info(Step::Export, format!("wrote {}", p.display()));
+        }
+        self.export.written.extend(paths);
+    }
+
+    /// The session as it stands: sources with hashes, mappings, settings.
+    pub(crate) fn session_file(&self) -> SessionFile {
+        let run = |k: RunKind| {
+            let spec = self.data.specs[k.index()].clone();
+            let imported = self.data.run(k).filter(|r| r.spec == spec);
+            RecordedRun {
+                turntable_sha256: imported.map(|r| r.turntable_sha256.clone()),
+                thermostat_sha256: imported.and_then(|r| r.thermostat_sha256.clone()),
+                spec,
+            }
+        };
+        SessionFile {
+            format: FORMAT.into(),
+            version: VERSION,
+            fogcal_version: env!("CARGO_PKG_VERSION").into(),
+            runs: [run(RunKind::Modelling), run(RunKind::Verification)],
+            plateau: self.points.plateau,
+            nominal: self.points.nominal_choice.unwrap_or(NominalChoice::Fitted),
+            split: self.points.split_settings.clone(),
+            model: self.model.settings,
+        }
+    }
+
+    /// Reopen a saved session: its logs are imported again and checked against the
+    /// recorded hashes.
+    pub(crate) fn open_session(&mut self, path: &Path) {
+        let s = match SessionFile::load(path) {
+            Ok(s) => s,
+            Err(e) => {
+                self.notices.error(Step::Data, format!("{e:#}"));
+                return;
+            }
+        };
+        self.points.plateau = s.plateau;
+        self.points.nominal_choice = Some(s.nominal);
+        self.points.split_settings = s.split;
+        self.model.settings = s.model;
+        for (k, run) in RunKind::ALL.into_iter().zip(s.runs) {
+            self.data.expected_sha256[k.index()] =
+                Some((run.turntable_sha256, run.thermostat_sha256));
+            self.data.specs[k.index()] = run.spec;
+            self.refresh_previews(k);
+            self.start_import(k);
+        }
+        self.state.last_session = Some(path.to_path_buf());
+        self.state.remember(path);
+        self.notices
+            .info(Step::Data, format!("opened session {}", path.display()));
+    }
+
+    /// Ask the renderer for the next frame and crop it to the plot `id`.
+    fn request_plot_png(
+        &mut self,
+        id: &str,
+        path: PathBuf,
+        overwrite: Overwrite,
+    ) -> anyhow::Result<()> {
+        let rect = self.plots.rect_of(id).ok_or_else(|| {
+            anyhow::anyhow!("the plot '{id}' is not on screen; show it, then export it")
+        })?;
+        let (tx, rx) = channel();
+        self.ctx.request_screenshot(move |image| {
+            // The app may have gone away before the frame arrived; nothing to do then.
+            let _ = tx.send(image);
+        });
+        self.ctx.request_repaint();
+        self.export.shot = Some(PendingShot {
+            rect,
+            path,
+            overwrite,
+            rx,
+        });
+        Ok(())
+    }
+
+    /// Write a screenshot that arrived.
+    pub(crate) fn poll_export(&mut self) {
+        let Some(shot) = &self.export.shot else {
+            return;
+        };
+        let Ok(image) = shot.rx.try_recv() else {
+            return;
+        };
+        let ppp = self.ctx.pixels_per_point();
+        let crop = image.region(&shot.rect, Some(ppp));
+        let (path, overwrite) = (shot.path.clone(), shot.overwrite);
+        self.export.shot = None;
+        match encode_png(&crop).and_then(|bytes| Ok(write_atomic(&path, &bytes, overwrite)?)) {
+            Ok(()) => self.wrote(vec![path]),
+            Err(e) => self
+                .notices
+                .error(Step::Export, format!("{}: {e:#}", path.display())),
+        }
+    }
+}
+
+/// PNG bytes of an RGBA image.
+pub fn encode_png(image: &ColorImage) -> anyhow::Result<Vec<u8>> {
+    let [w, h] = image.size;
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header()?;
+    let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    writer.write_image_data(&rgba)?;
+    writer.finish()?;
+    Ok(out)
+}

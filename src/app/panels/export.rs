@@ -1,0 +1,115 @@
+//! The Export step: output folder and name, the files to write, the session to save
+//! or reopen; and the dialog that asks before a file is replaced.
+
+use egui::{RichText, Ui};
+
+use crate::app::command::Command;
+use crate::app::flow::dialog::Purpose;
+use crate::app::flow::export::Artifact;
+use crate::app::theme::Palette;
+use crate::app::workbench::{SAVE_SESSION, WorkbenchApp};
+
+impl WorkbenchApp {
+    /// Side panel of the Export step.
+    pub(crate) fn export_ui(&mut self, ui: &mut Ui) {
+        ui.label(RichText::new("Where").strong());
+        ui.horizontal(|ui| {
+            ui.label("folder");
+            ui.add(
+                egui::TextEdit::singleline(&mut self.state.settings.export_dir)
+                    .desired_width(ui.available_width() - 80.0),
+            )
+            .on_hover_text("Folder the files are written to");
+            if ui
+                .add_enabled(self.dialog.is_none(), egui::Button::new("Browse…"))
+                .clicked()
+            {
+                self.push(Command::Browse(Purpose::ExportFolder));
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("name");
+            ui.text_edit_singleline(&mut self.state.settings.export_base)
+                .on_hover_text(
+                    "Start of every file name: <name>_model.json, <name>_session.json, …",
+                );
+        });
+        ui.separator();
+        ui.label(RichText::new("Session").strong());
+        let sc = ui.ctx().format_shortcut(&SAVE_SESSION);
+        if ui
+            .button(format!("Save session ({sc})"))
+            .on_hover_text("The logs' paths with their SHA-256, the column mappings, the plateau, K0/u0, split and model settings: reopen it later to redo this calibration")
+            .clicked()
+        {
+            self.push(Command::Export(Artifact::Session));
+        }
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(self.dialog.is_none(), egui::Button::new("Open session…"))
+                .clicked()
+            {
+                self.push(Command::Browse(Purpose::OpenSession));
+            }
+            let key = ui.make_persistent_id("session_path");
+            let mut text = ui
+                .data_mut(|d| d.get_temp::<String>(key))
+                .unwrap_or_default();
+            let r = ui.add(
+                egui::TextEdit::singleline(&mut text)
+                    .hint_text("or type a session file path")
+                    .desired_width(ui.available_width()),
+            );
+            if r.lost_focus()
+                && ui.input(|i| i.key_pressed(egui::Key::Enter))
+                && !text.trim().is_empty()
+            {
+                self.push(Command::OpenSession(text.trim().into()));
+            }
+            ui.data_mut(|d| d.insert_temp(key, text));
+        });
+        ui.separator();
+        ui.label(RichText::new("Plots").strong());
+        ui.label("Every plot has a PNG button above it: the image is the plot as shown, saved in the folder above.");
+    }
+
+    /// Central view of the Export step: what each file holds and what was written.
+    pub(crate) fn export_view_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        ui.heading("Files written");
+        if self.export.written.is_empty() {
+            ui.label(RichText::new("Nothing written yet in this session.").color(palette.weak));
+        }
+        for p in &self.export.written {
+            ui.label(RichText::new(p.display().to_string()).monospace());
+        }
+    }
+
+    /// The dialog asking before existing files are replaced.
+    pub(crate) fn confirm_ui(&mut self, ctx: &egui::Context) {
+        let Some(c) = &self.export.confirm else {
+            return;
+        };
+        let mut answer = None;
+        egui::Modal::new(egui::Id::unique("confirm_overwrite")).show(ctx, |ui| {
+            ui.heading("Replace existing files?");
+            for p in &c.existing {
+                ui.label(RichText::new(p.display().to_string()).monospace());
+            }
+            ui.label("These files exist already. Replace them?");
+            ui.horizontal(|ui| {
+                if ui.button("Replace").clicked() {
+                    answer = Some(Command::ConfirmOverwrite);
+                }
+                if ui.button("Keep the existing files").clicked()
+                    || ui.input(|i| i.key_pressed(egui::Key::Escape))
+                {
+                    answer = Some(Command::CancelOverwrite);
+                }
+            });
+        });
+        if let Some(a) = answer {
+            self.push(a);
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! The Model step: spread and goal (logarithmic sliders with typed entry), neuron
+//! limit, raw/scaled inputs, target; every change retrains on the worker. Live
+//! neurons and MSE, and the MSE-against-neurons curve.
+
+use egui::{Response, RichText, Slider, Ui};
+use egui_plot::{Line, PlotPoints};
+
+use crate::app::command::Command;
+use crate::app::plots::figure::Figure;
+use crate::app::session::settings::{ModelSettings, PAPER_GOAL, PAPER_SPREAD, Target};
+use crate::app::theme::Palette;
+use crate::app::workbench::WorkbenchApp;
+use crate::rbf::InputMode;
+
+/// What a control change asks for: nothing, a debounced retrain (dragging) or an
+/// immediate one (released, typed, clicked).
+fn urgency(r: &Response) -> Option<bool> {
+    if r.drag_stopped() {
+        Some(true)
+    } else if r.changed() {
+        Some(!r.dragged())
+    } else {
+        None
+    }
+}
+
+impl WorkbenchApp {
+    /// Side panel of the Model step.
+    pub(crate) fn model_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        let mut s: ModelSettings = self.model.settings;
+        let mut change: Option<bool> = None;
+        let mut note = |c: Option<bool>| {
+            if let Some(now) = c {
+                change = Some(change.unwrap_or(false) || now);
+            }
+        };
+        ui.label(RichText::new("RBF network (MATLAB newrb)").strong());
+        let spread_unit = match s.inputs {
+            InputMode::Raw => "mixed V/°C units",
+            InputMode::Scaled => "fractions of the half-range of u and T",
+        };
+        let r = ui
+            .add(Slider::new(&mut s.spread, 0.01..=100.0).logarithmic(true).text("spread").max_decimals(4))
+            .on_hover_text(format!("Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."));
+        note(urgency(&r));
+        let r = ui
+            .add(
+                Slider::new(&mut s.goal, 1e-10..=10.0)
+                    .logarithmic(true)
+                    .text("goal")
+                    .suffix(" (deg/s)²")
+                    .custom_formatter(|v, _| format!("{v:.2e}")),
+            )
+            .on_hover_text("Training stops when the mean squared error on the modelling set falls below this, (deg/s)²");
+        note(urgency(&r));
+        let n_model = self
+            .points
+            .sets()
+            .map_or(1, |s| s.split.modelling.len().max(1));
+        ui.horizontal(|ui| {
+            let mut limited = s.max_neurons.is_some();
+            if ui
+                .checkbox(&mut limited, "limit neurons")
+                .on_hover_text(
+                    "Cap the number of neurons (MATLAB's MN); off: up to one per modelling point",
+                )
+                .changed()
+            {
+                s.max_neurons = limited.then_some(n_model.min(50));
+                note(Some(true));
+            }
+            if let Some(n) = s.max_neurons.as_mut() {
+                *n = (*n).clamp(1, n_model);
+                let r = ui.add(Slider::new(n, 1..=n_model).text("max"));
+                note(urgency(&r));
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("inputs");
+            for (mode, label, hint) in [
+                (
+                    InputMode::Scaled,
+                    "scaled",
+                    "u and T each mapped to [−1, 1] by the modelling set's range",
+                ),
+                (
+                    InputMode::Raw,
+                    "raw",
+                    "u in volts and T in °C as they are, like MATLAB (T dominates distances)",
+                ),
+            ] {
+                if ui
+                    .radio(s.inputs == mode, label)
+                    .on_hover_text(hint)
+                    .clicked()
+                    && s.inputs != mode
+                {
+                    s.inputs = mode;
+                    note(Some(true));
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("target");
+            for t in Target::ALL {
+                let hint = match t {
+                    Target::Error => "Learn Δω = f(u, T) and compensate ω̂ = ω_c + Δω̂ (the paper)",
+                    Target::Rate => "Learn ω = f(u, T) directly",
+                };
+                if ui
+                    .radio(s.target == t, t.label())
+                    .on_hover_text(hint)
+                    .clicked()
+                    && s.target != t
+                {
+                    s.target = t;
+                    note(Some(true));
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            if ui
+                .button("Paper's settings")
+                .on_hover_text(format!("Spread {PAPER_SPREAD}, goal {PAPER_GOAL:e} (paper section 4.4). The paper does not say how it scaled its inputs, so they need not transfer."))
+                .clicked()
+            {
+                s.spread = PAPER_SPREAD;
+                s.goal = PAPER_GOAL;
+                note(Some(true));
+            }
+        });
+        if let Some(immediate) = change
+            && s != self.model.settings
+        {
+            self.push(Command::SetModel(s, immediate));
+        }
+        ui.separator();
+        self.training_status_ui(ui, palette);
+    }
+
+    /// Neurons, MSE, timing of the current model, or the running job's progress.
+    fn training_status_ui(&mut self, ui: &mut Ui, palette: Palette) {
+        if let Some(job) = &self.model.job {
+            let st = job.worker.status();
+            ui.add(egui::ProgressBar::new(st.progress.and_then(|p| p.fraction()).unwrap_or(0.0) as f32).text(st.message));
+        }
+        match &self.model.trained {
+            Some(t) => {
+                let tr = t.model.training();
+                ui.label(
+                    RichText::new(format!(
+                        "{} neurons, training MSE {:.3e} (deg/s)²",
+                        t.model.neurons(),
+                        tr.train_mse
+                    ))
+                    .color(palette.ok),
+                );
+                ui.label(format!(
+                    "stopped: {:?}; trained in {:.1} ms",
+                    tr.stop, t.elapsed_ms
+                ));
+                if let Some(ms) = self.model.latency_ms {
+                    ui.label(
+                        RichText::new(format!("change to results shown: {ms:.0} ms"))
+                            .color(palette.weak),
+                    )
+                    .on_hover_text(
+                        "From the last settings change (or slider release) to the new results, ms",
+                    );
+                }
+            }
+            None if self.model.job.is_none() => {
+                ui.label(
+                    RichText::new("No model yet: the sets are not ready (see Split)")
+                        .color(palette.weak),
+                );
+            }
+            None => {}
+        }
+    }
+
+    /// Central view of the Model step: MSE against neurons (live while training).
+    pub(crate) fn model_view_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        let live = self.model.job.as_ref().map(|j| j.worker.status().series);
+        let history: Vec<[f64; 2]> = match (&live, &self.model.trained) {
+            (Some(series), _) if !series.is_empty() => series.clone(),
+            (_, Some(t)) => t
+                .model
+                .training()
+                .mse_history
+                .iter()
+                .enumerate()
+                .map(|(k, &m)| [k as f64, m])
+                .collect(),
+            _ => Vec::new(),
+        };
+        let goal = self.model.settings.goal;
+        let log: Vec<[f64; 2]> = history
+            .iter()
+            .filter(|p| p[1] > 0.0)
+            .map(|p| [p[0], p[1].log10()])
+            .collect();
+        let height = (ui.available_height() * 0.5).max(200.0);
+        Figure {
+            id: "mse_neurons",
+            title: "Training MSE against neurons",
+            x: "neurons",
+            y: "log10 MSE [(deg/s)²]",
+            height,
+            ..Figure::default()
+        }
+        .show(ui, &mut self.plots, |p| {
+            p.line(
+                Line::new("training MSE", PlotPoints::from(log))
+                    .color(palette.model)
+                    .width(2.0),
+            );
+            if goal > 0.0 {
+                p.add(egui_plot::HLine::new("goal", goal.log10()).color(palette.warning));
+            }
+        });
+    }
+}

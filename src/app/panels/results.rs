@@ -1,0 +1,149 @@
+//! The Results step: the paper's figures (one or two at a time, chosen in the side
+//! panel) and, beside them, the before/after table and the scale-factor figures.
+
+use egui::{RichText, Ui};
+
+use crate::app::plots::{map, paper};
+use crate::app::theme::Palette;
+use crate::app::view::ResultsFigure;
+use crate::app::workbench::WorkbenchApp;
+use crate::points::SetRole;
+
+impl WorkbenchApp {
+    /// Side panel of the Results step: which figure, which temperature.
+    pub(crate) fn results_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        ui.label(RichText::new("Figure").strong());
+        for f in ResultsFigure::ALL {
+            ui.radio_value(&mut self.view.figure, f, f.label())
+                .on_hover_text(f.hint());
+        }
+        if let Some(t) = &self.model.trained {
+            if self.view.figure == ResultsFigure::Output {
+                ui.separator();
+                ui.label("Temperature of Figs. 6–7")
+                    .on_hover_text("The chamber temperature whose points Figs. 6 and 7 show");
+                let temps = &t.points.temps_c;
+                self.view.group = self.view.group.min(temps.len().saturating_sub(1));
+                egui::ComboBox::new("fig67_temp", "temperature")
+                    .selected_text(format!(
+                        "{:.1} °C",
+                        temps.get(self.view.group).copied().unwrap_or(f64::NAN)
+                    ))
+                    .show_ui(ui, |ui| {
+                        for (g, t) in temps.iter().enumerate() {
+                            ui.selectable_value(&mut self.view.group, g, format!("{t:.1} °C"));
+                        }
+                    });
+            }
+            ui.separator();
+            let s = &t.settings;
+            ui.label(
+                RichText::new(format!(
+                    "Model: {} neurons, spread {}, goal {:.1e} (deg/s)², {} inputs, target {}",
+                    t.model.neurons(),
+                    s.spread,
+                    s.goal,
+                    s.inputs.as_str(),
+                    s.target.label()
+                ))
+                .color(palette.weak),
+            );
+            ui.label(
+                RichText::new(format!("Polynomial baseline: degree {}", t.poly.degree()))
+                    .color(palette.weak),
+            );
+        }
+        if let Some(e) = &self.model.error {
+            ui.label(
+                RichText::new(format!(
+                    "The last training failed; these results are from the previous model.\n{e}"
+                ))
+                .color(palette.error),
+            );
+        }
+        if let Some(Err(e)) = &self.points.split {
+            ui.label(
+                RichText::new(format!(
+                    "The sets cannot be made: {e}\nThe results shown are from the last good sets."
+                ))
+                .color(palette.error),
+            );
+        }
+    }
+
+    /// Central view of the Results step.
+    pub(crate) fn results_view_ui(&mut self, ui: &mut Ui) {
+        let palette = Palette::of(ui.ctx());
+        let Some(t) = &self.model.trained else {
+            let text = if self.model.busy() {
+                "Training…"
+            } else {
+                "No trained model yet (see Split and Model)."
+            };
+            ui.label(RichText::new(text).color(palette.weak).size(16.0));
+            return;
+        };
+        let table_width = 470.0_f32.min(ui.available_width() * 0.45);
+        let figure_width = ui.available_width() - table_width - 12.0;
+        let full = ui.available_height() - 30.0;
+        ui.horizontal_top(|ui| {
+            ui.vertical(|ui| {
+                ui.set_width(figure_width);
+                let r = &t.points;
+                let half = full / 2.0 - 28.0;
+                match self.view.figure {
+                    ResultsFigure::Output => {
+                        paper::output_at_temperature(ui, &mut self.plots, r, self.view.group, half)
+                    }
+                    ResultsFigure::Error => {
+                        paper::error_per_temperature(
+                            ui,
+                            &mut self.plots,
+                            r,
+                            SetRole::Modelling,
+                            half,
+                        );
+                        paper::error_per_temperature(
+                            ui,
+                            &mut self.plots,
+                            r,
+                            SetRole::Verification,
+                            half,
+                        );
+                    }
+                    ResultsFigure::Fit => {
+                        paper::fitting_error(ui, &mut self.plots, r, half);
+                        paper::estimated_vs_actual(ui, &mut self.plots, r, half);
+                    }
+                    ResultsFigure::Residual => {
+                        paper::residual_after(ui, &mut self.plots, r, half);
+                        paper::error_per_temperature(
+                            ui,
+                            &mut self.plots,
+                            r,
+                            SetRole::Verification,
+                            half,
+                        );
+                    }
+                    ResultsFigure::Map => {
+                        if let Some(tex) = &self.model.map_texture {
+                            map::delta_map_ui(ui, &mut self.plots, &t.map, tex, r, full - 60.0);
+                        }
+                    }
+                }
+            });
+            ui.separator();
+            ui.vertical(|ui| {
+                ui.set_width(table_width);
+                egui::ScrollArea::vertical()
+                    .id_salt("results_side")
+                    .show(ui, |ui| {
+                        super::results_table::results_table_ui(ui, t, palette);
+                        ui.add_space(8.0);
+                        super::results_table::scale_factor_ui(ui, &self.points.scale_factor);
+                    });
+            });
+        });
+    }
+}
