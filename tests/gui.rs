@@ -13,12 +13,24 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use fogcal::app::results::table::ModelKind;
 use fogcal::app::session::RunKind;
-use fogcal::app::{PersistedState, Step, WorkbenchApp};
+use fogcal::app::{PersistedState, Step, ThemeChoice, WorkbenchApp};
 
 fn workbench() -> Harness<'static, WorkbenchApp> {
     Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .build_eframe(|cc| WorkbenchApp::with_state(&cc.egui_ctx, PersistedState::default()))
+}
+
+/// A workbench that renders (wgpu) for image snapshots, with the frame-time readout
+/// (which varies from run to run) hidden.
+fn rendering_workbench(theme: ThemeChoice) -> Harness<'static, WorkbenchApp> {
+    let mut state = PersistedState::default();
+    state.settings.show_frame_time = false;
+    state.settings.theme = theme;
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(move |cc| WorkbenchApp::with_state(&cc.egui_ctx, state))
 }
 
 /// Run frames until no background job is left (imports, training), at most a minute.
@@ -129,7 +141,21 @@ fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
 fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     let mut h = workbench();
     settle(&mut h);
-    let before = h.state().trained().map(|t| (t.model.neurons(), t.table.verification.of(ModelKind::RbfError).unwrap().stats.rms_dps)).unwrap();
+    let before = h
+        .state()
+        .trained()
+        .map(|t| {
+            (
+                t.model.neurons(),
+                t.table
+                    .verification
+                    .of(ModelKind::RbfError)
+                    .unwrap()
+                    .stats
+                    .rms_dps,
+            )
+        })
+        .unwrap();
     h.get_by_label("Model").click();
     h.run();
     let new_spread = h.state().model_settings().spread * 4.0;
@@ -138,7 +164,11 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     settle(&mut h);
     assert!((h.state().model_settings().spread - new_spread).abs() < 1e-9 * new_spread);
     let t = h.state().trained().unwrap();
-    assert_eq!(t.settings.spread, h.state().model_settings().spread, "the shown model is the new one");
+    assert_eq!(
+        t.settings.spread,
+        h.state().model_settings().spread,
+        "the shown model is the new one"
+    );
     let rbf = t.table.verification.of(ModelKind::RbfError).unwrap();
     let after = (t.model.neurons(), rbf.stats.rms_dps);
     let cell = format!("{:.4} ({:.1}%)", rbf.stats.rms_dps, rbf.reduction.rms_pct);
@@ -189,4 +219,20 @@ fn a_bad_file_shows_where_it_is_wrong_and_keeps_the_previous_data() {
         "{errors:?}"
     );
     assert_eq!(h.state().imported_rows(RunKind::Modelling), before);
+}
+
+#[test]
+fn snapshot_of_the_results_step_on_the_sample_session() {
+    let mut h = rendering_workbench(ThemeChoice::Dark);
+    settle(&mut h);
+    h.snapshot("results_dark");
+}
+
+#[test]
+fn snapshot_of_the_points_step_in_the_light_theme() {
+    let mut h = rendering_workbench(ThemeChoice::Light);
+    settle(&mut h);
+    h.get_by_label("Points").click();
+    h.run();
+    h.snapshot("points_light");
 }

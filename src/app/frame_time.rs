@@ -13,6 +13,8 @@ const WINDOW: usize = 120;
 pub struct FrameTimes {
     cpu_ms: VecDeque<f32>,
     layout_ms: VecDeque<f32>,
+    interval_ms: VecDeque<f32>,
+    last_start: Option<std::time::Instant>,
 }
 
 /// A summary of the recent frames.
@@ -26,12 +28,23 @@ pub struct FrameSummary {
     pub layout_mean_ms: f32,
     /// Number of frames summarised.
     pub frames: usize,
+    /// Median wall time between the starts of consecutive frames while the UI is
+    /// repainting continuously, ms (includes rendering and presenting).
+    pub interval_median_ms: f32,
 }
 
 impl FrameTimes {
     /// Record one frame: eframe's CPU time of the previous frame (None on the first
     /// frame and in tests), and this frame's layout time.
     pub fn record(&mut self, cpu_s: Option<f32>, layout: Duration) {
+        let now = std::time::Instant::now();
+        if let Some(t) = self.last_start.replace(now - layout) {
+            let gap = (now - layout).saturating_duration_since(t).as_secs_f32() * 1000.0;
+            // Pauses while nothing changes on screen are not frame times.
+            if gap < 500.0 {
+                push(&mut self.interval_ms, gap);
+            }
+        }
         if let Some(s) = cpu_s {
             push(&mut self.cpu_ms, s * 1000.0);
         }
@@ -51,6 +64,7 @@ impl FrameTimes {
             cpu_max_ms: source.iter().copied().fold(0.0, f32::max),
             layout_mean_ms: mean(&self.layout_ms),
             frames: source.len(),
+            interval_median_ms: median(&self.interval_ms),
         }
     }
 }
@@ -60,6 +74,12 @@ fn push(q: &mut VecDeque<f32>, v: f32) {
         q.pop_front();
     }
     q.push_back(v);
+}
+
+fn median(q: &VecDeque<f32>) -> f32 {
+    let mut v: Vec<f32> = q.iter().copied().collect();
+    v.sort_by(f32::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 fn mean(q: &VecDeque<f32>) -> f32 {

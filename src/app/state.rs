@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::session::file::SessionFile;
 use super::theme::ThemeChoice;
 
 /// The key under which the state is stored by eframe.
@@ -116,6 +117,9 @@ pub struct PersistedState {
     pub last_session: Option<PathBuf>,
     /// User settings.
     pub settings: Settings,
+    /// The session as it was when the workbench closed (reopened at start; the
+    /// bundled sample session when there is none).
+    pub session: Option<SessionFile>,
 }
 
 impl PersistedState {

@@ -83,7 +83,10 @@ impl WorkbenchApp {
             dialog: None,
             export: ExportState::default(),
         };
-        app.load_sample();
+        match app.state.session.take() {
+            Some(session) => app.apply_session(session),
+            None => app.load_sample(),
+        }
         app
     }
 
@@ -276,6 +279,7 @@ impl eframe::App for WorkbenchApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.state.session = Some(self.session_file());
         eframe::set_value(storage, STORAGE_KEY, &self.state);
     }
 }

@@ -136,6 +136,15 @@ impl WorkbenchApp {
                 return;
             }
         };
+        self.apply_session(s);
+        self.state.last_session = Some(path.to_path_buf());
+        self.state.remember(path);
+        self.notices
+            .info(Step::Data, format!("opened session {}", path.display()));
+    }
+
+    /// Take over a session's logs and settings and import its runs.
+    pub(crate) fn apply_session(&mut self, s: SessionFile) {
         self.points.plateau = s.plateau;
         self.points.nominal_choice = Some(s.nominal);
         self.points.split_settings = s.split;
@@ -147,10 +156,6 @@ impl WorkbenchApp {
             self.refresh_previews(k);
             self.start_import(k);
         }
-        self.state.last_session = Some(path.to_path_buf());
-        self.state.remember(path);
-        self.notices
-            .info(Step::Data, format!("opened session {}", path.display()));
     }
 
     /// Ask the renderer for the next frame and crop it to the plot `id`.

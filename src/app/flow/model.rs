@@ -3,6 +3,7 @@
 //! starts at once. A new job replaces (and so cancels) a running one, whose result is
 //! never looked at. A failed job leaves the last good model in place.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use egui::TextureHandle;
@@ -19,6 +20,8 @@ pub struct TrainJob {
     pub worker: Worker<Trained>,
     /// When the change that caused it was made.
     pub requested: Instant,
+    /// The generation of the sets it trains on.
+    pub generation: u64,
 }
 
 /// Settings, the running job and the last trained model.
@@ -64,7 +67,7 @@ impl WorkbenchApp {
             0.0
         };
         self.model.due_at = Some(now + delay);
-        self.model.requested.get_or_insert_with(Instant::now);
+        self.model.requested = Some(Instant::now());
         self.ctx
             .request_repaint_after(std::time::Duration::from_secs_f64(delay));
     }
@@ -84,8 +87,9 @@ impl WorkbenchApp {
         };
         match job.worker.poll() {
             Poll::Running => {}
-            Poll::Done(trained) => {
-                let requested = job.requested;
+            Poll::Done(mut trained) => {
+                let (requested, generation) = (job.requested, job.generation);
+                trained.sets_generation = generation;
                 self.model.job = None;
                 self.model.map_texture =
                     Some(crate::app::plots::map::texture(&self.ctx, &trained.map));
@@ -118,6 +122,12 @@ impl WorkbenchApp {
             verification: sets.split.verification.clone(),
             nominal,
             settings: self.model.settings,
+            poly: self
+                .model
+                .trained
+                .as_ref()
+                .filter(|t| t.sets_generation == self.points.generation)
+                .map(|t| Arc::clone(&t.poly)),
         };
         let ctx = self.ctx.clone();
         let worker = Worker::spawn(
@@ -125,7 +135,11 @@ impl WorkbenchApp {
             move || ctx.request_repaint(),
             move |r, c| train(input, r, c),
         );
-        self.model.job = Some(TrainJob { worker, requested });
+        self.model.job = Some(TrainJob {
+            worker,
+            requested,
+            generation: self.points.generation,
+        });
     }
 
     /// New model settings; `immediate` on slider release or typed entry.

@@ -67,6 +67,9 @@ pub struct PointsState {
     pub nominal: Option<Result<NominalInUse, String>>,
     /// The split, or why it failed.
     pub split: Option<Result<SplitSets, String>>,
+    /// Counts every recomputation of the split (a model trained on an older
+    /// generation was trained on other sets).
+    pub generation: u64,
     /// Scale-factor figures of the modelling run, or why there are none.
     pub scale_factor: Option<Result<ScaleFactorReport, String>>,
 }
@@ -161,6 +164,7 @@ impl WorkbenchApp {
             .points
             .run(RunKind::Verification)
             .map(|r| r.points.clone());
+        self.points.generation += 1;
         let settings = &self.points.split_settings;
         self.points.split = m.map(|m| {
             let mut pool = match (&settings.strategy, v) {

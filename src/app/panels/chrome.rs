@@ -100,16 +100,23 @@ impl WorkbenchApp {
                 let s = self.frame_times.summary();
                 ui.label(
                     RichText::new(format!(
-                        "frame {:.1} ms (max {:.1})",
-                        s.cpu_mean_ms, s.cpu_max_ms
+                        "frame {:.1} ms CPU (max {:.1}), {:.0} fps",
+                        s.cpu_mean_ms,
+                        s.cpu_max_ms,
+                        if s.interval_median_ms > 0.0 {
+                            1000.0 / s.interval_median_ms
+                        } else {
+                            0.0
+                        }
                     ))
                     .monospace()
                     .color(palette.weak),
                 )
                 .on_hover_text(format!(
                     "CPU time per frame over the last {} frames (layout, tessellation, \
-                     rendering; vsync excluded). Layout alone: {:.2} ms.",
-                    s.frames, s.layout_mean_ms
+                     rendering; vsync excluded). Layout alone: {:.2} ms. Median time \
+                     between frames while repainting: {:.1} ms.",
+                    s.frames, s.layout_mean_ms, s.interval_median_ms
                 ));
                 ui.separator();
             }

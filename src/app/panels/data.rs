@@ -45,47 +45,52 @@ impl WorkbenchApp {
             LogKind::Turntable => "time, commanded rate, measured rate, gyro voltage u (and T)",
             LogKind::Thermostat => "time and chamber temperature, same clock as the turntable",
         };
-        ui.label(log.label()).on_hover_text(hint);
         ui.horizontal(|ui| {
-            let text = self.data.path_text.entry(slot).or_default();
-            let edit = egui::TextEdit::singleline(text)
-                .hint_text("path to a CSV log")
-                .desired_width(ui.available_width() - 150.0);
-            let response = ui.add(edit).on_hover_text(hint);
-            if response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-                let t = text.trim();
-                let source = (!t.is_empty()).then(|| SourceSpec::File(t.into()));
-                self.push(Command::SetSource(slot, source));
-            }
-            let browsing = self.dialog.is_some();
-            if ui
-                .add_enabled(!browsing, egui::Button::new("Browse…"))
-                .on_hover_text("Open the desktop's file dialog (Ctrl+O)")
-                .clicked()
-            {
-                self.push(Command::Browse(Purpose::Log(slot)));
-            }
-            ui.menu_button("Recent", |ui| {
-                if self.state.recent_files.is_empty() {
-                    ui.label("No recent files");
+            ui.label(log.label()).on_hover_text(hint);
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let has = self.data.specs[run.index()].source(log).is_some();
+                if log == LogKind::Thermostat
+                    && has
+                    && ui
+                        .small_button("×")
+                        .on_hover_text(
+                            "Use no thermostat log (the turntable log's own temperature)",
+                        )
+                        .clicked()
+                {
+                    self.push(Command::SetSource(slot, None));
                 }
-                for p in self.state.recent_files.clone() {
-                    if ui.button(p.display().to_string()).clicked() {
-                        self.push(Command::SetSource(slot, Some(SourceSpec::File(p))));
+                ui.menu_button("Recent", |ui| {
+                    if self.state.recent_files.is_empty() {
+                        ui.label("No recent files");
                     }
+                    for p in self.state.recent_files.clone() {
+                        if ui.button(p.display().to_string()).clicked() {
+                            self.push(Command::SetSource(slot, Some(SourceSpec::File(p))));
+                        }
+                    }
+                });
+                if ui
+                    .add_enabled(self.dialog.is_none(), egui::Button::new("Browse…"))
+                    .on_hover_text(
+                        "Open the desktop's file dialog (Ctrl+O for the modelling turntable log)",
+                    )
+                    .clicked()
+                {
+                    self.push(Command::Browse(Purpose::Log(slot)));
                 }
             });
-            let has = self.data.specs[run.index()].source(log).is_some();
-            if log == LogKind::Thermostat
-                && has
-                && ui
-                    .small_button("×")
-                    .on_hover_text("Use no thermostat log (the turntable log's own temperature)")
-                    .clicked()
-            {
-                self.push(Command::SetSource(slot, None));
-            }
         });
+        let text = self.data.path_text.entry(slot).or_default();
+        let edit = egui::TextEdit::singleline(text)
+            .hint_text("path to a CSV log, then Enter")
+            .desired_width(f32::INFINITY);
+        let response = ui.add(edit).on_hover_text(hint);
+        if response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+            let t = text.trim();
+            let source = (!t.is_empty()).then(|| SourceSpec::File(t.into()));
+            self.push(Command::SetSource(slot, source));
+        }
     }
 
     /// Import progress and cancel, or what the last import read.

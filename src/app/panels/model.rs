@@ -130,10 +130,13 @@ impl WorkbenchApp {
                 note(Some(true));
             }
         });
-        if let Some(immediate) = change
-            && s != self.model.settings
-        {
-            self.push(Command::SetModel(s, immediate));
+        match change {
+            Some(immediate) if s != self.model.settings => {
+                self.push(Command::SetModel(s, immediate))
+            }
+            // Released after dragging: start the debounced retrain now.
+            Some(true) if self.model.due_at.is_some() => self.push(Command::SetModel(s, true)),
+            _ => {}
         }
         ui.separator();
         self.training_status_ui(ui, palette);
@@ -156,10 +159,15 @@ impl WorkbenchApp {
                     ))
                     .color(palette.ok),
                 );
-                ui.label(format!(
-                    "stopped: {:?}; trained in {:.1} ms",
-                    tr.stop, t.elapsed_ms
-                ));
+                let [a, b, c, d] = t.parts_ms;
+                ui.label(format!("stopped: {:?}; job {:.1} ms", tr.stop, t.elapsed_ms))
+                    .on_hover_text("Wall time of the training job: the chosen model, the comparison models, the table and the Δω map");
+                ui.label(
+                    RichText::new(format!(
+                        "model {a:.1} ms, other target {b:.1} ms, polynomial {c:.1} ms, table and map {d:.1} ms"
+                    ))
+                    .color(palette.weak),
+                );
                 if let Some(ms) = self.model.latency_ms {
                     ui.label(
                         RichText::new(format!("change to results shown: {ms:.0} ms"))

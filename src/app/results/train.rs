@@ -2,6 +2,7 @@
 //! model of the chosen target, the other target's model and the polynomial baseline
 //! for the comparison table, and everything the Results step draws.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::app::session::settings::{ModelSettings, Target};
@@ -20,7 +21,7 @@ pub const POLY_MAX_DEGREE: usize = 8;
 /// Folds of the polynomial degree choice.
 pub const POLY_FOLDS: usize = 5;
 /// Grid of the Δω map, cells in u and in T.
-pub const MAP_CELLS: [usize; 2] = [160, 90];
+pub const MAP_CELLS: [usize; 2] = [80, 48];
 
 /// What a training job needs.
 #[derive(Clone, Debug)]
@@ -35,6 +36,9 @@ pub struct TrainInput {
     pub nominal: Nominal,
     /// RBF settings.
     pub settings: ModelSettings,
+    /// The polynomial baseline when it is already fitted on these sets (it does not
+    /// depend on the RBF settings).
+    pub poly: Option<Arc<PolyModel>>,
 }
 
 /// A trained model and everything shown about it.
@@ -46,7 +50,7 @@ pub struct Trained {
     /// The RBF network of the other target (for the comparison).
     pub other: RbfModel,
     /// The polynomial baseline on Δω, degree chosen by cross-validation.
-    pub poly: PolyModel,
+    pub poly: Arc<PolyModel>,
     /// The K0, u0 it was trained with.
     pub nominal: Nominal,
     /// Before/after statistics.
@@ -57,6 +61,10 @@ pub struct Trained {
     pub map: DeltaMap,
     /// Wall time of the whole job, ms.
     pub elapsed_ms: f64,
+    /// Which generation of the sets it was trained on (set by the workbench).
+    pub sets_generation: u64,
+    /// Wall time of its parts, ms: chosen model, other model, polynomial, table and map.
+    pub parts_ms: [f64; 4],
 }
 
 impl Trained {
@@ -96,6 +104,14 @@ fn compensated(
     }
 }
 
+/// The polynomial baseline on Δω, its degree chosen by cross-validation.
+fn fit_poly(m: &[&CalibrationPoint], delta: &[f64]) -> anyhow::Result<PolyModel> {
+    let xy: Vec<[f64; 2]> = m.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
+    let max_degree = POLY_MAX_DEGREE.min(m.len().saturating_sub(1));
+    let degree = choose_degree(&xy, delta, max_degree, POLY_FOLDS.min(m.len()))?.degree;
+    Ok(PolyParams::new(degree).fit(&xy, delta)?)
+}
+
 /// Train and evaluate; `reporter` gets neurons and MSE after every neuron of the
 /// chosen target's network, and the MSE-against-neurons curve.
 pub fn train(
@@ -110,6 +126,7 @@ pub fn train(
         verification,
         nominal,
         settings,
+        poly,
     } = input;
     let m: Vec<&CalibrationPoint> = modelling.iter().map(|&i| &pool[i]).collect();
     let inputs: Vec<Input> = m
@@ -139,12 +156,15 @@ pub fn train(
         },
         cancel,
     )?;
+    let t_primary = started.elapsed().as_secs_f64() * 1e3;
     reporter.message("training the comparison models");
     let other = params.fit(&inputs, other_t, |_| {}, cancel)?;
-    let xy: Vec<[f64; 2]> = m.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
-    let max_degree = POLY_MAX_DEGREE.min(m.len().saturating_sub(1));
-    let degree = choose_degree(&xy, &delta, max_degree, POLY_FOLDS.min(m.len()))?.degree;
-    let poly = PolyParams::new(degree).fit(&xy, &delta)?;
+    let t_other = started.elapsed().as_secs_f64() * 1e3;
+    let poly = match poly {
+        Some(p) => p,
+        None => Arc::new(fit_poly(&m, &delta)?),
+    };
+    let t_poly = started.elapsed().as_secs_f64() * 1e3;
     let est = |kind, p: &CalibrationPoint| {
         compensated(kind, &settings, &model, &other, &poly, nominal, p)
     };
@@ -165,6 +185,7 @@ pub fn train(
             Target::Rate => model.predict(u, t) - nominal.omega_c_dps(u),
         },
     );
+    let elapsed_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(Trained {
         settings,
         model,
@@ -174,6 +195,13 @@ pub fn train(
         table,
         points,
         map,
-        elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        elapsed_ms,
+        sets_generation: 0,
+        parts_ms: [
+            t_primary,
+            t_other - t_primary,
+            t_poly - t_other,
+            elapsed_ms - t_poly,
+        ],
     })
 }
