@@ -27,8 +27,14 @@ fn rendering_workbench(theme: ThemeChoice) -> Harness<'static, WorkbenchApp> {
     let mut state = PersistedState::default();
     state.settings.show_frame_time = false;
     state.settings.theme = theme;
+    let egui_theme = match theme {
+        ThemeChoice::Light => egui::Theme::Light,
+        _ => egui::Theme::Dark,
+    };
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
+        .with_theme(egui_theme)
+        .with_render_cursor(false)
         .wgpu()
         .build_eframe(move |cc| WorkbenchApp::with_state(&cc.egui_ctx, state))
 }
@@ -107,6 +113,7 @@ fn every_step_lays_out_on_the_sample_session() {
         "Figs. 10–11: fitting error, estimate",
         "Fig. 12: residual after compensation",
         "Map of the learned Δω over (u, T)",
+        "Scale-factor figures",
     ] {
         h.get_by_label(page).click();
         h.run();
@@ -171,12 +178,14 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     );
     let rbf = t.table.verification.of(ModelKind::RbfError).unwrap();
     let after = (t.model.neurons(), rbf.stats.rms_dps);
-    let cell = format!("{:.4} ({:.1}%)", rbf.stats.rms_dps, rbf.reduction.rms_pct);
+    let cells = [format!("{:.4}", rbf.stats.rms_dps), format!("{:.1}%", rbf.reduction.rms_pct)];
     assert_ne!(after.0, before.0, "neurons {after:?} vs {before:?}");
     assert_ne!(after.1, before.1);
     h.get_by_label("Results").click();
     h.run();
-    h.get_by_label(&cell);
+    for cell in cells {
+        assert!(h.query_all_by_label(&cell).count() >= 1, "the table shows {cell}");
+    }
 }
 
 #[test]

@@ -8,6 +8,8 @@ use super::session::RunKind;
 pub struct ViewState {
     /// The run shown in the Points step's raw-log plot.
     pub points_run: RunKind,
+    /// The sweep (chamber temperature) shown, or the whole log.
+    pub sweep: Option<usize>,
     /// The figure page of the Results step.
     pub figure: ResultsFigure,
     /// The temperature group of Figs. 6–7.
@@ -18,6 +20,7 @@ impl Default for ViewState {
     fn default() -> Self {
         Self {
             points_run: RunKind::Modelling,
+            sweep: Some(5),
             figure: ResultsFigure::Error,
             group: 5,
         }
@@ -37,16 +40,19 @@ pub enum ResultsFigure {
     Residual,
     /// The learned Δω over (u, T).
     Map,
+    /// Scale factor, bias, nonlinearity, asymmetry per temperature.
+    ScaleFactor,
 }
 
 impl ResultsFigure {
     /// Every page, in the paper's order.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 6] = [
         Self::Output,
         Self::Error,
         Self::Fit,
         Self::Residual,
         Self::Map,
+        Self::ScaleFactor,
     ];
 
     /// Label in the chooser.
@@ -57,6 +63,7 @@ impl ResultsFigure {
             Self::Fit => "Figs. 10–11: fitting error, estimate",
             Self::Residual => "Fig. 12: residual after compensation",
             Self::Map => "Map of the learned Δω over (u, T)",
+            Self::ScaleFactor => "Scale-factor figures",
         }
     }
 
@@ -77,6 +84,9 @@ impl ResultsFigure {
             }
             Self::Map => {
                 "The model's Δω̂ over the (u, T) plane the data covers, with the calibration points"
+            }
+            Self::ScaleFactor => {
+                "Least-squares scale factor, bias, nonlinearity and asymmetry of the modelling run per temperature, and their temperature coefficients (IEEE Std 952 terms)"
             }
         }
     }

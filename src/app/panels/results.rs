@@ -62,6 +62,10 @@ impl WorkbenchApp {
                 .color(palette.error),
             );
         }
+        if let Some(t) = &self.model.trained {
+            ui.separator();
+            super::results_table::results_table_ui(ui, t, palette);
+        }
         if let Some(Err(e)) = &self.points.split {
             ui.label(
                 RichText::new(format!(
@@ -84,66 +88,38 @@ impl WorkbenchApp {
             ui.label(RichText::new(text).color(palette.weak).size(16.0));
             return;
         };
-        let table_width = 470.0_f32.min(ui.available_width() * 0.45);
-        let figure_width = ui.available_width() - table_width - 12.0;
         let full = ui.available_height() - 30.0;
-        ui.horizontal_top(|ui| {
-            ui.vertical(|ui| {
-                ui.set_width(figure_width);
-                let r = &t.points;
-                let half = full / 2.0 - 28.0;
-                match self.view.figure {
-                    ResultsFigure::Output => {
-                        paper::output_at_temperature(ui, &mut self.plots, r, self.view.group, half)
-                    }
-                    ResultsFigure::Error => {
-                        paper::error_per_temperature(
-                            ui,
-                            &mut self.plots,
-                            r,
-                            SetRole::Modelling,
-                            half,
-                        );
-                        paper::error_per_temperature(
-                            ui,
-                            &mut self.plots,
-                            r,
-                            SetRole::Verification,
-                            half,
-                        );
-                    }
-                    ResultsFigure::Fit => {
-                        paper::fitting_error(ui, &mut self.plots, r, half);
-                        paper::estimated_vs_actual(ui, &mut self.plots, r, half);
-                    }
-                    ResultsFigure::Residual => {
-                        paper::residual_after(ui, &mut self.plots, r, half);
-                        paper::error_per_temperature(
-                            ui,
-                            &mut self.plots,
-                            r,
-                            SetRole::Verification,
-                            half,
-                        );
-                    }
-                    ResultsFigure::Map => {
-                        if let Some(tex) = &self.model.map_texture {
-                            map::delta_map_ui(ui, &mut self.plots, &t.map, tex, r, full - 60.0);
-                        }
-                    }
+        let half = full / 2.0 - 28.0;
+        let r = &t.points;
+        match self.view.figure {
+            ResultsFigure::Output => {
+                paper::output_at_temperature(ui, &mut self.plots, r, self.view.group, half)
+            }
+            ResultsFigure::Error => {
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Modelling, half);
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, half);
+            }
+            ResultsFigure::Fit => {
+                paper::fitting_error(ui, &mut self.plots, r, half);
+                paper::estimated_vs_actual(ui, &mut self.plots, r, half);
+            }
+            ResultsFigure::Residual => {
+                paper::residual_after(ui, &mut self.plots, r, half);
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, half);
+            }
+            ResultsFigure::Map => {
+                if let Some(tex) = &self.model.map_texture {
+                    map::delta_map_ui(ui, &mut self.plots, &t.map, tex, r, full - 60.0);
                 }
-            });
-            ui.separator();
-            ui.vertical(|ui| {
-                ui.set_width(table_width);
-                egui::ScrollArea::vertical()
-                    .id_salt("results_side")
-                    .show(ui, |ui| {
-                        super::results_table::results_table_ui(ui, t, palette);
-                        ui.add_space(8.0);
-                        super::results_table::scale_factor_ui(ui, &self.points.scale_factor);
-                    });
-            });
-        });
+            }
+            ResultsFigure::ScaleFactor => {
+                super::results_table::scale_factor_ui(
+                    ui,
+                    &mut self.plots,
+                    &self.points.scale_factor,
+                    half,
+                );
+            }
+        }
     }
 }

@@ -7,12 +7,15 @@ use egui::{RichText, Ui};
 use crate::app::results::table::{ModelKind, SetFigures};
 use crate::app::results::train::Trained;
 use crate::app::theme::Palette;
+use egui_plot::{Line, PlotPoints, Points};
+
+use crate::app::plots::figure::{Figure, PlotRegistry};
 use crate::calib::{ErrorStats, ScaleFactorReport};
 
 /// The table of both sets.
 pub fn results_table_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
-    ui.label(RichText::new("Rate error before and after compensation [deg/s]").strong())
-        .on_hover_text("Max, min and RMS of the rate error (the paper's section 4.6); in brackets the reduction from before compensation, %");
+    ui.label(RichText::new("Rate error before/after compensation [deg/s]").strong())
+        .on_hover_text("Max, min and RMS of the rate error (the paper's section 4.6); below each, the reduction from before compensation, %");
     for (name, set, colour) in [
         ("Modelling set", &t.table.modelling, palette.modelling),
         (
@@ -33,6 +36,7 @@ pub fn results_table_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
 
 /// One set: rows before + one per model, columns max / min / RMS.
 fn set_grid(ui: &mut Ui, id: &str, set: &SetFigures, palette: Palette) {
+    ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
     egui::Grid::new(("results", id))
         .striped(true)
         .num_columns(4)
@@ -62,28 +66,41 @@ fn set_grid(ui: &mut Ui, id: &str, set: &SetFigures, palette: Palette) {
         });
 }
 
-/// Three cells: max, min, RMS, each with its reduction.
+/// Three cells: max, min, RMS, each with its reduction below it.
 fn stats_cells(ui: &mut Ui, s: &ErrorStats, reduction: Option<[f64; 3]>, palette: Palette) {
     for (k, v) in [s.max_dps, s.min_dps, s.rms_dps].into_iter().enumerate() {
-        let text = match reduction {
-            Some(r) => format!("{v:.4} ({:.1}%)", r[k]),
-            None => format!("{v:.3}"),
-        };
-        let colour = match reduction {
-            Some(r) if r[k] < 0.0 => palette.error,
-            _ => ui.visuals().text_color(),
-        };
-        ui.label(RichText::new(text).monospace().color(colour));
+        ui.vertical(|ui| {
+            ui.spacing_mut().item_spacing.y = 0.0;
+            match reduction {
+                Some(r) => {
+                    ui.label(RichText::new(format!("{v:.4}")).monospace());
+                    let colour = if r[k] < 0.0 {
+                        palette.error
+                    } else {
+                        palette.ok
+                    };
+                    ui.label(RichText::new(format!("{:.1}%", r[k])).small().color(colour))
+                        .on_hover_text(
+                            "Reduction from before compensation: 100·(|before| − |after|)/|before|",
+                        );
+                }
+                None => {
+                    ui.label(RichText::new(format!("{v:.3}")).monospace());
+                }
+            }
+        });
     }
 }
 
-/// Scale-factor figures of the modelling run (IEEE 952 terms).
-pub fn scale_factor_ui(ui: &mut Ui, report: &Option<Result<ScaleFactorReport, String>>) {
+/// Scale-factor figures of the modelling run (IEEE 952 terms): K and bias against
+/// temperature, and the table per temperature.
+pub fn scale_factor_ui(
+    ui: &mut Ui,
+    plots: &mut PlotRegistry,
+    report: &Option<Result<ScaleFactorReport, String>>,
+    height: f32,
+) {
     let palette = Palette::of(ui.ctx());
-    ui.label(RichText::new("Scale factor of the modelling run").strong())
-        .on_hover_text(
-            "Least-squares straight line u = b + K·ω per temperature (IEEE Std 952 terms)",
-        );
     let report = match report {
         Some(Ok(r)) => r,
         Some(Err(e)) => {
@@ -92,49 +109,102 @@ pub fn scale_factor_ui(ui: &mut Ui, report: &Option<Result<ScaleFactorReport, St
         }
         None => return,
     };
+    let per_t = &report.per_temperature;
+    let k: Vec<[f64; 2]> = per_t
+        .iter()
+        .map(|s| [s.temp_c, s.scale_factor_v_per_dps * 1e3])
+        .collect();
+    let bias: Vec<[f64; 2]> = per_t.iter().map(|s| [s.temp_c, s.bias_dps]).collect();
+    let plot_height = (height * 0.8).max(140.0);
+    ui.columns(2, |cols| {
+        Figure {
+            id: "sf_k",
+            title: "Scale factor K against temperature",
+            x: "T [°C]",
+            y: "K [mV/(deg/s)]",
+            height: plot_height,
+            ..Figure::default()
+        }
+        .show(&mut cols[0], plots, |p| {
+            p.line(Line::new("K", PlotPoints::from(k.clone())).color(palette.modelling));
+            p.points(
+                Points::new("K", PlotPoints::from(k))
+                    .color(palette.modelling)
+                    .radius(3.0),
+            );
+        });
+        Figure {
+            id: "sf_bias",
+            title: "Bias against temperature",
+            x: "T [°C]",
+            y: "bias b/K [deg/s]",
+            height: plot_height,
+            ..Figure::default()
+        }
+        .show(&mut cols[1], plots, |p| {
+            p.line(Line::new("bias", PlotPoints::from(bias.clone())).color(palette.verification));
+            p.points(
+                Points::new("bias", PlotPoints::from(bias))
+                    .color(palette.verification)
+                    .radius(3.0),
+            );
+        });
+    });
+    ui.add_space(6.0);
+    ui.label(RichText::new("Per temperature (least-squares line u = b + K·ω)").strong());
     egui::Grid::new("scale_factor")
         .striped(true)
-        .num_columns(5)
-        .spacing([12.0, 3.0])
+        .num_columns(6)
+        .spacing([18.0, 3.0])
         .show(ui, |ui| {
             for (h, hint) in [
                 ("T [°C]", "Mean temperature of the group, °C"),
                 ("K [mV/(deg/s)]", "Least-squares scale factor, mV per deg/s"),
+                ("bias [mV]", "Zero-rate output b of the fitted line, mV"),
+                ("bias [deg/s]", "The bias as an input rate b/K, deg/s"),
                 (
-                    "bias [deg/s]",
-                    "Zero-rate output of the fitted line as an input rate b/K, deg/s",
-                ),
-                (
-                    "nonlin. [ppm]",
+                    "nonlinearity [ppm]",
                     "Max |residual| of the straight line over the full-scale output span, ppm",
                 ),
                 (
-                    "asym. [ppm]",
-                    "(K₊ − K₋)/K: scale factors of positive and negative rates, ppm",
+                    "asymmetry [ppm]",
+                    "(K+ − K−)/K: scale factors fitted on positive and on negative rates, ppm",
                 ),
             ] {
                 ui.label(RichText::new(h).strong()).on_hover_text(hint);
             }
             ui.end_row();
-            for s in &report.per_temperature {
+            for s in per_t {
                 ui.label(format!("{:.1}", s.temp_c));
-                ui.label(
-                    RichText::new(format!("{:.4}", s.scale_factor_v_per_dps * 1e3)).monospace(),
-                );
-                ui.label(RichText::new(format!("{:+.3}", s.bias_dps)).monospace());
-                ui.label(RichText::new(format!("{:.0}", s.nonlinearity_ppm)).monospace());
-                ui.label(
-                    RichText::new(s.asymmetry_ppm.map_or("—".into(), |a| format!("{a:+.0}")))
-                        .monospace(),
-                );
+                for text in [
+                    format!("{:.4}", s.scale_factor_v_per_dps * 1e3),
+                    format!("{:+.3}", s.bias_v * 1e3),
+                    format!("{:+.3}", s.bias_dps),
+                    format!("{:.0}", s.nonlinearity_ppm),
+                    s.asymmetry_ppm.map_or("—".into(), |a| format!("{a:+.0}")),
+                ] {
+                    ui.label(RichText::new(text).monospace());
+                }
                 ui.end_row();
             }
         });
     if let Some(c) = &report.coefficients {
+        ui.add_space(4.0);
         ui.label(format!(
-                "Temperature coefficients: bias {:+.4} (deg/s)/°C, scale factor {:+.1} ppm/°C",
-                c.bias_dps_per_c, c.scale_factor_ppm_per_c
+            "Temperature coefficients: bias {:+.4} (deg/s)/°C ({:+.4} mV/°C), scale factor {:+.1} ppm/°C",
+            c.bias_dps_per_c,
+            c.bias_v_per_c * 1e3,
+            c.scale_factor_ppm_per_c
+        ))
+        .on_hover_text("Slopes of straight lines fitted to the per-temperature bias and scale factor against temperature");
+    }
+    if !report.skipped_temps_c.is_empty() {
+        ui.label(
+            RichText::new(format!(
+                "Not fitted (fewer than two rates): {:?} °C",
+                report.skipped_temps_c
             ))
-            .on_hover_text("Slopes of straight lines fitted to the per-temperature bias and scale factor against temperature");
+            .color(palette.warning),
+        );
     }
 }

@@ -14,7 +14,7 @@ pub struct PlotRegistry {
     /// The id of the plot the pointer was last over.
     current: Option<String>,
     /// Plots whose view should be reset on the next frame.
-    reset: Vec<String>,
+    pub reset: Vec<String>,
     /// Plots the user asked to save as PNG this frame.
     png: Vec<String>,
 }
@@ -68,9 +68,11 @@ pub struct Figure<'s> {
     pub height: f32,
     /// Plots sharing this id pan and zoom together in x.
     pub link_x: Option<&'s str>,
-    /// The data's x range, kept in view when the plot fits itself to the data (the
-    /// items of a decimated log only cover what was visible).
-    pub x_range: Option<(f64, f64)>,
+    /// The x range shown at first and on reset (a decimated log's items only cover
+    /// what was visible, so the plot cannot fit itself to them).
+    pub x_bounds: Option<(f64, f64)>,
+    /// Show the legend.
+    pub legend: bool,
 }
 
 impl Default for Figure<'_> {
@@ -82,7 +84,8 @@ impl Default for Figure<'_> {
             y: "",
             height: super::super::theme::PLOT_HEIGHT,
             link_x: None,
-            x_range: None,
+            x_bounds: None,
+            legend: true,
         }
     }
 }
@@ -121,18 +124,20 @@ impl Figure<'_> {
             .height(self.height)
             .x_axis_label(self.x)
             .y_axis_label(self.y)
-            .legend(
+            .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
+        if self.legend {
+            plot = plot.legend(
                 Legend::default()
                     .position(Corner::LeftTop)
                     .follow_insertion_order(true),
-            )
-            .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
+            );
+        }
         if let Some(group) = self.link_x {
             plot = plot.link_axis(egui::Id::unique(group), [true, false]);
             plot = plot.link_cursor(egui::Id::unique(group), [true, false]);
         }
-        if let Some((lo, hi)) = self.x_range {
-            plot = plot.include_x(lo).include_x(hi);
+        if let Some((lo, hi)) = self.x_bounds.filter(|(lo, hi)| lo < hi) {
+            plot = plot.default_x_bounds(lo, hi);
         }
         if reset {
             plot = plot.reset();

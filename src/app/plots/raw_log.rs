@@ -30,11 +30,11 @@ pub fn raw_log_ui(
     registry: &mut PlotRegistry,
     run: &ImportedRun,
     points: Option<&RunPoints>,
+    x_bounds: Option<(f64, f64)>,
     height: f32,
 ) {
     let palette = Palette::of(ui.ctx());
     let times = &run.times_s;
-    let range = times.first().copied().zip(times.last().copied());
     let traces: [Trace; 3] = [
         (
             "raw_rate",
@@ -66,7 +66,8 @@ pub fn raw_log_ui(
             y,
             height,
             link_x: Some("raw_log"),
-            x_range: range,
+            x_bounds,
+            legend: false,
         }
         .show(ui, registry, |plot_ui| {
             shade_plateaus(plot_ui, points, palette);
@@ -126,7 +127,7 @@ fn shade_plateaus(plot_ui: &mut PlotUi<'_>, points: Option<&RunPoints>, palette:
             palette.warning.gamma_multiply(0.3)
         };
         plot_ui.add(
-            Span::new("plateaus (averaged)", p.t_start_s..=p.t_end_s)
+            Span::new("", p.t_start_s..=p.t_end_s)
                 .fill(fill)
                 .border_width(0.0),
         );

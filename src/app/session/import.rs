@@ -29,6 +29,9 @@ pub struct ImportedRun {
     pub samples: Vec<TurntableSample>,
     /// The sample times, s (a copy of `samples[i].time_s`, for plotting by slice).
     pub times_s: Vec<f64>,
+    /// Time spans of the log's sweeps, s: runs of samples with no pause longer than
+    /// [`SWEEP_GAP_S`] (one per chamber temperature in a session like the paper's).
+    pub sweeps: Vec<(f64, f64)>,
     /// SHA-256 of the turntable log's bytes, lowercase hex.
     pub turntable_sha256: String,
     /// SHA-256 of the thermostat log's bytes, lowercase hex.
@@ -69,16 +72,33 @@ pub fn import_run(
     reporter.message("checking file hashes");
     let turntable_sha256 = sha256_of(turntable)?;
     let thermostat_sha256 = spec.thermostat.as_ref().map(sha256_of).transpose()?;
-    let times_s = samples.iter().map(|s| s.time_s).collect();
+    let times_s: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
+    let sweeps = sweeps(&times_s);
     Ok(ImportedRun {
         spec,
         summary,
         thermostat,
         samples,
         times_s,
+        sweeps,
         turntable_sha256,
         thermostat_sha256,
     })
+}
+
+/// A pause in a turntable log longer than this separates two sweeps, s.
+pub const SWEEP_GAP_S: f64 = 60.0;
+
+/// The spans of the runs of `times_s` without a pause longer than [`SWEEP_GAP_S`].
+pub fn sweeps(times_s: &[f64]) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for &t in times_s {
+        match out.last_mut() {
+            Some(last) if t - last.1 <= SWEEP_GAP_S => last.1 = t,
+            _ => out.push((t, t)),
+        }
+    }
+    out
 }
 
 /// The first rows of one log of a run with the guessed column roles.
@@ -113,4 +133,16 @@ pub fn sha256_of(source: &SourceSpec) -> anyhow::Result<String> {
         SourceSpec::Sample(name) => Sha256::digest(super::sample::bytes(name).unwrap_or_default()),
     };
     Ok(digest.iter().map(|b| format!("{b:02x}")).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_pause_starts_a_new_sweep() {
+        let t = [0.0, 1.0, 2.0, 500.0, 501.0, 502.5];
+        assert_eq!(sweeps(&t), vec![(0.0, 2.0), (500.0, 502.5)]);
+        assert!(sweeps(&[]).is_empty());
+    }
 }
