@@ -178,13 +178,19 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     );
     let rbf = t.table.verification.of(ModelKind::RbfError).unwrap();
     let after = (t.model.neurons(), rbf.stats.rms_dps);
-    let cells = [format!("{:.4}", rbf.stats.rms_dps), format!("{:.1}%", rbf.reduction.rms_pct)];
+    let cells = [
+        format!("{:.4}", rbf.stats.rms_dps),
+        format!("{:.1}%", rbf.reduction.rms_pct),
+    ];
     assert_ne!(after.0, before.0, "neurons {after:?} vs {before:?}");
     assert_ne!(after.1, before.1);
     h.get_by_label("Results").click();
     h.run();
     for cell in cells {
-        assert!(h.query_all_by_label(&cell).count() >= 1, "the table shows {cell}");
+        assert!(
+            h.query_all_by_label(&cell).count() >= 1,
+            "the table shows {cell}"
+        );
     }
 }
 

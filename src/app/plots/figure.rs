@@ -98,7 +98,25 @@ impl Figure<'_> {
         registry: &mut PlotRegistry,
         build: impl FnOnce(&mut PlotUi<'_>) -> R,
     ) -> R {
-        let reset = registry.reset.iter().any(|r| r == self.id);
+        let inner = ui.vertical(|ui| {
+            self.header_ui(ui, registry);
+            let response = self.plot(registry).show(ui, build);
+            if response.response.hovered() {
+                registry.current = Some(self.id.to_owned());
+            }
+            response.inner
+        });
+        // The whole figure, title and axes included, is what a PNG of it shows.
+        registry.shown.push((
+            self.id.to_owned(),
+            self.title.to_owned(),
+            inner.response.rect,
+        ));
+        inner.inner
+    }
+
+    /// Title, "PNG" and "Reset view".
+    fn header_ui(&self, ui: &mut Ui, registry: &mut PlotRegistry) {
         ui.horizontal(|ui| {
             ui.label(RichText::new(self.title).strong());
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -119,11 +137,15 @@ impl Figure<'_> {
                 }
             });
         });
+    }
+
+    /// The configured plot (and consume a pending reset of it).
+    fn plot(&self, registry: &mut PlotRegistry) -> Plot<'static> {
         let (x, y) = (self.x.to_owned(), self.y.to_owned());
         let mut plot = Plot::new(self.id)
             .height(self.height)
-            .x_axis_label(self.x)
-            .y_axis_label(self.y)
+            .x_axis_label(self.x.to_owned())
+            .y_axis_label(self.y.to_owned())
             .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
         if self.legend {
             plot = plot.legend(
@@ -139,19 +161,11 @@ impl Figure<'_> {
         if let Some((lo, hi)) = self.x_bounds.filter(|(lo, hi)| lo < hi) {
             plot = plot.default_x_bounds(lo, hi);
         }
-        if reset {
+        if registry.reset.iter().any(|r| r == self.id) {
             plot = plot.reset();
             registry.reset.retain(|r| r != self.id);
         }
-        let response = plot.show(ui, build);
-        let rect = response.response.rect;
-        if response.response.hovered() {
-            registry.current = Some(self.id.to_owned());
-        }
-        registry
-            .shown
-            .push((self.id.to_owned(), self.title.to_owned(), rect));
-        response.inner
+        plot
     }
 }
 
