@@ -152,7 +152,8 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     h.run();
     // A goal the noisy sample data can reach, so that the neuron count depends on the
     // spread (with the paper's 5e-6 every point becomes a neuron).
-    h.get_by_role_and_label(Role::Slider, "goal").set_value_accesskit(1e-3);
+    h.get_by_role_and_label(Role::Slider, "goal")
+        .set_value_accesskit(1e-3);
     settle(&mut h);
     let before = h
         .state()
@@ -224,12 +225,6 @@ fn dropping_a_turntable_log_replaces_the_modelling_data() {
 fn a_bad_file_shows_where_it_is_wrong_and_keeps_the_previous_data() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = workbench();
-    settle(&mut h);
-    h.get_by_label("Model").click();
-    h.run();
-    // A goal the noisy sample data can reach, so that the neuron count depends on the
-    // spread (with the paper's 5e-6 every point becomes a neuron).
-    h.get_by_role_and_label(Role::Slider, "goal").set_value_accesskit(1e-3);
     settle(&mut h);
     let before = h.state().imported_rows(RunKind::Modelling);
     let text = std::fs::read_to_string("sample_data/modelling_turntable.csv").unwrap();
