@@ -77,13 +77,13 @@ impl ResultsFigure {
                 "Δω = ω − ω_c of the nominal calibration against ω, one curve per temperature, for the modelling and the verification set"
             }
             Self::Fit => {
-                "Residual ω − ω̂ of the model on the modelling set, and estimated against actual Δω at the verification points"
+                "Residual ω − ω_est of the model on the modelling set, and estimated against actual Δω at the verification points"
             }
             Self::Residual => {
-                "Residual ω − ω̂ on the verification set after compensation, beside the error before it"
+                "Residual ω − ω_est on the verification set after compensation, beside the error before it"
             }
             Self::Map => {
-                "The model's Δω̂ over the (u, T) plane the data covers, with the calibration points"
+                "The model's Δω_est over the (u, T) plane the data covers, with the calibration points"
             }
             Self::ScaleFactor => {
                 "Least-squares scale factor, bias, nonlinearity and asymmetry of the modelling run per temperature, and their temperature coefficients (IEEE Std 952 terms)"

@@ -105,7 +105,9 @@ impl WorkbenchApp {
             ui.label("target");
             for t in Target::ALL {
                 let hint = match t {
-                    Target::Error => "Learn Δω = f(u, T) and compensate ω̂ = ω_c + Δω̂ (the paper)",
+                    Target::Error => {
+                        "Learn Δω = f(u, T) and compensate ω_est = ω_c + Δω_est (the paper)"
+                    }
                     Target::Rate => "Learn ω = f(u, T) directly",
                 };
                 if ui

@@ -15,42 +15,42 @@ const COLUMNS: [Column<'static>; 8] = [
     Column {
         header: "#",
         hint: "Point number in time order",
-        width: 40.0,
+        width: 32.0,
     },
     Column {
         header: "T [°C]",
         hint: "Mean temperature over the plateau, °C",
-        width: 70.0,
+        width: 54.0,
     },
     Column {
         header: "ω [deg/s]",
         hint: "Mean measured table rate (true input rate), deg/s",
-        width: 90.0,
+        width: 70.0,
     },
     Column {
         header: "u [V]",
         hint: "Mean gyro output voltage, V",
-        width: 90.0,
+        width: 72.0,
     },
     Column {
         header: "σu [mV]",
         hint: "Standard deviation of u over the plateau, mV",
-        width: 70.0,
+        width: 52.0,
     },
     Column {
-        header: "samples",
+        header: "n",
         hint: "Samples averaged",
-        width: 70.0,
+        width: 36.0,
     },
     Column {
         header: "dwell [s]",
         hint: "Duration of the averaged part, s",
-        width: 70.0,
+        width: 56.0,
     },
     Column {
         header: "flags",
         hint: "T unsettled: the temperature moved more than the tolerance during the plateau",
-        width: 190.0,
+        width: 70.0,
     },
 ];
 
@@ -105,28 +105,39 @@ impl WorkbenchApp {
             return;
         };
         let points = self.points.run(run);
-        let table_height = (ui.available_height() * 0.22).clamp(100.0, 260.0);
-        let plot_height = ((ui.available_height() - table_height - 80.0) / 3.0 - 26.0).max(90.0);
-        raw_log_ui(ui, &mut self.plots, imported, points, x_bounds, plot_height);
-        let Some(rp) = points else {
-            return;
-        };
-        ui.label(
-            RichText::new(format!(
-                "{} calibration points of the {} (shaded above: the averaged part of each plateau)",
-                rp.points.len(),
-                run.label().to_lowercase()
-            ))
-            .strong(),
-        );
-        table(
-            ui,
-            ("points", run),
-            &COLUMNS,
-            rp.points.len(),
-            table_height,
-            |i| point_row(i, &rp.points[i], palette),
-        );
+        let table_width: f32 = COLUMNS.iter().map(|c| c.width + 8.0).sum();
+        let plot_width = (ui.available_width() - table_width - 16.0).max(300.0);
+        let height = ui.available_height();
+        let plot_height = (height / 3.0 - 48.0).max(90.0);
+        ui.horizontal_top(|ui| {
+            ui.vertical(|ui| {
+                ui.set_width(plot_width);
+                raw_log_ui(ui, &mut self.plots, imported, points, x_bounds, plot_height);
+            });
+            ui.separator();
+            let Some(rp) = points else {
+                return;
+            };
+            ui.vertical(|ui| {
+                ui.label(
+                    RichText::new(format!(
+                        "{} calibration points of the {}",
+                        rp.points.len(),
+                        run.label().to_lowercase()
+                    ))
+                    .strong(),
+                )
+                .on_hover_text("One per plateau: the averages over its shaded part");
+                table(
+                    ui,
+                    ("points", run),
+                    &COLUMNS,
+                    rp.points.len(),
+                    height - 60.0,
+                    |i| point_row(i, &rp.points[i], palette),
+                );
+            });
+        });
     }
 }
 
@@ -151,11 +162,12 @@ fn point_row(i: usize, p: &CalibrationPoint, palette: Palette) -> Vec<Cell> {
         Cell::default()
     } else {
         Cell {
-            text: format!("T unsettled ({:.2} °C span)", p.temp_span_c),
+            text: "T unsettled".into(),
             colour: Some(palette.warning),
-            hint: Some(
-                "The chamber had not soaked: the temperature moved during the plateau".into(),
-            ),
+            hint: Some(format!(
+                "The chamber had not soaked: the temperature moved {:.2} °C during the plateau",
+                p.temp_span_c
+            )),
         }
     };
     vec![

@@ -21,11 +21,9 @@ impl WorkbenchApp {
         if let Some(t) = &self.model.trained {
             if self.view.figure == ResultsFigure::Output {
                 ui.separator();
-                ui.label("Temperature of Figs. 6–7")
-                    .on_hover_text("The chamber temperature whose points Figs. 6 and 7 show");
                 let temps = &t.points.temps_c;
                 self.view.group = self.view.group.min(temps.len().saturating_sub(1));
-                egui::ComboBox::new("fig67_temp", "temperature")
+                egui::ComboBox::new("fig67_temp", "temperature of Figs. 6–7")
                     .selected_text(format!(
                         "{:.1} °C",
                         temps.get(self.view.group).copied().unwrap_or(f64::NAN)

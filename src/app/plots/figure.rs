@@ -4,7 +4,7 @@
 //! the plot's rectangle for "Export current plot as PNG".
 
 use egui::{Rect, RichText, Ui};
-use egui_plot::{Corner, HoverPosition, Legend, Plot, PlotUi};
+use egui_plot::{AxisHints, Corner, HoverPosition, Legend, Plot, PlotUi};
 
 /// The plots drawn in the last frame and the one the user last hovered ("current").
 #[derive(Clone, Debug, Default)]
@@ -144,8 +144,18 @@ impl Figure<'_> {
         let (x, y) = (self.x.to_owned(), self.y.to_owned());
         let mut plot = Plot::new(self.id)
             .height(self.height)
-            .x_axis_label(self.x.to_owned())
-            .y_axis_label(self.y.to_owned())
+            // Denser tick labels than egui_plot's default, so that a 10 °C grid on a
+            // narrow plot is labelled.
+            .custom_x_axes(vec![
+                AxisHints::new_x()
+                    .label(self.x.to_owned())
+                    .label_spacing(34.0..=56.0),
+            ])
+            .custom_y_axes(vec![
+                AxisHints::new_y()
+                    .label(self.y.to_owned())
+                    .label_spacing(16.0..=26.0),
+            ])
             .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
         if self.legend {
             plot = plot.legend(

@@ -7,7 +7,7 @@ use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 
 use super::figure::{Figure, PlotRegistry};
 use crate::app::results::points::{DeltaMap, ResultPoints};
-use crate::app::theme::{Palette, marker};
+use crate::app::theme::marker;
 use crate::points::SetRole;
 
 /// The largest |Δω̂| on the map, deg/s (the colour scale runs over ±this).
@@ -52,10 +52,9 @@ pub fn delta_map_ui(
     r: &ResultPoints,
     height: f32,
 ) {
-    let palette = Palette::of(ui.ctx());
     let scale = scale_dps(map);
     ui.horizontal(|ui| {
-        ui.label("Δω̂ [deg/s]:");
+        ui.label("Δω_est [deg/s]:");
         for k in -4..=4 {
             let v = scale * k as f64 / 4.0;
             let text = RichText::new(format!(" {v:+.1} "))
@@ -68,7 +67,7 @@ pub fn delta_map_ui(
     let centre = PlotPoint::new(map.u0_v + w / 2.0, map.t0_c + h / 2.0);
     Figure {
         id: "delta_map",
-        title: "Learned rate error Δω̂ over (u, T), with the points",
+        title: "Learned rate error Δω_est over (u, T), with the points",
         x: "u [V]",
         y: "T [°C]",
         height,
@@ -76,7 +75,7 @@ pub fn delta_map_ui(
     }
     .show(ui, reg, |p| {
         p.add(PlotImage::new(
-            "learned Δω̂",
+            "learned Δω_est",
             tex.id(),
             centre,
             [w as f32, h as f32],
@@ -88,9 +87,14 @@ pub fn delta_map_ui(
                 .filter(|q| q.set == set)
                 .map(|q| [q.voltage_v, q.temp_c])
                 .collect();
+            // Dark marks read on every colour of the light map.
+            let colour = match set {
+                SetRole::Modelling => Color32::from_gray(25),
+                SetRole::Verification => Color32::from_rgb(110, 40, 130),
+            };
             p.points(
                 Points::new(set.as_str(), PlotPoints::from(pts))
-                    .color(palette.set(set))
+                    .color(colour)
                     .shape(marker(set))
                     .radius(3.0)
                     .filled(true),

@@ -149,9 +149,9 @@ pub fn error_per_temperature(
 pub fn fitting_error(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, height: f32) {
     Figure {
         id: "fig10",
-        title: "Fig. 10 — fitting error on the modelling set (ω − ω̂)",
+        title: "Fig. 10 — fitting error on the modelling set (ω − ω_est)",
         x: "ω [deg/s]",
-        y: "ω − ω̂ [deg/s]",
+        y: "ω − ω_est [deg/s]",
         height,
         ..Figure::default()
     }
@@ -173,7 +173,7 @@ pub fn estimated_vs_actual(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints
         id: "fig11",
         title: "Fig. 11 — estimated against actual Δω, verification set",
         x: "actual Δω [deg/s]",
-        y: "estimated Δω̂ [deg/s]",
+        y: "estimated Δω_est [deg/s]",
         height,
         ..Figure::default()
     }
@@ -185,9 +185,12 @@ pub fn estimated_vs_actual(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints
             .fold((f64::MAX, f64::MIN), |(a, b), d| (a.min(d), b.max(d)));
         if lo <= hi {
             p.line(
-                Line::new("ideal Δω̂ = Δω", PlotPoints::from(vec![[lo, lo], [hi, hi]]))
-                    .color(palette.weak)
-                    .width(1.0),
+                Line::new(
+                    "ideal Δω_est = Δω",
+                    PlotPoints::from(vec![[lo, lo], [hi, hi]]),
+                )
+                .color(palette.weak)
+                .width(1.0),
             );
         }
         per_temperature(
@@ -204,9 +207,9 @@ pub fn estimated_vs_actual(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints
 pub fn residual_after(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, height: f32) {
     Figure {
         id: "fig12",
-        title: "Fig. 12 — residual after compensation (ω − ω̂), verification set",
+        title: "Fig. 12 — residual after compensation (ω − ω_est), verification set",
         x: "ω [deg/s]",
-        y: "ω − ω̂ [deg/s]",
+        y: "ω − ω_est [deg/s]",
         height,
         ..Figure::default()
     }

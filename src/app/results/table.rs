@@ -34,7 +34,7 @@ impl ModelKind {
     pub fn hint(self) -> &'static str {
         match self {
             Self::RbfError => {
-                "RBF network learning the rate error Δω = f(u, T); ω̂ = ω_c + Δω̂ (the paper's method)"
+                "RBF network learning the rate error Δω = f(u, T); ω_est = ω_c + Δω_est (the paper's method)"
             }
             Self::RbfRate => {
                 "RBF network learning the rate ω = f(u, T) directly (the paper's reference [3]); same spread and goal"
