@@ -115,6 +115,21 @@ impl WorkbenchApp {
         self.model.settings
     }
 
+    /// Change the RBF settings as the Model step's controls do; `immediate` as on a
+    /// slider's release (retrain now), else debounced as while dragging.
+    pub fn set_model_settings(
+        &mut self,
+        settings: crate::app::session::settings::ModelSettings,
+        immediate: bool,
+    ) {
+        self.push(Command::SetModel(settings, immediate));
+    }
+
+    /// Show a workflow step, as its tab does.
+    pub fn show_step(&mut self, step: Step) {
+        self.push(Command::Show(step));
+    }
+
     /// The trained model and what was computed from it, if one is trained.
     pub fn trained(&self) -> Option<&crate::app::results::train::Trained> {
         self.model.trained.as_ref()
@@ -213,8 +228,9 @@ impl WorkbenchApp {
         }
     }
 
-    /// Lay out one frame and apply the commands it produced.
-    fn frame_ui(&mut self, ui: &mut egui::Ui) {
+    /// Lay out one frame and apply the commands it produced (what eframe calls each
+    /// frame; benchmarks and tests drive it directly).
+    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.plots.begin_frame();
         self.poll_data();
