@@ -15,6 +15,7 @@
 //! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
+//! - [`model_file`]: the JSON model file (save, validated load, predictions);
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
 //!
 //! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
@@ -23,6 +24,7 @@ pub mod calib;
 pub mod fsio;
 pub mod import;
 pub mod location;
+pub mod model_file;
 pub mod points;
 pub mod poly;
 pub mod progress;

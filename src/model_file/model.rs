@@ -1,0 +1,258 @@
+//! The calibration model a model file holds, and its predictions.
+
+use serde::{Deserialize, Serialize};
+
+use super::bounded;
+use super::provenance::Provenance;
+use super::validate::{ModelError, validate};
+use super::{FORMAT_NAME, SCHEMA_VERSION};
+use crate::calib::Nominal;
+
+/// What the network learnt (the paper's comparison, section 4.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Target {
+    /// The angular-rate error `Δω = f(u, T)`; the compensated rate is
+    /// `ω̂ = ω_c + Δω̂` (the paper's method, Eq. 9).
+    Error,
+    /// The rate itself, `ω = f(u, T)` (direct modelling, the paper's reference \[3\]).
+    Rate,
+}
+
+impl Target {
+    /// The name used on the command line and in files: `error` or `rate`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Error => "error",
+            Self::Rate => "rate",
+        }
+    }
+}
+
+/// How the inputs (u, T) are mapped to network coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InputMode {
+    /// No scaling (MATLAB's `newrb`): offset 0 and half-range 1 for both inputs.
+    Raw,
+    /// Each input mapped to [−1, 1] by the modelling set's range.
+    Scaled,
+}
+
+/// One network input: its name and unit, its scaling and its modelling range.
+///
+/// The network coordinate is `x = (value − offset)/half_range`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputVariable {
+    /// `u` (gyro output voltage) or `T` (temperature).
+    pub name: String,
+    /// `V` for u, `°C` for T.
+    pub unit: String,
+    /// Subtracted from the value, in its unit.
+    pub offset: f64,
+    /// Divides the value after the offset, in its unit; positive.
+    pub half_range: f64,
+    /// Smallest value in the modelling set, in its unit.
+    pub min: f64,
+    /// Largest value in the modelling set, in its unit; outside `[min, max]` the
+    /// network extrapolates.
+    pub max: f64,
+}
+
+/// The network's inputs: u (V) then T (°C).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Inputs {
+    /// Raw or scaled.
+    pub mode: InputMode,
+    /// `[u, T]`, in that order.
+    pub variables: [InputVariable; 2],
+}
+
+impl Inputs {
+    /// Inputs with the given mode, `offset`, `half_range` and modelling range, each
+    /// `[u (V), T (°C)]`, named and with units filled in.
+    pub fn new(
+        mode: InputMode,
+        offset: [f64; 2],
+        half_range: [f64; 2],
+        min: [f64; 2],
+        max: [f64; 2],
+    ) -> Self {
+        let var = |k: usize, name: &str, unit: &str| InputVariable {
+            name: name.to_owned(),
+            unit: unit.to_owned(),
+            offset: offset[k],
+            half_range: half_range[k],
+            min: min[k],
+            max: max[k],
+        };
+        Self {
+            mode,
+            variables: [var(0, "u", "V"), var(1, "T", "°C")],
+        }
+    }
+
+    /// Network coordinates `[(u − offset_u)/half_range_u, (T − offset_T)/half_range_T]`.
+    #[inline]
+    pub fn to_network(&self, voltage_v: f64, temperature_c: f64) -> [f64; 2] {
+        let [u, t] = &self.variables;
+        [
+            (voltage_v - u.offset) / u.half_range,
+            (temperature_c - t.offset) / t.half_range,
+        ]
+    }
+
+    /// Whether (u, T) lies outside the modelling range of u or of T.
+    pub fn is_extrapolation(&self, voltage_v: f64, temperature_c: f64) -> bool {
+        let [u, t] = &self.variables;
+        !(u.min..=u.max).contains(&voltage_v) || !(t.min..=t.max).contains(&temperature_c)
+    }
+}
+
+/// The RBF network `y(x) = Σ_j w_j·exp(−b²‖x − c_j‖²) + b2` in network coordinates x.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Network {
+    /// Number of hidden neurons; stated first so that a loader can refuse an absurd
+    /// size before reading the arrays.
+    pub neurons: usize,
+    /// Shared neuron bias `b = sqrt(−ln 0.5)/spread`, per network input unit.
+    pub b: f64,
+    /// Distance at which a neuron's output falls to 0.5, network input units.
+    pub spread: f64,
+    /// Neuron centres `c_j` in network coordinates, in the order training chose them.
+    #[serde(deserialize_with = "bounded::neuron_vec")]
+    pub centres: Vec<[f64; 2]>,
+    /// Output weights `w_j`, target units (deg/s).
+    #[serde(deserialize_with = "bounded::neuron_vec")]
+    pub weights: Vec<f64>,
+    /// Output bias `b2`, target units (deg/s).
+    pub output_bias: f64,
+}
+
+impl Network {
+    /// The output at network coordinates `x`: `Σ_j w_j·exp(−(b²·‖x − c_j‖²)) + b2`,
+    /// summed in centre order, then the bias added (the exported C code does the same
+    /// operations in the same order).
+    #[inline]
+    pub fn output(&self, x: [f64; 2]) -> f64 {
+        let b2 = self.b * self.b;
+        let mut acc = 0.0;
+        for (c, &w) in self.centres.iter().zip(&self.weights) {
+            let d0 = x[0] - c[0];
+            let d1 = x[1] - c[1];
+            acc += w * (-(b2 * (d0 * d0 + d1 * d1))).exp();
+        }
+        acc + self.output_bias
+    }
+}
+
+/// A trained calibration model: nominal calibration, RBF network and provenance; what
+/// a model file holds (see [the module docs](super) for the format).
+///
+/// Every `CalibrationModel` is valid: it is only made by [`CalibrationModel::from_parts`]
+/// or by loading, which both run the same checks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationModel {
+    pub(super) format: String,
+    pub(super) schema_version: u32,
+    pub(super) target: Target,
+    pub(super) inputs: Inputs,
+    pub(super) network: Network,
+    pub(super) nominal: Nominal,
+    pub(super) provenance: Provenance,
+}
+
+impl CalibrationModel {
+    /// A model from its parts, checked as a loaded file is (finite numbers, consistent
+    /// lengths, `b > 0`, K0 ≠ 0, sane sizes); the error names the offending field by
+    /// its path in the file, e.g. `network.weights[17]`.
+    pub fn from_parts(
+        target: Target,
+        inputs: Inputs,
+        network: Network,
+        nominal: Nominal,
+        provenance: Provenance,
+    ) -> Result<Self, ModelError> {
+        let model = Self {
+            format: FORMAT_NAME.to_owned(),
+            schema_version: SCHEMA_VERSION,
+            target,
+            inputs,
+            network,
+            nominal,
+            provenance,
+        };
+        validate(&model)?;
+        Ok(model)
+    }
+
+    /// What the network predicts.
+    pub fn target(&self) -> Target {
+        self.target
+    }
+
+    /// The inputs, their scaling and modelling range.
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// The RBF network.
+    pub fn network(&self) -> &Network {
+        &self.network
+    }
+
+    /// The nominal calibration K0, u0 (paper Eq. 2).
+    pub fn nominal(&self) -> &Nominal {
+        &self.nominal
+    }
+
+    /// How the model was made.
+    pub fn provenance(&self) -> &Provenance {
+        &self.provenance
+    }
+
+    /// The raw network output at (u in V, T in °C), target units (deg/s).
+    #[inline]
+    pub fn network_output(&self, voltage_v: f64, temperature_c: f64) -> f64 {
+        self.network
+            .output(self.inputs.to_network(voltage_v, temperature_c))
+    }
+
+    /// Nominal rate `ω_c = (u − u0)/K0`, deg/s (paper Eq. 2).
+    #[inline]
+    pub fn omega_c_dps(&self, voltage_v: f64) -> f64 {
+        self.nominal.omega_c_dps(voltage_v)
+    }
+
+    /// Estimated angular-rate error `Δω̂`, deg/s: the network output for the `error`
+    /// target, `ω̂ − ω_c` for the `rate` target.
+    #[inline]
+    pub fn delta_omega_est_dps(&self, voltage_v: f64, temperature_c: f64) -> f64 {
+        let y = self.network_output(voltage_v, temperature_c);
+        match self.target {
+            Target::Error => y,
+            Target::Rate => y - self.omega_c_dps(voltage_v),
+        }
+    }
+
+    /// Compensated angular rate `ω̂`, deg/s: `ω_c + Δω̂` for the `error` target
+    /// (paper section 3), the network output for the `rate` target.
+    #[inline]
+    pub fn rate_est_dps(&self, voltage_v: f64, temperature_c: f64) -> f64 {
+        let y = self.network_output(voltage_v, temperature_c);
+        match self.target {
+            Target::Error => self.omega_c_dps(voltage_v) + y,
+            Target::Rate => y,
+        }
+    }
+
+    /// Whether (u, T) lies outside the modelling range of u or of T, where the network
+    /// extrapolates and its estimate is not backed by calibration data.
+    pub fn is_extrapolation(&self, voltage_v: f64, temperature_c: f64) -> bool {
+        self.inputs.is_extrapolation(voltage_v, temperature_c)
+    }
+}
