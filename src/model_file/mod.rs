@@ -36,8 +36,9 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use crate::rbf::InputMode;
 pub use file::{LoadError, SaveError};
-pub use model::{CalibrationModel, InputMode, InputVariable, Inputs, Network, Target};
+pub use model::{CalibrationModel, InputVariable, Inputs, Network, Target};
 pub use provenance::{InputFile, Provenance, utc_rfc3339};
 pub use validate::ModelError;
 
@@ -48,8 +49,8 @@ pub const FORMAT_NAME: &str = "fogcal-model";
 pub const SCHEMA_VERSION: u32 = 1;
 
 /// Largest network a model file may hold, neurons. Training uses at most one neuron
-/// per sample and at most 10 000 samples; the cap leaves room and keeps a corrupted
-/// file from demanding gigabytes.
+/// per sample and at most [`crate::rbf::MAX_SAMPLES`] samples; the cap leaves room
+/// and keeps a corrupted file from demanding gigabytes.
 pub const MAX_NEURONS: usize = 100_000;
 
 /// Largest input file list in a model's provenance.

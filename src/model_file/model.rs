@@ -7,6 +7,8 @@ use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
 use crate::calib::Nominal;
+use crate::rbf::kernel::{dist2, radbas_sq};
+use crate::rbf::{InputMode, InputScaling, RbfModel};
 
 /// What the network learnt (the paper's comparison, section 4.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -27,16 +29,6 @@ impl Target {
             Self::Rate => "rate",
         }
     }
-}
-
-/// How the inputs (u, T) are mapped to network coordinates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum InputMode {
-    /// No scaling (MATLAB's `newrb`): offset 0 and half-range 1 for both inputs.
-    Raw,
-    /// Each input mapped to [−1, 1] by the modelling set's range.
-    Scaled,
 }
 
 /// One network input: its name and unit, its scaling and its modelling range.
@@ -94,7 +86,13 @@ impl Inputs {
         }
     }
 
-    /// Network coordinates `[(u − offset_u)/half_range_u, (T − offset_T)/half_range_T]`.
+    /// The inputs of a trained network: its scaling and modelling range.
+    pub fn from_scaling(s: &InputScaling) -> Self {
+        Self::new(s.mode, s.offset, s.half_range, s.min, s.max)
+    }
+
+    /// Network coordinates `[(u − offset_u)/half_range_u, (T − offset_T)/half_range_T]`
+    /// (the same operations as [`InputScaling::apply`]).
     #[inline]
     pub fn to_network(&self, voltage_v: f64, temperature_c: f64) -> [f64; 2] {
         let [u, t] = &self.variables;
@@ -133,17 +131,27 @@ pub struct Network {
 }
 
 impl Network {
+    /// The network of a trained model.
+    pub fn from_rbf(m: &RbfModel) -> Self {
+        Self {
+            neurons: m.neurons(),
+            b: m.b(),
+            spread: m.training().spread,
+            centres: m.centres().to_vec(),
+            weights: m.weights().to_vec(),
+            output_bias: m.output_bias(),
+        }
+    }
+
     /// The output at network coordinates `x`: `Σ_j w_j·exp(−(b²·‖x − c_j‖²)) + b2`,
-    /// summed in centre order, then the bias added (the exported C code does the same
-    /// operations in the same order).
+    /// summed in centre order, then the bias added: the operations, in the order, of
+    /// [`RbfModel::predict_network`] and of the exported C code.
     #[inline]
     pub fn output(&self, x: [f64; 2]) -> f64 {
         let b2 = self.b * self.b;
         let mut acc = 0.0;
-        for (c, &w) in self.centres.iter().zip(&self.weights) {
-            let d0 = x[0] - c[0];
-            let d1 = x[1] - c[1];
-            acc += w * (-(b2 * (d0 * d0 + d1 * d1))).exp();
+        for (&c, &w) in self.centres.iter().zip(&self.weights) {
+            acc += w * radbas_sq(b2, dist2(x, c));
         }
         acc + self.output_bias
     }
@@ -188,6 +196,24 @@ impl CalibrationModel {
         };
         validate(&model)?;
         Ok(model)
+    }
+
+    /// The model file of a trained network: `fit` learnt `target` on inputs (u, T)
+    /// with the nominal calibration `nominal`; `provenance` usually comes from
+    /// [`Provenance::of_fit`]. Its predictions equal `fit.predict` bit for bit.
+    pub fn from_fit(
+        target: Target,
+        fit: &RbfModel,
+        nominal: Nominal,
+        provenance: Provenance,
+    ) -> Result<Self, ModelError> {
+        Self::from_parts(
+            target,
+            Inputs::from_scaling(fit.scaling()),
+            Network::from_rbf(fit),
+            nominal,
+            provenance,
+        )
     }
 
     /// What the network predicts.

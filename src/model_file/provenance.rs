@@ -11,6 +11,7 @@ use sha2::{Digest, Sha256};
 
 use super::bounded;
 use crate::calib::SplitStrategy;
+use crate::rbf::TrainingRecord;
 
 /// One file the model was made from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,6 +86,20 @@ pub struct Provenance {
 }
 
 impl Provenance {
+    /// The provenance of a trained network (its goal, neuron limit, sample count and
+    /// training MSE) made from `input_files`, stamped like [`new`](Self::new).
+    pub fn of_fit(input_files: Vec<InputFile>, training: &TrainingRecord) -> Self {
+        Self {
+            max_neurons: Some(training.max_neurons),
+            ..Self::new(
+                input_files,
+                training.goal,
+                training.samples,
+                training.train_mse,
+            )
+        }
+    }
+
     /// Provenance stamped with this fogcal's version and the current UTC time, no
     /// split and no statistics.
     pub fn new(input_files: Vec<InputFile>, goal: f64, samples: usize, train_mse: f64) -> Self {

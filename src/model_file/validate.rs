@@ -3,9 +3,10 @@
 //! Each broken rule names the field by its path in the model file
 //! (`network.weights[17]`, `inputs.variables[1].half_range`).
 
-use super::model::{CalibrationModel, InputMode};
+use super::model::CalibrationModel;
 use super::{MAX_INPUT_FILES, MAX_NEURONS};
 use crate::calib::nominal::MIN_ABS_K0_V_PER_DPS;
+use crate::rbf::InputMode;
 
 /// Relative tolerance on `b·spread = sqrt(ln 2)`.
 const B_SPREAD_REL_TOL: f64 = 1e-9;

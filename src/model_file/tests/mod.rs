@@ -2,6 +2,7 @@
 
 mod corrupt;
 mod roundtrip;
+mod trained;
 
 use super::{CalibrationModel, InputFile, InputMode, Inputs, Network, Provenance, Target};
 use crate::calib::Nominal;
