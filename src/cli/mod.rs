@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod export;
 mod import_args;
 mod nominal;
 mod points;
@@ -29,6 +30,8 @@ enum Command {
     Nominal(nominal::NominalArgs),
     /// Assign points to the modelling and verification sets and write them.
     Split(split::SplitArgs),
+    /// Write a model file as C99 source for firmware.
+    Export(export::ExportArgs),
     /// Open the desktop workbench (the default with no subcommand).
     Gui,
 }
@@ -40,6 +43,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Points(args)) => points::run(*args),
         Some(Command::Nominal(args)) => nominal::run(args),
         Some(Command::Split(args)) => split::run(args),
+        Some(Command::Export(args)) => export::run(args),
         Some(Command::Gui) | None => gui(),
     }
 }

@@ -26,8 +26,11 @@
 //! everything before it trusts the file: its size, the format name and version, the
 //! claimed neuron count, every number finite, array lengths consistent, `b > 0`,
 //! K0 ≠ 0; a failure names the file and the field's path (`network.weights[17]`).
+//!
+//! [`export_c`] writes the model as C99 source for firmware.
 
 mod bounded;
+pub mod export_c;
 mod file;
 mod model;
 mod provenance;

@@ -1,0 +1,72 @@
+//! Trained calibration models of a simulated open-loop gyro, shared by the model file
+//! tests.
+
+#![allow(dead_code)] // Each test crate uses part of it.
+
+use std::path::Path;
+
+use fogcal::calib::Nominal;
+use fogcal::model_file::{CalibrationModel, InputMode, Provenance, Target};
+use fogcal::progress::CancelToken;
+use fogcal::rbf::{Input, RbfParams};
+
+/// Nominal calibration of the simulated gyro: K0 = kd·kg = 2 V · 0.002 rad/(deg/s).
+pub fn nominal() -> Nominal {
+    Nominal::new(4e-3, 0.01).unwrap()
+}
+
+/// Gyro output `u = u0(T) + kd(T)·sin(kg·ω)` (paper Eq. 1) with kd = 2 V·(1 + 5e-4/°C ·
+/// (T − 20 °C)), kg = 0.002 rad/(deg/s), u0 = 10 mV + 0.1 mV/°C · (T − 20 °C).
+pub fn voltage_v(rate_dps: f64, temp_c: f64) -> f64 {
+    let kd = 2.0 * (1.0 + 5e-4 * (temp_c - 20.0));
+    let u0 = 0.01 + 1e-4 * (temp_c - 20.0);
+    u0 + kd * (0.002 * rate_dps).sin()
+}
+
+/// Calibration points (rate, T, u) at ±300 deg/s in steps of 50 and −20, 10, 40 °C.
+pub fn points() -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::new();
+    for t in [-20.0, 10.0, 40.0] {
+        for i in -6..=6 {
+            let w = 50.0 * f64::from(i);
+            out.push((w, t, voltage_v(w, t)));
+        }
+    }
+    out
+}
+
+/// A model of `target` trained on [`points`] with `newrb` (spread 0.5 in scaled mode,
+/// 30 in raw mode; goal 1e-4 (deg/s)²).
+pub fn trained(target: Target, mode: InputMode) -> CalibrationModel {
+    let pts = points();
+    let inputs: Vec<Input> = pts.iter().map(|&(_, t, u)| Input::new(u, t)).collect();
+    let n = nominal();
+    let targets: Vec<f64> = pts
+        .iter()
+        .map(|&(w, _, u)| match target {
+            Target::Error => w - n.omega_c_dps(u),
+            Target::Rate => w,
+        })
+        .collect();
+    let spread = match mode {
+        InputMode::Scaled => 0.5,
+        InputMode::Raw => 30.0,
+    };
+    let fit = RbfParams::new()
+        .spread(spread)
+        .goal(1e-4)
+        .inputs(mode)
+        .check()
+        .unwrap()
+        .fit(&inputs, &targets, |_| {}, &CancelToken::new())
+        .unwrap();
+    let provenance = Provenance::of_fit(Vec::new(), fit.training());
+    CalibrationModel::from_fit(target, &fit, n, provenance).unwrap()
+}
+
+/// Save `model` as `name` in `dir`.
+pub fn save(model: &CalibrationModel, dir: &Path, name: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    model.save(&path, fogcal::fsio::Overwrite::Refuse).unwrap();
+    path
+}
