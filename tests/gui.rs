@@ -258,3 +258,57 @@ fn snapshot_of_the_points_step_in_the_light_theme() {
     h.run();
     h.snapshot("points_light");
 }
+
+#[test]
+fn holding_out_a_temperature_no_point_has_says_so_in_the_split_step() {
+    let mut h = workbench();
+    settle(&mut h);
+    let trained_before = h.state().neurons();
+    h.get_by_label("Split").click();
+    h.run();
+    h.get_by_label("Hold out temperatures").click();
+    settle(&mut h);
+    h.get_by_role_and_label(Role::TextInput, "temperatures [°C]")
+        .set_text_value_accesskit("99");
+    settle(&mut h);
+    let shown = h.query_all_by_label_contains("no point within").count();
+    assert!(shown >= 1, "the split error is shown in the Split step");
+    assert!(h.state().neurons().is_some(), "the last model is kept: {trained_before:?}");
+}
+
+#[test]
+fn a_saved_session_reopens_with_its_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "folder")
+        .set_text_value_accesskit(&dir.path().display().to_string());
+    h.run();
+    h.get_by_label_contains("Save session").click();
+    h.run();
+    let file = dir.path().join("fogcal_session.json");
+    assert!(file.exists(), "{:?}", h.state().errors());
+    let saved = h.state().model_settings();
+    let mut other = saved;
+    other.spread *= 3.0;
+    h.state_mut().set_model_settings(other, true);
+    settle(&mut h);
+    assert_eq!(h.state().model_settings().spread, other.spread);
+    h.get_by_role_and_label(Role::TextInput, "session file")
+        .set_text_value_accesskit(&file.display().to_string());
+    h.run();
+    h.get_by_label("Open").click();
+    settle(&mut h);
+    assert_eq!(h.state().model_settings(), saved);
+    assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
+    // Saving again asks before replacing the file.
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_label_contains("Save session").click();
+    h.run();
+    h.get_by_label("Keep the existing files").click();
+    h.run();
+    assert!(file.exists());
+}

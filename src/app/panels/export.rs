@@ -14,11 +14,12 @@ impl WorkbenchApp {
     pub(crate) fn export_ui(&mut self, ui: &mut Ui) {
         ui.label(RichText::new("Where").strong());
         ui.horizontal(|ui| {
-            ui.label("folder");
+            let label = ui.label("folder");
             ui.add(
                 egui::TextEdit::singleline(&mut self.state.settings.export_dir)
                     .desired_width(ui.available_width() - 80.0),
             )
+            .labelled_by(label.id)
             .on_hover_text("Folder the files are written to");
             if ui
                 .add_enabled(self.dialog.is_none(), egui::Button::new("Browse…"))
@@ -44,26 +45,28 @@ impl WorkbenchApp {
         {
             self.push(Command::Export(Artifact::Session));
         }
+        if ui
+            .add_enabled(self.dialog.is_none(), egui::Button::new("Open session…"))
+            .on_hover_text("Choose a session file in the desktop's file dialog")
+            .clicked()
+        {
+            self.push(Command::Browse(Purpose::OpenSession));
+        }
         ui.horizontal(|ui| {
-            if ui
-                .add_enabled(self.dialog.is_none(), egui::Button::new("Open session…"))
-                .clicked()
-            {
-                self.push(Command::Browse(Purpose::OpenSession));
-            }
             let key = ui.make_persistent_id("session_path");
             let mut text = ui
                 .data_mut(|d| d.get_temp::<String>(key))
                 .unwrap_or_default();
-            let r = ui.add(
-                egui::TextEdit::singleline(&mut text)
-                    .hint_text("or type a session file path")
-                    .desired_width(ui.available_width()),
-            );
-            if r.lost_focus()
-                && ui.input(|i| i.key_pressed(egui::Key::Enter))
-                && !text.trim().is_empty()
-            {
+            let label = ui.label("session file");
+            let r = ui
+                .add(
+                    egui::TextEdit::singleline(&mut text)
+                        .hint_text("path of a saved session")
+                        .desired_width(ui.available_width() - 60.0),
+                )
+                .labelled_by(label.id);
+            let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            if (ui.button("Open").clicked() || enter) && !text.trim().is_empty() {
                 self.push(Command::OpenSession(text.trim().into()));
             }
             ui.data_mut(|d| d.insert_temp(key, text));

@@ -75,9 +75,10 @@ impl WorkbenchApp {
                             .join(", ")
                     });
                 ui.horizontal(|ui| {
-                    ui.label("temperatures [°C]");
+                    let label = ui.label("temperatures [°C]");
                     if ui
                         .text_edit_singleline(&mut text)
+                        .labelled_by(label.id)
                         .on_hover_text("Comma-separated chamber temperatures to hold out, °C")
                         .changed()
                     {
