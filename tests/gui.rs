@@ -273,7 +273,10 @@ fn holding_out_a_temperature_no_point_has_says_so_in_the_split_step() {
     settle(&mut h);
     let shown = h.query_all_by_label_contains("no point within").count();
     assert!(shown >= 1, "the split error is shown in the Split step");
-    assert!(h.state().neurons().is_some(), "the last model is kept: {trained_before:?}");
+    assert!(
+        h.state().neurons().is_some(),
+        "the last model is kept: {trained_before:?}"
+    );
 }
 
 #[test]
