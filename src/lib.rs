@@ -14,6 +14,7 @@
 //!   figures and modelling/verification splits;
 //! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
+//! - [`report`]: fit, evaluate and compare (the paper's table), for CLI and workbench;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`model_file`]: the JSON model file (save, validated load, predictions);
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
@@ -29,6 +30,7 @@ pub mod points;
 pub mod poly;
 pub mod progress;
 pub mod rbf;
+pub mod report;
 pub mod sim;
 
 #[cfg(feature = "gui")]

@@ -3,12 +3,15 @@
 
 use clap::{Parser, Subcommand};
 
+mod apply;
 mod export;
+mod fit;
 mod import_args;
 mod nominal;
 mod points;
 mod simulate;
 mod split;
+mod tune;
 
 /// fogcal: calibration workbench for open-loop fiber-optic gyros.
 ///
@@ -30,6 +33,12 @@ enum Command {
     Nominal(nominal::NominalArgs),
     /// Assign points to the modelling and verification sets and write them.
     Split(split::SplitArgs),
+    /// Train the RBF compensation model; print the paper's before/after table.
+    Fit(Box<fit::FitArgs>),
+    /// Search spread and goal by cross-validation on the modelling set.
+    Tune(Box<tune::TuneArgs>),
+    /// Compensate a points file or turntable log with a model file.
+    Apply(Box<apply::ApplyArgs>),
     /// Write a model file as C99 source for firmware.
     Export(export::ExportArgs),
     /// Open the desktop workbench (the default with no subcommand).
@@ -43,6 +52,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Points(args)) => points::run(*args),
         Some(Command::Nominal(args)) => nominal::run(args),
         Some(Command::Split(args)) => split::run(args),
+        Some(Command::Fit(args)) => fit::run(*args),
+        Some(Command::Tune(args)) => tune::run(*args),
+        Some(Command::Apply(args)) => apply::run(*args),
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Gui) | None => gui(),
     }

@@ -55,6 +55,13 @@ pub enum FitError {
         /// 0-based sample index.
         index: usize,
     },
+    /// A goal given to [`CheckedParams::fit_goals`](super::CheckedParams::fit_goals)
+    /// is negative or not finite.
+    #[error("goal = {goal}: expected a finite mean squared error ≥ 0")]
+    InvalidGoal {
+        /// The goal.
+        goal: f64,
+    },
     /// The [`CancelToken`](crate::progress::CancelToken) was set.
     #[error("training cancelled after {neurons} neurons")]
     Cancelled {

@@ -3,7 +3,8 @@
 //! - [`RbfParams`] → [`CheckedParams`] → [`RbfModel`]: settings checked once, then
 //!   [`CheckedParams::fit`] trains a network with the `newrb` rule ([`train`]);
 //! - [`kernel`]: the radial basis function `exp(−(b·dist)²)`, `b = sqrt(−ln 0.5)/spread`;
-//! - [`scaling`]: raw or [−1, 1]-scaled inputs (u, T).
+//! - [`scaling`]: raw or [−1, 1]-scaled inputs (u, T);
+//! - [`tune`]: spread and goal by cross-validation on the modelling set.
 
 mod basis;
 mod error;
@@ -14,6 +15,7 @@ mod params;
 pub mod scaling;
 mod select;
 pub mod train;
+pub mod tune;
 
 #[cfg(test)]
 mod tests;

@@ -164,7 +164,25 @@ impl CheckedParams {
         mut progress: impl FnMut(TrainProgress),
         cancel: &CancelToken,
     ) -> Result<RbfModel, FitError> {
-        train::fit(self, inputs, targets, &mut progress, cancel)
+        let mut models =
+            train::fit_goals(self, &[self.0.goal], inputs, targets, &mut progress, cancel)?;
+        // One goal in, one model out.
+        models.pop().ok_or(FitError::NoSamples)
+    }
+
+    /// One model per goal in `goals` (this settings' own goal is not used), from a
+    /// single selection: `fit_goals(goals)[i]` is bitwise what [`fit`](Self::fit)
+    /// gives with goal `goals[i]`, at the cost of one training to the smallest goal.
+    /// Used by tuning.
+    pub fn fit_goals(
+        &self,
+        goals: &[f64],
+        inputs: &[Input],
+        targets: &[f64],
+        mut progress: impl FnMut(TrainProgress),
+        cancel: &CancelToken,
+    ) -> Result<Vec<RbfModel>, FitError> {
+        train::fit_goals(self, goals, inputs, targets, &mut progress, cancel)
     }
 }
 

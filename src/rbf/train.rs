@@ -74,6 +74,25 @@ pub fn newrb(
     progress: &mut dyn FnMut(TrainProgress),
     cancel: &CancelToken,
 ) -> Result<Run, FitError> {
+    let mut runs = newrb_path(x, t, b, &[goal], mn, progress, cancel)?;
+    // One goal in, one run out.
+    runs.pop().ok_or(FitError::NoSamples)
+}
+
+/// [`newrb`] for several goals at once: `runs[i]` is bitwise the run that `goals[i]`
+/// alone gives. The centres chosen do not depend on the goal, only where training
+/// stops, so one selection serves every goal: each goal's weights are taken at the
+/// first neuron count (from two on) whose MSE is below it, and the selection goes on
+/// until every goal is met or `mn` is reached. This is what makes tuning cheap.
+pub fn newrb_path(
+    x: &[[f64; 2]],
+    t: &[f64],
+    b: f64,
+    goals: &[f64],
+    mn: usize,
+    progress: &mut dyn FnMut(TrainProgress),
+    cancel: &CancelToken,
+) -> Result<Vec<Run>, FitError> {
     let q = t.len();
     let mean = t.iter().sum::<f64>() / q as f64;
     let mut mse_history = vec![t.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / q as f64];
@@ -82,8 +101,8 @@ pub fn newrb(
     let mut picked = Vec::with_capacity(mn);
     let mut any_dependent = false;
     let mut h = Vec::new();
-    let mut stop = StopReason::MaxNeurons;
-    while picked.len() < mn {
+    let mut runs: Vec<Option<Run>> = vec![None; goals.len()];
+    while picked.len() < mn && runs.iter().any(Option::is_none) {
         if cancel.is_cancelled() {
             return Err(FitError::Cancelled {
                 neurons: picked.len(),
@@ -111,11 +130,58 @@ pub fn newrb(
             max_neurons: mn,
             mse,
         });
-        if picked.len() >= 2 && mse < goal {
-            stop = StopReason::Goal;
-            break;
+        if picked.len() >= 2 {
+            for (run, &goal) in runs.iter_mut().zip(goals) {
+                if run.is_none() && mse < goal {
+                    *run = Some(snapshot(
+                        &candidates,
+                        &basis,
+                        any_dependent,
+                        &picked,
+                        &mse_history,
+                        t,
+                        StopReason::Goal,
+                    ));
+                }
+            }
         }
     }
+    let mut out = Vec::with_capacity(goals.len());
+    let mut last: Option<Run> = None;
+    for run in runs {
+        let run = match run {
+            Some(run) => run,
+            None => last
+                .get_or_insert_with(|| {
+                    snapshot(
+                        &candidates,
+                        &basis,
+                        any_dependent,
+                        &picked,
+                        &mse_history,
+                        t,
+                        StopReason::MaxNeurons,
+                    )
+                })
+                .clone(),
+        };
+        out.push(run);
+    }
+    Ok(out)
+}
+
+/// The network as it stands: weights by back-substitution, or minimum norm when the
+/// design is rank deficient, and its training MSE.
+fn snapshot(
+    candidates: &Candidates,
+    basis: &Basis,
+    any_dependent: bool,
+    picked: &[usize],
+    mse_history: &[f64],
+    t: &[f64],
+    stop: StopReason,
+) -> Run {
+    let q = t.len();
     let solved = if any_dependent { None } else { basis.solve() };
     let rows: Vec<&[f64]> = picked.iter().map(|&c| candidates.row(c)).collect();
     let (weights, bias, min_norm) = match solved {
@@ -142,26 +208,30 @@ pub fn newrb(
         })
         .sum::<f64>()
         / q as f64;
-    Ok(Run {
-        picked,
+    Run {
+        picked: picked.to_vec(),
         weights,
         bias,
-        mse_history,
+        mse_history: mse_history.to_vec(),
         train_mse,
         stop,
         min_norm,
-    })
+    }
 }
 
-/// Check the data, scale the inputs, train and assemble the model (behind
-/// [`CheckedParams::fit`]).
-pub(super) fn fit(
+/// Check the data, scale the inputs, train and assemble one model per goal (behind
+/// [`CheckedParams::fit`] and [`CheckedParams::fit_goals`]).
+pub(super) fn fit_goals(
     params: &CheckedParams,
+    goals: &[f64],
     inputs: &[Input],
     targets: &[f64],
     progress: &mut dyn FnMut(TrainProgress),
     cancel: &CancelToken,
-) -> Result<RbfModel, FitError> {
+) -> Result<Vec<RbfModel>, FitError> {
+    if let Some(&goal) = goals.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
+        return Err(FitError::InvalidGoal { goal });
+    }
     if inputs.len() != targets.len() {
         return Err(FitError::LengthMismatch {
             inputs: inputs.len(),
@@ -203,25 +273,24 @@ pub(super) fn fit(
     let q = inputs.len();
     let mn = params.max_neurons().unwrap_or(q).min(q);
     let b = bias_from_spread(params.spread());
-    let run = newrb(&x, targets, b, params.goal(), mn, progress, cancel)?;
-    let centres: Vec<[f64; 2]> = run.picked.iter().map(|&i| x[i]).collect();
-    let training = TrainingRecord {
-        spread: params.spread(),
-        goal: params.goal(),
-        max_neurons: mn,
-        samples: q,
-        centre_indices: run.picked,
-        mse_history: run.mse_history,
-        train_mse: run.train_mse,
-        stop: run.stop,
-        min_norm: run.min_norm,
-    };
-    Ok(RbfModel::new(
-        scaling,
-        b,
-        centres,
-        run.weights,
-        run.bias,
-        training,
-    ))
+    let runs = newrb_path(&x, targets, b, goals, mn, progress, cancel)?;
+    Ok(runs
+        .into_iter()
+        .zip(goals)
+        .map(|(run, &goal)| {
+            let centres: Vec<[f64; 2]> = run.picked.iter().map(|&i| x[i]).collect();
+            let training = TrainingRecord {
+                spread: params.spread(),
+                goal,
+                max_neurons: mn,
+                samples: q,
+                centre_indices: run.picked,
+                mse_history: run.mse_history,
+                train_mse: run.train_mse,
+                stop: run.stop,
+                min_norm: run.min_norm,
+            };
+            RbfModel::new(scaling, b, centres, run.weights, run.bias, training)
+        })
+        .collect())
 }

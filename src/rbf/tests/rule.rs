@@ -254,3 +254,22 @@ fn the_recorded_training_mse_is_exactly_that_of_the_models_predictions() {
     let last = *model.training().mse_history.last().unwrap();
     assert_relative_eq!(model.training().train_mse, last, max_relative = 1e-9);
 }
+
+#[test]
+fn one_selection_for_several_goals_gives_each_goals_own_fit_bitwise() {
+    let (inputs, t) = grid();
+    let params = RbfParams::new().spread(0.6).check().unwrap();
+    let goals = [1e-1, 1e-6, 5.0, 0.0, 1e-3];
+    let path = params
+        .fit_goals(&goals, &inputs, &t, |_| {}, &CancelToken::new())
+        .unwrap();
+    for (model, &goal) in path.iter().zip(&goals) {
+        let alone = fit(&inputs, &t, RbfParams::new().spread(0.6).goal(goal));
+        assert_eq!(model, &alone, "goal {goal}");
+    }
+    assert!(
+        params
+            .fit_goals(&[-1.0], &inputs, &t, |_| {}, &CancelToken::new())
+            .is_err()
+    );
+}

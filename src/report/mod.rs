@@ -1,0 +1,218 @@
+//! The fit-and-evaluate pipeline behind `fogcal fit` and the workbench's model step:
+//! nominal calibration, settings search, training, before/after statistics on the
+//! modelling and verification sets, and the paper's comparison (section 4.6) of the
+//! error-target network, the rate-target network and a polynomial baseline on the
+//! same split.
+//!
+//! [`fit_and_report`] returns the trained
+//! [`CalibrationModel`](crate::model_file::CalibrationModel) and a serialisable
+//! [`Report`]; [`render_table`] prints the paper's table.
+
+mod pipeline;
+mod spec;
+mod table;
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+pub use pipeline::{FitOutcome, fit_and_report};
+pub use spec::{FitSpec, FitStage, POLY_MAX_DEGREE, ReportError, Sources};
+pub use table::render_table;
+
+use crate::calib::{ErrorStats, Nominal, Reduction, SplitStrategy};
+use crate::model_file::{InputFile, Target};
+use crate::points::CalibrationPoint;
+use crate::rbf::tune::TuneResult;
+use crate::rbf::{InputMode, StopReason};
+
+/// The value a network of `target` learns at a calibration point: Δω = ω − ω_c for
+/// the `error` target (paper Eq. 3), ω for the `rate` target; deg/s.
+pub fn target_value_dps(target: Target, nominal: &Nominal, point: &CalibrationPoint) -> f64 {
+    match target {
+        Target::Error => nominal.delta_omega_dps(point),
+        Target::Rate => point.rate_dps,
+    }
+}
+
+/// A training setting that is either given or searched for.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Setting {
+    /// This value.
+    Given(f64),
+    /// Chosen by cross-validation on the modelling set ([`tune`](crate::rbf::tune)).
+    Auto,
+}
+
+impl Setting {
+    /// `given` or `auto`, as recorded in reports and model files.
+    pub fn source(self) -> &'static str {
+        match self {
+            Self::Given(_) => "given",
+            Self::Auto => "auto",
+        }
+    }
+}
+
+impl FromStr for Setting {
+    type Err = String;
+
+    /// `auto`, or a finite number.
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.trim().eq_ignore_ascii_case("auto") {
+            return Ok(Self::Auto);
+        }
+        match s.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(Self::Given(x)),
+            _ => Err(format!("'{s}': expected a number or 'auto'")),
+        }
+    }
+}
+
+impl fmt::Display for Setting {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Given(x) => write!(f, "{x}"),
+            Self::Auto => write!(f, "auto"),
+        }
+    }
+}
+
+/// The trained model, as the report's `model` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelSummary {
+    /// What the network outputs.
+    pub target: Target,
+    /// Input scaling.
+    pub inputs: InputMode,
+    /// Spread, network input units.
+    pub spread: f64,
+    /// MSE goal, (deg/s)².
+    pub goal: f64,
+    /// Hidden neurons.
+    pub neurons: usize,
+    /// Training MSE, (deg/s)².
+    pub train_mse: f64,
+    /// Neuron limit that applied.
+    pub max_neurons: usize,
+    /// Why training stopped.
+    pub stop: StopReason,
+    /// Whether the weights are a minimum-norm solution.
+    pub min_norm: bool,
+    /// `given` or `auto`.
+    pub spread_source: String,
+    /// `given` or `auto`.
+    pub goal_source: String,
+}
+
+/// The nominal calibration, as the report's `nominal` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NominalSummary {
+    /// K0, V per deg/s.
+    pub k0_v_per_dps: f64,
+    /// u0, V.
+    pub u0_v: f64,
+    /// `given` or `fitted`.
+    pub source: String,
+}
+
+/// One set's figures, before and after compensation (deg/s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SetReport {
+    /// Points in the set.
+    pub points: usize,
+    /// Δω = ω − ω_c of the nominal calibration.
+    pub before: ErrorStats,
+    /// ω − ω̂ after compensation.
+    pub after: ErrorStats,
+}
+
+/// Which model a comparison row describes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// RBF network learning Δω (the paper's method).
+    RbfError,
+    /// RBF network learning ω directly (the paper's ref. [3]).
+    RbfRate,
+    /// Bivariate polynomial least squares on Δω, degree by cross-validation.
+    Polynomial,
+}
+
+impl Method {
+    /// A label for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::RbfError => "RBF, error target",
+            Self::RbfRate => "RBF, rate target",
+            Self::Polynomial => "polynomial",
+        }
+    }
+}
+
+/// One row of the comparison: a model trained on the same modelling set and tested on
+/// the same verification set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MethodReport {
+    /// The model.
+    pub method: Method,
+    /// Spread (RBF).
+    pub spread: Option<f64>,
+    /// Goal (RBF).
+    pub goal: Option<f64>,
+    /// Neurons (RBF).
+    pub neurons: Option<usize>,
+    /// Total degree (polynomial).
+    pub degree: Option<usize>,
+    /// Cross-validated RMS on the modelling set, deg/s, when it was searched.
+    pub cv_rms_dps: Option<f64>,
+    /// Residual statistics on the modelling set.
+    pub modelling_after: ErrorStats,
+    /// Residual statistics on the verification set.
+    pub verification_after: ErrorStats,
+    /// Verification reductions relative to the nominal calibration, %.
+    pub reduction_pct: Reduction,
+}
+
+/// A settings search, for the report's `tuning` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TuningReport {
+    /// The target it was run for.
+    pub target: Target,
+    /// Its grid, scores and choice.
+    pub result: TuneResult,
+}
+
+/// Inputs of the fit, for the report's `provenance` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReportProvenance {
+    /// The points files, with roles and SHA-256.
+    pub input_files: Vec<InputFile>,
+    /// The split, when known.
+    pub split: Option<SplitStrategy>,
+    /// fogcal's version.
+    pub fogcal_version: String,
+}
+
+/// Everything `fogcal fit --report` writes. Keys are part of fogcal's interface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The saved model.
+    pub model: ModelSummary,
+    /// K0 and u0.
+    pub nominal: NominalSummary,
+    /// Modelling set, before and after.
+    pub modelling: SetReport,
+    /// Verification set, before and after.
+    pub verification: SetReport,
+    /// Verification reductions of the saved model, % (the paper's 97.0 / 97.1 / 96.5).
+    pub reduction_pct: Reduction,
+    /// Error-target RBF, rate-target RBF and polynomial on the same split.
+    pub comparison: Vec<MethodReport>,
+    /// The searches run for `auto` settings.
+    pub tuning: Vec<TuningReport>,
+    /// Inputs.
+    pub provenance: ReportProvenance,
+}

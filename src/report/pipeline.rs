@@ -1,0 +1,331 @@
+//! Fit, evaluate and compare: the one pipeline the CLI and the workbench share.
+
+use super::spec::{FitSpec, FitStage, POLY_MAX_DEGREE, ReportError, Sources};
+use super::target_value_dps;
+use super::{
+    Method, MethodReport, ModelSummary, NominalSummary, Report, ReportProvenance, SetReport,
+    Setting, TuningReport,
+};
+use crate::calib::{ErrorStats, Nominal, NominalFitParams, Reduction};
+use crate::model_file::{CalibrationModel, Provenance, Target};
+use crate::points::CalibrationPoint;
+use crate::poly::{PolyModel, PolyParams, choose_degree};
+use crate::progress::CancelToken;
+use crate::rbf::tune::{Samples, TuneParams, TuneResult, tune};
+use crate::rbf::{Input, RbfModel, RbfParams};
+
+/// The pipeline's results: the model to save, the other target's model and the
+/// polynomial baseline (for plots), and the report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitOutcome {
+    /// The model of `FitSpec::target`, with provenance, ready to save.
+    pub model: CalibrationModel,
+    /// The trained network of that model, with its training record.
+    pub network: RbfModel,
+    /// The model of the other target, trained the same way, for the comparison.
+    pub other: CalibrationModel,
+    /// The polynomial baseline on Δω.
+    pub baseline: PolyModel,
+    /// Residuals ω − ω̂ of the saved model at the verification points, deg/s.
+    pub verification_residuals_dps: Vec<f64>,
+    /// The report.
+    pub report: Report,
+}
+
+fn inputs_of(points: &[CalibrationPoint]) -> Vec<Input> {
+    points
+        .iter()
+        .map(|p| Input::new(p.voltage_v, p.temperature_c))
+        .collect()
+}
+
+/// Residuals ω − ω̂ of `model` at `points`, deg/s.
+fn residuals(model: &CalibrationModel, points: &[CalibrationPoint]) -> Vec<f64> {
+    points
+        .iter()
+        .map(|p| p.rate_dps - model.rate_est_dps(p.voltage_v, p.temperature_c))
+        .collect()
+}
+
+/// One target's network, trained (after a search if a setting is `auto`).
+struct Trained {
+    fit: RbfModel,
+    model: CalibrationModel,
+    tuning: Option<TuneResult>,
+}
+
+/// The points and where they came from.
+struct Data<'a> {
+    modelling: &'a [CalibrationPoint],
+    verification: &'a [CalibrationPoint],
+    sources: &'a Sources,
+}
+
+fn train_target(
+    spec: &FitSpec,
+    target: Target,
+    nominal: Nominal,
+    data: &Data<'_>,
+    progress: &mut dyn FnMut(FitStage),
+    cancel: &CancelToken,
+) -> Result<Trained, ReportError> {
+    let Data {
+        modelling,
+        verification,
+        sources,
+    } = *data;
+    let x = inputs_of(modelling);
+    let t: Vec<f64> = modelling
+        .iter()
+        .map(|p| target_value_dps(target, &nominal, p))
+        .collect();
+    let (spread, goal, tuning) = match (spec.spread, spec.goal) {
+        (Setting::Given(spread), Setting::Given(goal)) => (spread, goal, None),
+        (spread, goal) => {
+            let xv = inputs_of(verification);
+            let tv: Vec<f64> = verification
+                .iter()
+                .map(|p| target_value_dps(target, &nominal, p))
+                .collect();
+            let only = |s: Setting| match s {
+                Setting::Given(v) => Some(vec![v]),
+                Setting::Auto => None,
+            };
+            let params = TuneParams {
+                spreads: only(spread),
+                goals: only(goal),
+                folds: Some(spec.folds),
+                max_neurons: spec.max_neurons,
+                inputs: spec.inputs,
+            };
+            let result = tune(
+                &params,
+                Samples {
+                    inputs: &x,
+                    targets: &t,
+                },
+                Some(Samples {
+                    inputs: &xv,
+                    targets: &tv,
+                }),
+                &mut |p| progress(FitStage::Tuning(target, p)),
+                cancel,
+            )
+            .map_err(|source| ReportError::Tune {
+                target: target.as_str(),
+                source,
+            })?;
+            let best = *result.best_cell();
+            (best.spread, best.goal, Some(result))
+        }
+    };
+    let mut params = RbfParams::new()
+        .spread(spread)
+        .goal(goal)
+        .inputs(spec.inputs);
+    if let Some(n) = spec.max_neurons {
+        params = params.max_neurons(n);
+    }
+    let fit = params
+        .check()?
+        .fit(&x, &t, |p| progress(FitStage::Training(target, p)), cancel)
+        .map_err(|source| ReportError::Fit {
+            target: target.as_str(),
+            source,
+        })?;
+    let mut provenance = Provenance::of_fit(sources.input_files.clone(), fit.training());
+    provenance.split = sources.split.clone();
+    let model = CalibrationModel::from_fit(target, &fit, nominal, provenance)?;
+    Ok(Trained { fit, model, tuning })
+}
+
+/// Fit K0/u0 (unless given), train the `spec.target` network and the other target's,
+/// fit the polynomial baseline, and evaluate all three on both sets.
+pub fn fit_and_report(
+    spec: &FitSpec,
+    modelling: &[CalibrationPoint],
+    verification: &[CalibrationPoint],
+    sources: &Sources,
+    progress: &mut dyn FnMut(FitStage),
+    cancel: &CancelToken,
+) -> Result<FitOutcome, ReportError> {
+    if modelling.is_empty() {
+        return Err(ReportError::EmptySet("modelling"));
+    }
+    if verification.is_empty() {
+        return Err(ReportError::EmptySet("verification"));
+    }
+    progress(FitStage::Nominal);
+    let (nominal, nominal_source) = match spec.nominal {
+        Some(n) => (n, "given"),
+        None => (NominalFitParams::new().fit(modelling)?.nominal, "fitted"),
+    };
+    let before_m = ErrorStats::of_delta_omega(&nominal, modelling)?;
+    let before_v = ErrorStats::of_delta_omega(&nominal, verification)?;
+    let other_target = match spec.target {
+        Target::Error => Target::Rate,
+        Target::Rate => Target::Error,
+    };
+    let data = Data {
+        modelling,
+        verification,
+        sources,
+    };
+    let main = train_target(spec, spec.target, nominal, &data, progress, cancel)?;
+    let other = train_target(spec, other_target, nominal, &data, progress, cancel)?;
+
+    progress(FitStage::Baseline);
+    let xm: Vec<[f64; 2]> = modelling
+        .iter()
+        .map(|p| [p.voltage_v, p.temperature_c])
+        .collect();
+    let dm = nominal.delta_omegas_dps(modelling);
+    let choice = choose_degree(&xm, &dm, POLY_MAX_DEGREE, spec.folds.min(modelling.len()))?;
+    let baseline = PolyParams::new(choice.degree).fit(&xm, &dm)?;
+    let poly_residuals = |points: &[CalibrationPoint]| -> Vec<f64> {
+        points
+            .iter()
+            .map(|p| nominal.delta_omega_dps(p) - baseline.predict(p.voltage_v, p.temperature_c))
+            .collect()
+    };
+
+    let row = |method: Method, res_m: &[f64], res_v: &[f64]| -> Result<MethodReport, ReportError> {
+        let verification_after = ErrorStats::from_errors_dps(res_v)?;
+        Ok(MethodReport {
+            method,
+            spread: None,
+            goal: None,
+            neurons: None,
+            degree: None,
+            cv_rms_dps: None,
+            modelling_after: ErrorStats::from_errors_dps(res_m)?,
+            verification_after,
+            reduction_pct: Reduction::between(&before_v, &verification_after)?,
+        })
+    };
+    let rbf_row = |t: &Trained| -> Result<MethodReport, ReportError> {
+        let method = match t.model.target() {
+            Target::Error => Method::RbfError,
+            Target::Rate => Method::RbfRate,
+        };
+        let tr = t.fit.training();
+        Ok(MethodReport {
+            spread: Some(tr.spread),
+            goal: Some(tr.goal),
+            neurons: Some(t.fit.neurons()),
+            cv_rms_dps: t.tuning.as_ref().map(|r| r.best_cell().cv_rms),
+            ..row(
+                method,
+                &residuals(&t.model, modelling),
+                &residuals(&t.model, verification),
+            )?
+        })
+    };
+    let (error_side, rate_side) = match spec.target {
+        Target::Error => (&main, &other),
+        Target::Rate => (&other, &main),
+    };
+    let mut comparison = vec![rbf_row(error_side)?, rbf_row(rate_side)?];
+    comparison.push(MethodReport {
+        degree: Some(choice.degree),
+        cv_rms_dps: choice.cv_rms.get(choice.degree).copied().flatten(),
+        ..row(
+            Method::Polynomial,
+            &poly_residuals(modelling),
+            &poly_residuals(verification),
+        )?
+    });
+
+    let res_m = residuals(&main.model, modelling);
+    let res_v = residuals(&main.model, verification);
+    let after_m = ErrorStats::from_errors_dps(&res_m)?;
+    let after_v = ErrorStats::from_errors_dps(&res_v)?;
+    let reduction = Reduction::between(&before_v, &after_v)?;
+    let tr = main.fit.training();
+    let report = Report {
+        model: ModelSummary {
+            target: spec.target,
+            inputs: spec.inputs,
+            spread: tr.spread,
+            goal: tr.goal,
+            neurons: main.fit.neurons(),
+            train_mse: tr.train_mse,
+            max_neurons: tr.max_neurons,
+            stop: tr.stop,
+            min_norm: tr.min_norm,
+            spread_source: spec.spread.source().into(),
+            goal_source: spec.goal.source().into(),
+        },
+        nominal: NominalSummary {
+            k0_v_per_dps: nominal.k0_v_per_dps,
+            u0_v: nominal.u0_v,
+            source: nominal_source.into(),
+        },
+        modelling: SetReport {
+            points: modelling.len(),
+            before: before_m,
+            after: after_m,
+        },
+        verification: SetReport {
+            points: verification.len(),
+            before: before_v,
+            after: after_v,
+        },
+        reduction_pct: reduction,
+        comparison,
+        tuning: [(&main, spec.target), (&other, other_target)]
+            .into_iter()
+            .filter_map(|(t, target)| {
+                t.tuning
+                    .clone()
+                    .map(|result| TuningReport { target, result })
+            })
+            .collect(),
+        provenance: ReportProvenance {
+            input_files: sources.input_files.clone(),
+            split: sources.split.clone(),
+            fogcal_version: env!("CARGO_PKG_VERSION").into(),
+        },
+    };
+    let m = &main.model;
+    let mut provenance = m.provenance().clone();
+    provenance.statistics = statistics_record(&report);
+    let model = CalibrationModel::from_parts(
+        m.target(),
+        m.inputs().clone(),
+        m.network().clone(),
+        *m.nominal(),
+        provenance,
+    )?;
+    Ok(FitOutcome {
+        model,
+        network: main.fit,
+        other: other.model,
+        baseline,
+        verification_residuals_dps: res_v,
+        report,
+    })
+}
+
+/// What the model file's `provenance.statistics` records: the report's figures for
+/// the saved model, where spread and goal came from, and the search that chose them.
+fn statistics_record(r: &Report) -> serde_json::Value {
+    serde_json::json!({
+        "modelling": r.modelling,
+        "verification": r.verification,
+        "reduction_pct": r.reduction_pct,
+        "spread_source": r.model.spread_source,
+        "goal_source": r.model.goal_source,
+        "tuning": r.tuning.iter().find(|t| t.target == r.model.target).map(|t| {
+            let best = t.result.best_cell();
+            serde_json::json!({
+                "folds": t.result.folds,
+                "spreads": t.result.spreads,
+                "goals": t.result.goals,
+                "spread": best.spread,
+                "goal": best.goal,
+                "cv_rms_dps": best.cv_rms,
+            })
+        }),
+    })
+}

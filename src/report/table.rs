@@ -1,0 +1,89 @@
+//! The paper's before/after table (section 4.6) and the comparison, as text.
+
+use std::fmt::Write as _;
+
+use super::Report;
+use crate::calib::ErrorStats;
+
+fn stats_row(o: &mut String, label: &str, s: &ErrorStats) {
+    let _ = writeln!(
+        o,
+        "  {label:<22} {:>10.4} {:>10.4} {:>10.4}",
+        s.max_dps, s.min_dps, s.rms_dps
+    );
+}
+
+/// The report as the paper tabulates it: max, min and RMS of the angular-rate error
+/// before and after compensation, for the modelling and the verification set, the
+/// verification reductions, and the comparison of methods on the same split.
+pub fn render_table(r: &Report) -> String {
+    // `write!` into a String cannot fail.
+    let mut o = String::new();
+    let m = &r.model;
+    let _ = writeln!(
+        o,
+        "Nominal calibration ({}): K0 = {:.6e} V/(deg/s), u0 = {:.6e} V",
+        r.nominal.source, r.nominal.k0_v_per_dps, r.nominal.u0_v
+    );
+    let _ = writeln!(
+        o,
+        "RBF model: target {}, inputs {}, spread {} ({}), goal {:e} ({}), {} neurons, training MSE {:.3e} (deg/s)^2",
+        m.target.as_str(),
+        m.inputs.as_str(),
+        m.spread,
+        m.spread_source,
+        m.goal,
+        m.goal_source,
+        m.neurons,
+        m.train_mse
+    );
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "  Angular-rate error (deg/s)      max        min        RMS"
+    );
+    let _ = writeln!(o, "  Modelling set, {} points", r.modelling.points);
+    stats_row(&mut o, "before compensation", &r.modelling.before);
+    stats_row(&mut o, "after compensation", &r.modelling.after);
+    let _ = writeln!(o, "  Verification set, {} points", r.verification.points);
+    stats_row(&mut o, "before compensation", &r.verification.before);
+    stats_row(&mut o, "after compensation", &r.verification.after);
+    let p = &r.reduction_pct;
+    let _ = writeln!(
+        o,
+        "  {:<22} {:>9.1}% {:>9.1}% {:>9.1}%",
+        "reduction", p.max_pct, p.min_pct, p.rms_pct
+    );
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "  Comparison on the verification set (deg/s; reduction %)"
+    );
+    let _ = writeln!(
+        o,
+        "  {:<18} {:<22} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7}",
+        "method", "settings", "max", "min", "RMS", "max%", "min%", "RMS%"
+    );
+    for c in &r.comparison {
+        let settings = match (c.spread, c.goal, c.neurons, c.degree) {
+            (Some(s), Some(g), Some(n), _) => format!("{s:.3}/{g:.1e}/{n} neurons"),
+            (_, _, _, Some(d)) => format!("degree {d}"),
+            _ => String::new(),
+        };
+        let v = &c.verification_after;
+        let p = &c.reduction_pct;
+        let _ = writeln!(
+            o,
+            "  {:<18} {:<22} {:>9.4} {:>9.4} {:>9.4} {:>7.2} {:>7.2} {:>7.2}",
+            c.method.label(),
+            settings,
+            v.max_dps,
+            v.min_dps,
+            v.rms_dps,
+            p.max_pct,
+            p.min_pct,
+            p.rms_pct
+        );
+    }
+    o
+}

@@ -1,0 +1,255 @@
+//! `fogcal fit`, `tune`, `apply` and `export` run as the real binary on the bundled
+//! sample session's points.
+
+// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use assert_cmd::cargo::cargo_bin_cmd;
+use fogcal::model_file::CalibrationModel;
+use fogcal::points::table::read_points_file;
+use predicates::prelude::*;
+use serde_json::Value;
+
+const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
+
+/// `fogcal points` on one run of the sample session.
+fn points(dir: &Path, run: &str) -> PathBuf {
+    let out = dir.join(format!("{run}.csv"));
+    if out.exists() {
+        return out;
+    }
+    cargo_bin_cmd!("fogcal")
+        .arg("points")
+        .arg("--turntable")
+        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
+        .arg("--thermostat")
+        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    out
+}
+
+fn fit(dir: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
+    let (m, v) = (points(dir, "modelling"), points(dir, "verification"));
+    cargo_bin_cmd!("fogcal")
+        .arg("fit")
+        .arg("--modelling")
+        .arg(m)
+        .arg("--verification")
+        .arg(v)
+        .args(["--spread", "0.4", "--goal", "1e-3"])
+        .arg("--out")
+        .arg(dir.join("model.json"))
+        .arg("--report")
+        .arg(dir.join("report.json"))
+        .args(extra)
+        .assert()
+}
+
+#[test]
+fn fit_prints_the_papers_table_and_writes_a_report_with_every_key() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[])
+        .success()
+        .stdout(predicate::str::contains("before compensation"))
+        .stdout(predicate::str::contains("reduction"))
+        .stdout(predicate::str::contains("RBF, rate target"))
+        .stdout(predicate::str::contains("polynomial"));
+    let r: Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+    for key in ["target", "inputs", "spread", "goal", "neurons", "train_mse"] {
+        assert!(!r["model"][key].is_null(), "model.{key}");
+    }
+    assert_eq!(r["model"]["target"], "error");
+    assert_eq!(r["model"]["inputs"], "scaled");
+    assert_eq!(r["model"]["spread"], 0.4);
+    for key in ["k0_v_per_dps", "u0_v"] {
+        assert!(r["nominal"][key].is_f64(), "nominal.{key}");
+    }
+    for set in ["modelling", "verification"] {
+        for when in ["before", "after"] {
+            for key in ["max_dps", "min_dps", "rms_dps", "mean_dps", "std_dps"] {
+                assert!(r[set][when][key].is_f64(), "{set}.{when}.{key}");
+            }
+        }
+    }
+    for key in ["max", "min", "rms"] {
+        assert!(r["reduction_pct"][key].is_f64(), "reduction_pct.{key}");
+    }
+    let methods: Vec<&str> = r["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["rbf_error", "rbf_rate", "polynomial"]);
+    // The reductions are those of the verification statistics.
+    let (b, a) = (&r["verification"]["before"], &r["verification"]["after"]);
+    let rms = 100.0 * (1.0 - a["rms_dps"].as_f64().unwrap() / b["rms_dps"].as_f64().unwrap());
+    assert!((r["reduction_pct"]["rms"].as_f64().unwrap() - rms).abs() < 1e-9);
+    let model = CalibrationModel::load(&dir.path().join("model.json")).unwrap();
+    assert_eq!(
+        model.network().neurons as u64,
+        r["model"]["neurons"].as_u64().unwrap()
+    );
+    let files = &model.provenance().input_files;
+    assert_eq!(
+        (files[0].role.as_str(), files[0].sha256.len()),
+        ("modelling", 64)
+    );
+    assert_eq!(files[1].role, "verification");
+    assert_eq!(
+        model.provenance().statistics["verification"]["after"]["rms_dps"],
+        r["verification"]["after"]["rms_dps"]
+    );
+}
+
+#[test]
+fn fit_refuses_to_overwrite_without_force_and_leaves_the_file_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("model.json"), "precious").unwrap();
+    fit(dir.path(), &[])
+        .failure()
+        .stderr(predicate::str::contains("--force"));
+    assert_eq!(
+        fs::read_to_string(dir.path().join("model.json")).unwrap(),
+        "precious"
+    );
+    assert!(!dir.path().join("report.json").exists());
+    fit(dir.path(), &["--force"]).success();
+    assert!(CalibrationModel::load(&dir.path().join("model.json")).is_ok());
+}
+
+#[test]
+fn fit_names_the_bad_flag_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let (m, v) = (
+        points(dir.path(), "modelling"),
+        points(dir.path(), "verification"),
+    );
+    cargo_bin_cmd!("fogcal")
+        .arg("fit")
+        .arg("--modelling")
+        .arg(&m)
+        .arg("--verification")
+        .arg(&v)
+        .args(["--spread", "wide", "--goal", "1e-3", "--out"])
+        .arg(dir.path().join("m.json"))
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains(
+            "'wide': expected a number or 'auto'",
+        ));
+    cargo_bin_cmd!("fogcal")
+        .arg("fit")
+        .arg("--modelling")
+        .arg(&m)
+        .arg("--verification")
+        .arg(&v)
+        .args(["--spread", "-1", "--goal", "1e-3", "--out"])
+        .arg(dir.path().join("m.json"))
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("spread = -1"));
+}
+
+#[test]
+fn apply_copies_every_point_and_adds_the_compensated_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[]).success();
+    let out = dir.path().join("applied.csv");
+    cargo_bin_cmd!("fogcal")
+        .arg("apply")
+        .arg("--model")
+        .arg(dir.path().join("model.json"))
+        .arg("--input")
+        .arg(dir.path().join("verification.csv"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("outside the modelling range"));
+    let input = read_points_file(&dir.path().join("verification.csv")).unwrap();
+    let model = CalibrationModel::load(&dir.path().join("model.json")).unwrap();
+    let mut rdr = csv::Reader::from_path(&out).unwrap();
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(str::to_owned).collect();
+    assert_eq!(
+        header[header.len() - 4..],
+        [
+            "omega_c_dps",
+            "delta_omega_est_dps",
+            "rate_est_dps",
+            "residual_dps"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = rdr.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), input.len());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for (row, p) in rows.iter().zip(&input) {
+        let cell = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        assert_eq!(cell("rate_dps"), p.rate_dps, "input cells are copied");
+        let rate_est = model.rate_est_dps(p.voltage_v, p.temperature_c);
+        assert_eq!(cell("rate_est_dps"), rate_est);
+        assert_eq!(
+            cell("delta_omega_est_dps"),
+            model.delta_omega_est_dps(p.voltage_v, p.temperature_c)
+        );
+        assert_eq!(cell("omega_c_dps"), model.omega_c_dps(p.voltage_v));
+        assert_eq!(cell("residual_dps"), p.rate_dps - rate_est);
+    }
+}
+
+#[test]
+fn apply_compensates_a_raw_turntable_log_row_for_row() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[]).success();
+    let out = dir.path().join("log.csv");
+    cargo_bin_cmd!("fogcal")
+        .arg("apply")
+        .arg("--model")
+        .arg(dir.path().join("model.json"))
+        .arg("--input")
+        .arg(Path::new(SAMPLE).join("modelling_turntable.csv"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let text = fs::read_to_string(&out).unwrap();
+    let log = fs::read_to_string(Path::new(SAMPLE).join("modelling_turntable.csv")).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        log.lines().count(),
+        "one output row per log row"
+    );
+    assert!(text.starts_with("time_s,command_dps,rate_dps,voltage_v,temp_c,omega_c_dps"));
+}
+
+#[test]
+fn tune_prints_the_grid_and_its_choice() {
+    let dir = tempfile::tempdir().unwrap();
+    let (m, v) = (
+        points(dir.path(), "modelling"),
+        points(dir.path(), "verification"),
+    );
+    let json = dir.path().join("tune.json");
+    cargo_bin_cmd!("fogcal")
+        .arg("tune")
+        .arg("--modelling")
+        .arg(m)
+        .arg("--verification")
+        .arg(v)
+        .args(["--spreads", "0.2,0.5,1", "--goals", "1e-2,1e-4", "--json"])
+        .arg(&json)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("<- best"))
+        .stdout(predicate::str::contains("best: spread"));
+    let t: Value = serde_json::from_str(&fs::read_to_string(json).unwrap()).unwrap();
+    assert_eq!(t["cells"].as_array().unwrap().len(), 6);
+    assert_eq!(t["folds"], 5);
+}
