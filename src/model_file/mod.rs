@@ -41,7 +41,7 @@ mod tests;
 
 pub use crate::rbf::InputMode;
 pub use file::{LoadError, SaveError};
-pub use model::{CalibrationModel, InputVariable, Inputs, Network, Target};
+pub use model::{CalibrationModel, Estimate, InputVariable, Inputs, Network, Target};
 pub use provenance::{InputFile, Provenance, utc_rfc3339};
 pub use validate::ModelError;
 

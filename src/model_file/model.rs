@@ -157,6 +157,17 @@ impl Network {
     }
 }
 
+/// A model's estimates at one (u, T), deg/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// Nominal rate ω_c = (u − u0)/K0.
+    pub omega_c_dps: f64,
+    /// Estimated rate error Δω̂.
+    pub delta_omega_est_dps: f64,
+    /// Compensated rate ω̂.
+    pub rate_est_dps: f64,
+}
+
 /// A trained calibration model: nominal calibration, RBF network and provenance; what
 /// a model file holds (see [the module docs](super) for the format).
 ///
@@ -273,6 +284,24 @@ impl CalibrationModel {
         match self.target {
             Target::Error => self.omega_c_dps(voltage_v) + y,
             Target::Rate => y,
+        }
+    }
+
+    /// ω_c, Δω̂ and ω̂ at (u in V, T in °C) with one network evaluation; each equals
+    /// what [`omega_c_dps`](Self::omega_c_dps), [`delta_omega_est_dps`](Self::delta_omega_est_dps)
+    /// and [`rate_est_dps`](Self::rate_est_dps) return, bit for bit.
+    #[inline]
+    pub fn estimate(&self, voltage_v: f64, temperature_c: f64) -> Estimate {
+        let y = self.network_output(voltage_v, temperature_c);
+        let omega_c_dps = self.omega_c_dps(voltage_v);
+        let (delta_omega_est_dps, rate_est_dps) = match self.target {
+            Target::Error => (y, omega_c_dps + y),
+            Target::Rate => (y - omega_c_dps, y),
+        };
+        Estimate {
+            omega_c_dps,
+            delta_omega_est_dps,
+            rate_est_dps,
         }
     }
 

@@ -76,6 +76,13 @@ proptest! {
                 model.delta_omega_est_dps(u, t).to_bits()
             );
             prop_assert_eq!(back.is_extrapolation(u, t), model.is_extrapolation(u, t));
+            let e = back.estimate(u, t);
+            prop_assert_eq!(e.omega_c_dps.to_bits(), model.omega_c_dps(u).to_bits());
+            prop_assert_eq!(e.rate_est_dps.to_bits(), model.rate_est_dps(u, t).to_bits());
+            prop_assert_eq!(
+                e.delta_omega_est_dps.to_bits(),
+                model.delta_omega_est_dps(u, t).to_bits()
+            );
         }
     }
 }
