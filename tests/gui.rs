@@ -14,6 +14,7 @@ use egui_kittest::kittest::Queryable;
 use fogcal::app::results::table::ModelKind;
 use fogcal::app::session::RunKind;
 use fogcal::app::{PersistedState, Step, ThemeChoice, WorkbenchApp};
+use fogcal::model_file::CalibrationModel;
 
 fn workbench() -> Harness<'static, WorkbenchApp> {
     Harness::builder()
@@ -314,4 +315,61 @@ fn a_saved_session_reopens_with_its_settings() {
     h.get_by_label("Keep the existing files").click();
     h.run();
     assert!(file.exists());
+}
+
+#[test]
+fn an_exported_model_loads_and_predicts_what_the_workbench_shows() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "folder")
+        .set_text_value_accesskit(&dir.path().display().to_string());
+    h.run();
+    for button in [
+        "Model file",
+        "C source for firmware",
+        "Report (JSON)",
+        "Residuals per point (CSV)",
+    ] {
+        h.get_by_label_contains(button).click();
+        h.run();
+    }
+    assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
+    let model = CalibrationModel::load(&dir.path().join("fogcal_model.json")).unwrap();
+    let shown = &h.state().trained().unwrap().points.points;
+    assert_eq!(shown.len(), 135 + 162);
+    for p in shown {
+        let est = model.rate_est_dps(p.voltage_v, p.temp_c);
+        assert_eq!(
+            Some(est),
+            p.rate_est_dps,
+            "the file predicts what the app shows, bit for bit"
+        );
+    }
+    assert_eq!(model.network().neurons, h.state().neurons().unwrap());
+    for f in [
+        "fogcal_c/fogcal_model.h",
+        "fogcal_c/fogcal_model.c",
+        "fogcal_report.json",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("fogcal_residuals.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 135 + 162);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("fogcal_report.json")).unwrap())
+            .unwrap();
+    let rms = report["verification"]["after"]["rms_dps"].as_f64().unwrap();
+    let residuals: Vec<f64> = shown
+        .iter()
+        .filter(|p| p.set == fogcal::points::SetRole::Verification)
+        .map(|p| p.rate_dps - model.rate_est_dps(p.voltage_v, p.temp_c))
+        .collect();
+    let expected = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt();
+    assert!(
+        (rms - expected).abs() <= 1e-12 * expected,
+        "{rms} vs {expected}"
+    );
 }

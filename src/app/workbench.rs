@@ -24,7 +24,7 @@ use crate::fsio::Overwrite;
 pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 /// Ctrl+S: save the session.
 pub const SAVE_SESSION: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
-/// Ctrl+E: export the model.
+/// Ctrl+E: export the model file.
 pub const EXPORT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::E);
 
 /// The calibration workbench: one persisted state struct plus runtime-only fields.
@@ -225,6 +225,7 @@ impl WorkbenchApp {
         }
         if export {
             self.push(Command::Show(Step::Export));
+            self.push(Command::Export(Artifact::Model));
         }
     }
 

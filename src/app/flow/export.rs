@@ -18,6 +18,14 @@ use crate::fsio::{Overwrite, write_atomic};
 /// One file (or file pair) the Export step writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Artifact {
+    /// The model file (JSON) of the current model.
+    Model,
+    /// The model as C99 source (header and source in a folder).
+    CSource,
+    /// Every point with its nominal rate, estimate and residual (CSV).
+    Residuals,
+    /// The before/after figures and the comparison (JSON).
+    Report,
     /// The session file.
     Session,
     /// A plot, by its figure id and title.
@@ -28,6 +36,16 @@ impl Artifact {
     /// The files it writes, in `dir` with the `base` name.
     pub fn paths(&self, dir: &Path, base: &str) -> Vec<PathBuf> {
         match self {
+            Self::Model => vec![dir.join(format!("{base}_model.json"))],
+            Self::CSource => {
+                let c = dir.join(format!("{base}_c"));
+                vec![
+                    c.join(crate::model_file::export_c::HEADER_NAME),
+                    c.join(crate::model_file::export_c::SOURCE_NAME),
+                ]
+            }
+            Self::Residuals => vec![dir.join(format!("{base}_residuals.csv"))],
+            Self::Report => vec![dir.join(format!("{base}_report.json"))],
             Self::Session => vec![dir.join(format!("{base}_session.json"))],
             Self::Plot(id) => vec![dir.join(format!("{base}_{id}.png"))],
         }
@@ -85,6 +103,10 @@ impl WorkbenchApp {
             return;
         }
         let result = match &artifact {
+            Artifact::Model => self.write_model(&paths[0], overwrite),
+            Artifact::CSource => self.write_c_source(&dir.join(format!("{base}_c")), overwrite),
+            Artifact::Residuals => self.write_residuals(&paths[0], overwrite),
+            Artifact::Report => self.write_report(&paths[0], overwrite),
             Artifact::Session => self.session_file().save(&paths[0], overwrite),
             Artifact::Plot(id) => self.request_plot_png(id, paths[0].clone(), overwrite),
         };
@@ -95,7 +117,7 @@ impl WorkbenchApp {
         }
     }
 
-    fn wrote(&mut self, paths: Vec<PathBuf>) {
+    pub(crate) fn wrote(&mut self, paths: Vec<PathBuf>) {
         for p in &paths {
             self.notices
                 .info(Step::Export, format!("wrote {}", p.display()));

@@ -1,6 +1,7 @@
 //! What the workbench does between frames: apply commands, start and collect the
 //! background jobs, and recompute what depends on what changed. One file per step.
 
+pub mod artefacts;
 pub mod data;
 pub mod dialog;
 pub mod export;

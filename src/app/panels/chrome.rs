@@ -4,7 +4,10 @@
 use egui::{RichText, Ui};
 
 use crate::app::command::Command;
+use crate::app::flow::dialog::Purpose;
+use crate::app::flow::export::Artifact;
 use crate::app::notice::Level;
+use crate::app::session::{LogKind, RunKind};
 use crate::app::state::Step;
 use crate::app::theme::{Palette, ThemeChoice};
 use crate::app::workbench::{EXPORT, OPEN, SAVE_SESSION, WorkbenchApp};
@@ -17,12 +20,20 @@ impl WorkbenchApp {
                 let sc = |s| ui.ctx().format_shortcut(&s);
                 let open = egui::Button::new("Open log…").shortcut_text(sc(OPEN));
                 let save = egui::Button::new("Save session…").shortcut_text(sc(SAVE_SESSION));
-                let export = egui::Button::new("Export…").shortcut_text(sc(EXPORT));
+                let export = egui::Button::new("Export model").shortcut_text(sc(EXPORT));
                 if ui.add(open).clicked() {
                     self.push(Command::Show(Step::Data));
+                    self.push(Command::Browse(Purpose::Log((
+                        RunKind::Modelling,
+                        LogKind::Turntable,
+                    ))));
                 }
-                if ui.add(save).clicked() || ui.add(export).clicked() {
+                if ui.add(save).clicked() {
+                    self.push(Command::Export(Artifact::Session));
+                }
+                if ui.add(export).clicked() {
                     self.push(Command::Show(Step::Export));
+                    self.push(Command::Export(Artifact::Model));
                 }
             });
             ui.menu_button("View", |ui| {

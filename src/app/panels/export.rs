@@ -7,7 +7,7 @@ use crate::app::command::Command;
 use crate::app::flow::dialog::Purpose;
 use crate::app::flow::export::Artifact;
 use crate::app::theme::Palette;
-use crate::app::workbench::{SAVE_SESSION, WorkbenchApp};
+use crate::app::workbench::{EXPORT, SAVE_SESSION, WorkbenchApp};
 
 impl WorkbenchApp {
     /// Side panel of the Export step.
@@ -35,6 +35,47 @@ impl WorkbenchApp {
                     "Start of every file name: <name>_model.json, <name>_session.json, …",
                 );
         });
+        ui.separator();
+        ui.label(RichText::new("Model").strong());
+        let has_model = self.model.trained.is_some();
+        let sc = ui.ctx().format_shortcut(&EXPORT);
+        let rows = [
+            (
+                Artifact::Model,
+                format!("Model file ({sc})"),
+                "The trained model as a fogcal model file (JSON): network, scaling, K0/u0, and the logs' SHA-256, split and statistics; `fogcal apply` and the workbench read it",
+            ),
+            (
+                Artifact::CSource,
+                "C source for firmware".to_owned(),
+                "fogcal_model.h and fogcal_model.c (C99, double, no allocation, libm only): ω_est from (u, T), bit for bit as fogcal computes it",
+            ),
+            (
+                Artifact::Report,
+                "Report (JSON)".to_owned(),
+                "Max, min, RMS of the rate error before and after compensation for both sets, the reductions, and the three models compared",
+            ),
+            (
+                Artifact::Residuals,
+                "Residuals per point (CSV)".to_owned(),
+                "Every point: set, T, ω, u, ω_c, Δω, ω_est and the residual ω − ω_est",
+            ),
+        ];
+        for (artifact, label, hint) in rows {
+            if ui
+                .add_enabled(has_model, egui::Button::new(label))
+                .on_hover_text(hint)
+                .clicked()
+            {
+                self.push(Command::Export(artifact));
+            }
+        }
+        if !has_model {
+            ui.label(
+                RichText::new("No model yet: train one in the Model step.")
+                    .color(Palette::of(ui.ctx()).weak),
+            );
+        }
         ui.separator();
         ui.label(RichText::new("Session").strong());
         let sc = ui.ctx().format_shortcut(&SAVE_SESSION);

@@ -7,9 +7,12 @@ use egui_plot::{Line, PlotPoints};
 
 use crate::app::command::Command;
 use crate::app::plots::figure::Figure;
-use crate::app::session::settings::{ModelSettings, PAPER_GOAL, PAPER_SPREAD, Target};
+use crate::app::session::settings::{
+    ModelSettings, PAPER_GOAL, PAPER_SPREAD, TARGETS, target_label,
+};
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
+use crate::model_file::Target;
 use crate::rbf::InputMode;
 
 /// What a control change asks for: nothing, a debounced retrain (dragging) or an
@@ -103,7 +106,7 @@ impl WorkbenchApp {
         });
         ui.horizontal(|ui| {
             ui.label("target");
-            for t in Target::ALL {
+            for t in TARGETS {
                 let hint = match t {
                     Target::Error => {
                         "Learn Δω = f(u, T) and compensate ω_est = ω_c + Δω_est (the paper)"
@@ -111,7 +114,7 @@ impl WorkbenchApp {
                     Target::Rate => "Learn ω = f(u, T) directly",
                 };
                 if ui
-                    .radio(s.target == t, t.label())
+                    .radio(s.target == t, target_label(t))
                     .on_hover_text(hint)
                     .clicked()
                     && s.target != t

@@ -43,7 +43,7 @@ impl WorkbenchApp {
                     s.spread,
                     s.goal,
                     s.inputs.as_str(),
-                    s.target.label()
+                    crate::app::session::settings::target_label(s.target)
                 ))
                 .color(palette.weak),
             );

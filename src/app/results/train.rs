@@ -5,9 +5,10 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::app::session::settings::{ModelSettings, Target};
+use crate::app::session::settings::ModelSettings;
 use crate::app::worker::Reporter;
 use crate::calib::Nominal;
+use crate::model_file::Target;
 use crate::points::CalibrationPoint;
 use crate::poly::{PolyModel, PolyParams, choose_degree};
 use crate::progress::CancelToken;
@@ -68,6 +69,14 @@ pub struct Trained {
 }
 
 impl Trained {
+    /// The table column of the chosen model.
+    pub fn primary(&self) -> ModelKind {
+        match self.settings.target {
+            Target::Error => ModelKind::RbfError,
+            Target::Rate => ModelKind::RbfRate,
+        }
+    }
+
     /// The compensated rate ω̂ of a point by one of the models, deg/s.
     pub fn rate_est_dps(&self, kind: ModelKind, p: &CalibrationPoint) -> f64 {
         compensated(

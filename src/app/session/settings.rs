@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::calib::{Nominal, NominalError, SplitStrategy};
+use crate::model_file::Target;
 use crate::points::{PlateauOptions, PlateauOptionsError, PlateauParams};
 use crate::rbf::{InputMode, RbfParams};
 
@@ -96,27 +97,14 @@ impl Default for SplitSettings {
     }
 }
 
-/// What the RBF network learns.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Target {
-    /// The rate error Δω = f(u, T); ω̂ = ω_c + Δω̂ (the paper's method).
-    #[default]
-    Error,
-    /// The rate itself, ω = f(u, T) (the direct modelling of the paper's reference [3]).
-    Rate,
-}
+/// Both targets, the paper's first.
+pub const TARGETS: [Target; 2] = [Target::Error, Target::Rate];
 
-impl Target {
-    /// Both targets, the paper's first.
-    pub const ALL: [Self; 2] = [Self::Error, Self::Rate];
-
-    /// Label for the UI.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Error => "error Δω (paper)",
-            Self::Rate => "rate ω (direct)",
-        }
+/// Label of a target in the UI.
+pub fn target_label(t: Target) -> &'static str {
+    match t {
+        Target::Error => "error Δω (paper)",
+        Target::Rate => "rate ω (direct)",
     }
 }
 
