@@ -10,6 +10,8 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use fogcal::calib::Nominal;
+use fogcal::model_file::{CalibrationModel, Provenance, Target};
 use fogcal::progress::CancelToken;
 use fogcal::rbf::{Input, RbfModel, RbfParams};
 use rand::{RngExt, SeedableRng};
@@ -87,22 +89,31 @@ fn bench_fit(c: &mut Criterion) {
     group.finish();
 }
 
+/// What `fogcal apply` does per row: ω_c, Δω̂ and ω̂ from a model file's model.
 fn bench_apply(c: &mut Criterion) {
     let (n, goal) = GOALS[1];
     let (inputs, targets) = data(n);
-    let model = fit(&inputs, &targets, goal);
+    let fit = fit(&inputs, &targets, goal);
+    let nominal = Nominal::new(8.4e-3, 1.2e-2).expect("a valid nominal calibration");
+    let provenance = Provenance::of_fit(Vec::new(), fit.training());
+    let model = CalibrationModel::from_fit(Target::Error, &fit, nominal, provenance)
+        .expect("a trained network makes a valid model");
     let mut group = c.benchmark_group("apply");
     // One element = one neuron evaluation, so criterion reports neuron-evals/s.
     group.throughput(criterion::Throughput::Elements(
-        (inputs.len() * model.neurons()) as u64,
+        (inputs.len() * fit.neurons()) as u64,
     ));
     group.bench_function(
-        format!("{}_points_x_{}_neurons", inputs.len(), model.neurons()),
+        format!("{}_points_x_{}_neurons", inputs.len(), fit.neurons()),
         |b| {
             b.iter(|| {
                 inputs
                     .iter()
-                    .map(|p| model.predict(black_box(p.voltage_v), p.temperature_c))
+                    .map(|p| {
+                        model
+                            .estimate(black_box(p.voltage_v), p.temperature_c)
+                            .rate_est_dps
+                    })
                     .sum::<f64>()
             })
         },

@@ -72,12 +72,12 @@ fn added(
     if model.is_extrapolation(voltage_v, temp_c) {
         counts.outside += 1;
     }
-    let rate_est = model.rate_est_dps(voltage_v, temp_c);
+    let e = model.estimate(voltage_v, temp_c);
     [
-        fmt(model.omega_c_dps(voltage_v)),
-        fmt(model.delta_omega_est_dps(voltage_v, temp_c)),
-        fmt(rate_est),
-        fmt(rate_dps - rate_est),
+        fmt(e.omega_c_dps),
+        fmt(e.delta_omega_est_dps),
+        fmt(e.rate_est_dps),
+        fmt(rate_dps - e.rate_est_dps),
     ]
 }
 

@@ -7,7 +7,7 @@
 //! 2. Each step orthogonalises the remaining candidates against the chosen columns
 //!    and adds the one with the largest score `(g_j'ᵀd)²/((dᵀd)(g_j'ᵀg_j'))`, `d` the raw
 //!    target; NaN scores count as 0 and ties go to the lowest index
-//!    ([`select`](super::select)).
+//!    (the `select` module).
 //! 3. After each neuron, the weights `w` and output bias `b2` are the least-squares
 //!    solution over all training samples; from the second neuron on, training stops
 //!    as soon as the mean squared error is strictly below `goal`, or at `MN` neurons
@@ -15,7 +15,7 @@
 //!
 //! How it is computed: the kernel matrix is built once (`Q×Q`, the only large
 //! allocation); a step costs one pass `A·q_k` over the live candidates plus O(Q·k)
-//! to orthogonalise the chosen column ([`basis`](super::basis)), and the MSE with bias
+//! to orthogonalise the chosen column (the `basis` module), and the MSE with bias
 //! is updated in O(Q), so nothing is re-solved from scratch. The final weights come
 //! from the triangular factor by back-substitution, or, when the design is rank
 //! deficient (a dependent pick, or `Q` neurons and a bias for `Q` samples), as the

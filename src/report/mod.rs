@@ -135,7 +135,7 @@ pub struct SetReport {
 pub enum Method {
     /// RBF network learning Δω (the paper's method).
     RbfError,
-    /// RBF network learning ω directly (the paper's ref. [3]).
+    /// RBF network learning ω directly (the paper's ref. \[3\]).
     RbfRate,
     /// Bivariate polynomial least squares on Δω, degree by cross-validation.
     Polynomial,
