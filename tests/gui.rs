@@ -11,10 +11,10 @@ use std::time::{Duration, Instant};
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use fogcal::app::results::table::ModelKind;
 use fogcal::app::session::RunKind;
 use fogcal::app::{PersistedState, Step, ThemeChoice, WorkbenchApp};
 use fogcal::model_file::CalibrationModel;
+use fogcal::report::Method;
 
 fn workbench() -> Harness<'static, WorkbenchApp> {
     Harness::builder()
@@ -138,6 +138,11 @@ fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
     settle(&mut h);
     assert_eq!(h.state().step(), Step::Results);
     let t = h.state().trained().expect("a model is trained at start");
+    assert!(
+        !t.outcome.report.tuning.is_empty(),
+        "the start settings come from the auto-tune search"
+    );
+    assert_eq!(t.settings, h.state().model_settings());
     assert_eq!(t.table.modelling.before.count, 135);
     assert_eq!(t.table.verification.before.count, 162);
     h.get_by_label("Verification set (162 points)");
@@ -151,20 +156,24 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     settle(&mut h);
     h.get_by_label("Model").click();
     h.run();
-    // A goal the noisy sample data can reach, so that the neuron count depends on the
-    // spread (with the paper's 5e-6 every point becomes a neuron).
+    // A goal the noisy sample data can reach and a wide spread, so that the neuron
+    // count depends on the spread (with the paper's goal 5e-6, or with a spread so
+    // narrow that neurons barely overlap, every point becomes a neuron).
     h.get_by_role_and_label(Role::Slider, "goal")
         .set_value_accesskit(1e-3);
+    settle(&mut h);
+    h.get_by_role_and_label(Role::Slider, "spread")
+        .set_value_accesskit(0.96);
     settle(&mut h);
     let before = h
         .state()
         .trained()
         .map(|t| {
             (
-                t.model.neurons(),
+                t.network().neurons(),
                 t.table
                     .verification
-                    .of(ModelKind::RbfError)
+                    .of(Method::RbfError)
                     .unwrap()
                     .stats
                     .rms_dps,
@@ -184,8 +193,8 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
         h.state().model_settings().spread,
         "the shown model is the new one"
     );
-    let rbf = t.table.verification.of(ModelKind::RbfError).unwrap();
-    let after = (t.model.neurons(), rbf.stats.rms_dps);
+    let rbf = t.table.verification.of(Method::RbfError).unwrap();
+    let after = (t.network().neurons(), rbf.stats.rms_dps);
     let cells = [
         format!("{:.4}", rbf.stats.rms_dps),
         format!("{:.1}%", rbf.reduction.rms_pct),

@@ -47,6 +47,8 @@ pub enum Command {
     ConfirmOverwrite,
     /// The user declined replacing them.
     CancelOverwrite,
+    /// Search spread and goal by cross-validation and apply the best.
+    AutoTune,
     /// New RBF settings; `true`: retrain now (released, typed), `false`: debounced.
     SetModel(ModelSettings, bool),
 }

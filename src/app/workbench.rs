@@ -107,7 +107,7 @@ impl WorkbenchApp {
 
     /// Neurons of the trained model, if one is trained.
     pub fn neurons(&self) -> Option<usize> {
-        self.model.trained.as_ref().map(|t| t.model.neurons())
+        self.model.trained.as_ref().map(|t| t.network().neurons())
     }
 
     /// The RBF settings in use.
@@ -191,6 +191,7 @@ impl WorkbenchApp {
                 self.recompute_split();
             }
             Command::SetModel(s, immediate) => self.set_model(s, immediate),
+            Command::AutoTune => self.auto_tune(),
         }
     }
 

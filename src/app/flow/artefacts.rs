@@ -10,7 +10,7 @@ use crate::app::session::spec::LogKind;
 use crate::app::workbench::WorkbenchApp;
 use crate::fsio::{Overwrite, write_atomic_with};
 use crate::model_file::export_c::write_c;
-use crate::model_file::{CalibrationModel, InputFile, Provenance};
+use crate::model_file::{CalibrationModel, InputFile};
 
 impl WorkbenchApp {
     /// The current model, or an error saying why there is none.
@@ -21,27 +21,14 @@ impl WorkbenchApp {
             .ok_or_else(|| anyhow::anyhow!("no model is trained yet (see Split and Model)"))
     }
 
-    /// The model file of the current model.
+    /// The model file of the current model (with its provenance: the logs' SHA-256,
+    /// the split, the statistics).
     pub fn calibration_model(&self) -> anyhow::Result<CalibrationModel> {
-        let t = self.trained_or_err()?;
-        let mut provenance = Provenance::of_fit(self.input_files(), t.model.training());
-        provenance.split = self.points.sets().map(|s| s.split.strategy.clone());
-        provenance.max_neurons = t.settings.max_neurons;
-        provenance.statistics = serde_json::json!({
-            "modelling": { "before": t.table.modelling.before, "after": t.table.modelling.of(t.primary()).map(|a| a.stats) },
-            "verification": { "before": t.table.verification.before, "after": t.table.verification.of(t.primary()).map(|a| a.stats) },
-            "reduction_pct": t.table.verification.of(t.primary()).map(|a| a.reduction),
-        });
-        Ok(CalibrationModel::from_fit(
-            t.settings.target,
-            &t.model,
-            t.nominal,
-            provenance,
-        )?)
+        Ok(self.trained_or_err()?.outcome.model.clone())
     }
 
     /// The logs the model was made from, with their SHA-256.
-    fn input_files(&self) -> Vec<InputFile> {
+    pub(crate) fn input_files(&self) -> Vec<InputFile> {
         let mut files = Vec::new();
         for run in RunKind::ALL {
             let Some(r) = self.data.run(run) else {
@@ -72,59 +59,9 @@ impl WorkbenchApp {
         files
     }
 
-    /// The report of the current model: the keys of `fogcal fit --report` (model,
-    /// nominal, both sets before and after, verification reductions) and the
-    /// comparison of the three models on the same split.
-    pub fn report_json(&self) -> anyhow::Result<serde_json::Value> {
-        let t = self.trained_or_err()?;
-        let tr = t.model.training();
-        let set = |f: &crate::app::results::table::SetFigures| {
-            serde_json::json!({
-                "points": f.before.count,
-                "before": f.before,
-                "after": f.of(t.primary()).map(|a| a.stats),
-            })
-        };
-        let comparison: Vec<serde_json::Value> = t
-            .table
-            .verification
-            .after
-            .iter()
-            .map(|a| {
-                serde_json::json!({
-                    "method": a.kind.label(),
-                    "modelling_after": t.table.modelling.of(a.kind).map(|m| m.stats),
-                    "verification_after": a.stats,
-                    "reduction_pct": a.reduction,
-                })
-            })
-            .collect();
-        Ok(serde_json::json!({
-            "model": {
-                "target": t.settings.target,
-                "inputs": t.settings.inputs,
-                "spread": t.settings.spread,
-                "goal": t.settings.goal,
-                "neurons": t.model.neurons(),
-                "train_mse": tr.train_mse,
-                "max_neurons": tr.max_neurons,
-                "stop": tr.stop,
-            },
-            "nominal": t.nominal,
-            "modelling": set(&t.table.modelling),
-            "verification": set(&t.table.verification),
-            "reduction_pct": t.table.verification.of(t.primary()).map(|a| a.reduction),
-            "comparison": comparison,
-            "polynomial_degree": t.poly.degree(),
-            "split": self.points.sets().map(|s| s.split.strategy.to_string()),
-            "input_files": self.input_files(),
-            "fogcal_version": env!("CARGO_PKG_VERSION"),
-        }))
-    }
-
-    /// Write the report as pretty JSON.
+    /// Write the library's report (the keys of `fogcal fit --report`) as pretty JSON.
     pub(crate) fn write_report(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
-        let mut bytes = serde_json::to_vec_pretty(&self.report_json()?)?;
+        let mut bytes = serde_json::to_vec_pretty(&self.trained_or_err()?.outcome.report)?;
         bytes.push(b'\n');
         Ok(crate::fsio::write_atomic(path, &bytes, overwrite)?)
     }

@@ -104,6 +104,8 @@ impl WorkbenchApp {
     pub(crate) fn load_sample(&mut self) {
         self.data.specs = sample::runs();
         self.data.expected_sha256 = [None, None];
+        // The sample session opens worked through with tuned settings.
+        self.model.tune_next = true;
         for run in RunKind::ALL {
             self.refresh_previews(run);
             self.start_import(run);

@@ -3,7 +3,6 @@
 //! starts at once. A new job replaces (and so cancels) a running one, whose result is
 //! never looked at. A failed job leaves the last good model in place.
 
-use std::sync::Arc;
 use std::time::Instant;
 
 use egui::TextureHandle;
@@ -13,6 +12,7 @@ use crate::app::session::settings::ModelSettings;
 use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::app::worker::{Poll, Worker};
+use crate::report::Sources;
 
 /// A training job and when its cause happened (for the latency readout).
 pub struct TrainJob {
@@ -22,6 +22,8 @@ pub struct TrainJob {
     pub requested: Instant,
     /// The generation of the sets it trains on.
     pub generation: u64,
+    /// Whether it searches spread and goal (auto-tune).
+    pub tune: bool,
 }
 
 /// Settings, the running job and the last trained model.
@@ -43,6 +45,11 @@ pub struct ModelState {
     pub latency_ms: Option<f64>,
     /// Why the last job failed, when it did (the shown model is then older).
     pub error: Option<String>,
+    /// The next job searches spread and goal (asked for, or at start on the sample
+    /// session); cleared when a search succeeds or the user sets them by hand.
+    pub tune_next: bool,
+    /// The last search, for the verification-RMS-against-spread plot.
+    pub tuning: Option<crate::rbf::tune::TuneResult>,
 }
 
 impl ModelState {
@@ -88,9 +95,21 @@ impl WorkbenchApp {
         match job.worker.poll() {
             Poll::Running => {}
             Poll::Done(mut trained) => {
-                let (requested, generation) = (job.requested, job.generation);
+                let (requested, generation, tuned) = (job.requested, job.generation, job.tune);
                 trained.sets_generation = generation;
                 self.model.job = None;
+                if tuned {
+                    self.model.tune_next = false;
+                    self.model.settings = trained.settings;
+                    let primary = trained.settings.target;
+                    self.model.tuning = trained
+                        .outcome
+                        .report
+                        .tuning
+                        .iter()
+                        .find(|r| r.target == primary)
+                        .map(|r| r.result.clone());
+                }
                 self.model.map_texture =
                     Some(crate::app::plots::map::texture(&self.ctx, &trained.map));
                 self.model.trained = Some(trained);
@@ -116,22 +135,22 @@ impl WorkbenchApp {
             self.model.job = None;
             return;
         };
+        let tune = self.model.tune_next;
         let input = TrainInput {
             pool: sets.points.clone(),
             modelling: sets.split.modelling.clone(),
             verification: sets.split.verification.clone(),
             nominal,
             settings: self.model.settings,
-            poly: self
-                .model
-                .trained
-                .as_ref()
-                .filter(|t| t.sets_generation == self.points.generation)
-                .map(|t| Arc::clone(&t.poly)),
+            tune,
+            sources: Sources {
+                input_files: self.input_files(),
+                split: Some(sets.split.strategy.clone()),
+            },
         };
         let ctx = self.ctx.clone();
         let worker = Worker::spawn(
-            "training",
+            if tune { "auto-tune" } else { "training" },
             move || ctx.request_repaint(),
             move |r, c| train(input, r, c),
         );
@@ -139,12 +158,20 @@ impl WorkbenchApp {
             worker,
             requested,
             generation: self.points.generation,
+            tune,
         });
+    }
+
+    /// Search spread and goal now (the Auto-tune button).
+    pub(crate) fn auto_tune(&mut self) {
+        self.model.tune_next = true;
+        self.schedule_training(false);
     }
 
     /// New model settings; `immediate` on slider release or typed entry.
     pub(crate) fn set_model(&mut self, settings: ModelSettings, immediate: bool) {
         self.model.settings = settings;
+        self.model.tune_next = false;
         self.schedule_training(!immediate);
     }
 }

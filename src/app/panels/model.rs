@@ -44,7 +44,10 @@ impl WorkbenchApp {
             InputMode::Scaled => "fractions of the half-range of u and T",
         };
         let r = ui
-            .add(Slider::new(&mut s.spread, 0.01..=100.0).logarithmic(true).text("spread").max_decimals(4))
+            .add(Slider::new(&mut s.spread, 0.01..=100.0).logarithmic(true).text("spread")
+                // A formatter only changes what is shown; `max_decimals` would round
+                // the tuned value itself.
+                .custom_formatter(|v, _| crate::app::plots::figure::short(v)))
             .on_hover_text(format!("Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."));
         note(urgency(&r));
         let r = ui
@@ -125,6 +128,14 @@ impl WorkbenchApp {
             }
         });
         ui.horizontal(|ui| {
+            let tuning = self.model.job.as_ref().is_some_and(|j| j.tune);
+            if ui
+                .add_enabled(!tuning, egui::Button::new("Auto-tune"))
+                .on_hover_text("Search spread and goal by 5-fold cross-validation on the modelling set (the verification set stays an honest test), then apply the best")
+                .clicked()
+            {
+                self.push(Command::AutoTune);
+            }
             if ui
                 .button("Paper's settings")
                 .on_hover_text(format!("Spread {PAPER_SPREAD}, goal {PAPER_GOAL:e} (paper section 4.4). The paper does not say how it scaled its inputs, so they need not transfer."))
@@ -155,24 +166,21 @@ impl WorkbenchApp {
         }
         match &self.model.trained {
             Some(t) => {
-                let tr = t.model.training();
+                let tr = t.network().training();
                 ui.label(
                     RichText::new(format!(
                         "{} neurons, training MSE {:.3e} (deg/s)²",
-                        t.model.neurons(),
+                        t.network().neurons(),
                         tr.train_mse
                     ))
                     .color(palette.ok),
                 );
-                let [a, b, c, d] = t.parts_ms;
-                ui.label(format!("stopped: {:?}; job {:.1} ms", tr.stop, t.elapsed_ms))
-                    .on_hover_text("Wall time of the training job: the chosen model, the comparison models, the table and the Δω map");
-                ui.label(
-                    RichText::new(format!(
-                        "model {a:.1} ms, other target {b:.1} ms, polynomial {c:.1} ms, table and map {d:.1} ms"
-                    ))
-                    .color(palette.weak),
-                );
+                let stop = match tr.stop {
+                    crate::rbf::StopReason::Goal => "the MSE fell below the goal",
+                    crate::rbf::StopReason::MaxNeurons => "the neuron limit was reached",
+                };
+                ui.label(format!("stopped: {stop}; job {:.0} ms", t.elapsed_ms))
+                    .on_hover_text("Wall time of the training job: both targets' networks, the polynomial baseline, the table and the Δω map");
                 if let Some(ms) = self.model.latency_ms {
                     ui.label(
                         RichText::new(format!("change to results shown: {ms:.0} ms"))
@@ -200,7 +208,7 @@ impl WorkbenchApp {
         let history: Vec<[f64; 2]> = match (&live, &self.model.trained) {
             (Some(series), _) if !series.is_empty() => series.clone(),
             (_, Some(t)) => t
-                .model
+                .network()
                 .training()
                 .mse_history
                 .iter()
@@ -215,7 +223,7 @@ impl WorkbenchApp {
             .filter(|p| p[1] > 0.0)
             .map(|p| [p[0], p[1].log10()])
             .collect();
-        let height = (ui.available_height() * 0.5).max(200.0);
+        let height = (ui.available_height() * 0.5 - 50.0).max(160.0);
         Figure {
             id: "mse_neurons",
             title: "Training MSE against neurons",
@@ -234,5 +242,81 @@ impl WorkbenchApp {
                 p.add(egui_plot::HLine::new("goal", goal.log10()).color(palette.warning));
             }
         });
+        ui.add_space(6.0);
+        self.tuning_view_ui(ui, height);
+    }
+}
+
+impl WorkbenchApp {
+    /// The last auto-tune: verification and cross-validated RMS against spread, one
+    /// curve per goal, the chosen point marked.
+    pub(crate) fn tuning_view_ui(&mut self, ui: &mut Ui, height: f32) {
+        let palette = Palette::of(ui.ctx());
+        let Some(r) = &self.model.tuning else {
+            ui.label(RichText::new("Auto-tune has not run on these sets yet.").color(palette.weak));
+            return;
+        };
+        let best = *r.best_cell();
+        let (lo, hi) = (
+            r.goals.last().copied().unwrap_or(1.0),
+            r.goals.first().copied().unwrap_or(1.0),
+        );
+        Figure {
+            id: "tuning",
+            title: "Auto-tune: RMS error against spread, per goal",
+            x: "spread (log scale)",
+            y: "RMS [deg/s]",
+            height,
+            log_x: true,
+            ..Figure::default()
+        }
+        .show(ui, &mut self.plots, |p| {
+            for (g, &goal) in r.goals.iter().enumerate() {
+                let colour =
+                    crate::app::theme::temperature_colour(goal.log10(), lo.log10(), hi.log10());
+                let pts: Vec<[f64; 2]> = r
+                    .curve(g)
+                    .filter_map(|c| Some([c.spread.log10(), c.verification_rms?]))
+                    .collect();
+                p.line(
+                    Line::new(
+                        format!("verification, goal {goal:.1e}"),
+                        PlotPoints::from(pts),
+                    )
+                    .color(colour),
+                );
+            }
+            let cv: Vec<[f64; 2]> = r
+                .cells
+                .iter()
+                .filter(|c| c.goal == best.goal)
+                .map(|c| [c.spread.log10(), c.cv_rms])
+                .collect();
+            p.line(
+                Line::new(
+                    format!("cross-validation, goal {:.1e}", best.goal),
+                    PlotPoints::from(cv),
+                )
+                .color(palette.weak)
+                .style(egui_plot::LineStyle::dashed_dense()),
+            );
+            p.points(
+                egui_plot::Points::new(
+                    format!("chosen: spread {:.3}, goal {:.1e}", best.spread, best.goal),
+                    PlotPoints::from(vec![[best.spread.log10(), best.cv_rms]]),
+                )
+                .color(palette.warning)
+                .radius(6.0)
+                .shape(egui_plot::MarkerShape::Asterisk),
+            );
+        });
+        ui.label(format!(
+            "Chosen by cross-validation on the modelling set: spread {:.4}, goal {:.2e} (deg/s)², {} neurons, CV RMS {:.4} deg/s{}",
+            best.spread,
+            best.goal,
+            best.neurons,
+            best.cv_rms,
+            best.verification_rms.map(|v| format!(", verification RMS {v:.4} deg/s")).unwrap_or_default()
+        ));
     }
 }

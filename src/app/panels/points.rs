@@ -123,7 +123,7 @@ impl WorkbenchApp {
                 ui.add(
                     egui::DragValue::new(&mut k0_mv)
                         .speed(1e-4)
-                        .max_decimals(6)
+                        .custom_formatter(|v, _| format!("{v:.6}"))
                         .suffix(" mV/(deg/s)"),
                 )
                 .on_hover_text("Nominal scale factor K0 = kd·kg, millivolts per deg/s");
@@ -131,7 +131,7 @@ impl WorkbenchApp {
                 ui.add(
                     egui::DragValue::new(&mut u0_mv)
                         .speed(1e-2)
-                        .max_decimals(4)
+                        .custom_formatter(|v, _| format!("{v:.4}"))
                         .suffix(" mV"),
                 )
                 .on_hover_text("Zero-rate output voltage u0, millivolts");

@@ -39,8 +39,8 @@ impl WorkbenchApp {
             ui.label(
                 RichText::new(format!(
                     "Model: {} neurons, spread {}, goal {:.1e} (deg/s)², {} inputs, target {}",
-                    t.model.neurons(),
-                    s.spread,
+                    t.network().neurons(),
+                    crate::app::plots::figure::short(s.spread),
                     s.goal,
                     s.inputs.as_str(),
                     crate::app::session::settings::target_label(s.target)
@@ -48,7 +48,7 @@ impl WorkbenchApp {
                 .color(palette.weak),
             );
             ui.label(
-                RichText::new(format!("Polynomial baseline: degree {}", t.poly.degree()))
+                RichText::new(format!("Polynomial baseline: degree {}", t.poly_degree()))
                     .color(palette.weak),
             );
         }

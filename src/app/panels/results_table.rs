@@ -4,7 +4,7 @@
 
 use egui::{RichText, Ui};
 
-use crate::app::results::table::{ModelKind, SetFigures};
+use crate::app::results::table::{METHODS, SetFigures, method_hint, method_label};
 use crate::app::results::train::Trained;
 use crate::app::theme::Palette;
 use egui_plot::{Line, PlotPoints, Points};
@@ -50,9 +50,10 @@ fn set_grid(ui: &mut Ui, id: &str, set: &SetFigures, palette: Palette) {
                 .on_hover_text("Δω = ω − ω_c of the nominal calibration (paper Eq. 3)");
             stats_cells(ui, &set.before, None, palette);
             ui.end_row();
-            for kind in ModelKind::ALL {
+            for kind in METHODS {
                 if let Some(a) = set.of(kind) {
-                    ui.label(kind.label()).on_hover_text(kind.hint());
+                    ui.label(method_label(kind))
+                        .on_hover_text(method_hint(kind));
                     let r = a.reduction;
                     stats_cells(
                         ui,

@@ -73,6 +73,8 @@ pub struct Figure<'s> {
     pub x_bounds: Option<(f64, f64)>,
     /// Show the legend.
     pub legend: bool,
+    /// The x values are log10 of the quantity; ticks show the quantity itself.
+    pub log_x: bool,
 }
 
 impl Default for Figure<'_> {
@@ -86,6 +88,7 @@ impl Default for Figure<'_> {
             link_x: None,
             x_bounds: None,
             legend: true,
+            log_x: false,
         }
     }
 }
@@ -146,11 +149,7 @@ impl Figure<'_> {
             .height(self.height)
             // Denser tick labels than egui_plot's default, so that a 10 °C grid on a
             // narrow plot is labelled.
-            .custom_x_axes(vec![
-                AxisHints::new_x()
-                    .label(self.x.to_owned())
-                    .label_spacing(34.0..=56.0),
-            ])
+            .custom_x_axes(vec![x_axis(self.x, self.log_x)])
             .custom_y_axes(vec![
                 AxisHints::new_y()
                     .label(self.y.to_owned())
@@ -176,6 +175,19 @@ impl Figure<'_> {
             registry.reset.retain(|r| r != self.id);
         }
         plot
+    }
+}
+
+/// The x axis: label, dense tick labels, and for a log10 axis ticks that read as the
+/// quantity (10^x).
+fn x_axis(label: &str, log: bool) -> AxisHints<'static> {
+    let axis = AxisHints::new_x()
+        .label(label.to_owned())
+        .label_spacing(34.0..=56.0);
+    if log {
+        axis.formatter(|mark, _| short(10f64.powf(mark.value)))
+    } else {
+        axis
     }
 }
 

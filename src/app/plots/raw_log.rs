@@ -68,6 +68,7 @@ pub fn raw_log_ui(
             link_x: Some("raw_log"),
             x_bounds,
             legend: false,
+            ..Figure::default()
         }
         .show(ui, registry, |plot_ui| {
             shade_plateaus(plot_ui, points, palette);

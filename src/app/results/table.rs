@@ -1,47 +1,34 @@
-//! The before/after table of the paper's section 4.6: max, min and RMS of the rate
-//! error before compensation (Δω of the nominal calibration) and after it (ω − ω̂),
-//! with % reductions, for the modelling and the verification set, for the RBF
-//! error model, the RBF rate model and the polynomial baseline side by side.
+//! The before/after table of the paper's section 4.6, as the workbench shows it: max,
+//! min and RMS of the rate error before compensation (Δω of the nominal calibration)
+//! and after it (ω − ω_est), with % reductions, for the modelling and the verification
+//! set, and for the three models the library's report compares on the same split.
 
-use crate::calib::{ErrorStats, Nominal, Reduction};
-use crate::points::CalibrationPoint;
+use crate::calib::{ErrorStats, Reduction, StatsError};
+use crate::report::{Method, Report};
 
-/// The models compared.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModelKind {
-    /// RBF network learning Δω = f(u, T) (the paper's method).
-    RbfError,
-    /// RBF network learning ω = f(u, T) directly.
-    RbfRate,
-    /// Bivariate polynomial p(u, T) learning Δω.
-    Polynomial,
+/// The models compared, in table order.
+pub const METHODS: [Method; 3] = [Method::RbfError, Method::RbfRate, Method::Polynomial];
+
+/// Short column heading of a method.
+pub fn method_label(m: Method) -> &'static str {
+    match m {
+        Method::RbfError => "RBF Δω",
+        Method::RbfRate => "RBF ω",
+        Method::Polynomial => "polynomial",
+    }
 }
 
-impl ModelKind {
-    /// Every model, in table order.
-    pub const ALL: [Self; 3] = [Self::RbfError, Self::RbfRate, Self::Polynomial];
-
-    /// Column heading.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::RbfError => "RBF Δω",
-            Self::RbfRate => "RBF ω",
-            Self::Polynomial => "polynomial",
+/// Tooltip of a method.
+pub fn method_hint(m: Method) -> &'static str {
+    match m {
+        Method::RbfError => {
+            "RBF network learning the rate error Δω = f(u, T); ω_est = ω_c + Δω_est (the paper's method)"
         }
-    }
-
-    /// Tooltip of the column.
-    pub fn hint(self) -> &'static str {
-        match self {
-            Self::RbfError => {
-                "RBF network learning the rate error Δω = f(u, T); ω_est = ω_c + Δω_est (the paper's method)"
-            }
-            Self::RbfRate => {
-                "RBF network learning the rate ω = f(u, T) directly (the paper's reference [3]); same spread and goal"
-            }
-            Self::Polynomial => {
-                "Least-squares polynomial p(u, T) learning Δω, degree chosen by 5-fold cross-validation"
-            }
+        Method::RbfRate => {
+            "RBF network learning the rate ω = f(u, T) directly (the paper's reference [3])"
+        }
+        Method::Polynomial => {
+            "Least-squares polynomial p(u, T) learning Δω, degree chosen by cross-validation"
         }
     }
 }
@@ -50,8 +37,8 @@ impl ModelKind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct After {
     /// Which model.
-    pub kind: ModelKind,
-    /// Statistics of ω − ω̂, deg/s.
+    pub method: Method,
+    /// Statistics of ω − ω_est, deg/s.
     pub stats: ErrorStats,
     /// Reduction from before, %.
     pub reduction: Reduction,
@@ -68,8 +55,8 @@ pub struct SetFigures {
 
 impl SetFigures {
     /// The figures of one model.
-    pub fn of(&self, kind: ModelKind) -> Option<&After> {
-        self.after.iter().find(|a| a.kind == kind)
+    pub fn of(&self, method: Method) -> Option<&After> {
+        self.after.iter().find(|a| a.method == method)
     }
 }
 
@@ -83,36 +70,32 @@ pub struct ResultsTable {
 }
 
 impl ResultsTable {
-    /// Compute the table; `est(kind, p)` is a model's compensated rate ω̂ of point `p`.
-    pub fn new(
-        pool: &[CalibrationPoint],
-        modelling: &[usize],
-        verification: &[usize],
-        nominal: Nominal,
-        est: &dyn Fn(ModelKind, &CalibrationPoint) -> f64,
-    ) -> anyhow::Result<Self> {
-        let figures = |idx: &[usize]| -> anyhow::Result<SetFigures> {
-            let pts: Vec<CalibrationPoint> = idx.iter().map(|&i| pool[i].clone()).collect();
-            let before = ErrorStats::of_delta_omega(&nominal, &pts)?;
-            let after = ModelKind::ALL
-                .into_iter()
-                .map(|kind| {
-                    let residuals: Vec<f64> =
-                        pts.iter().map(|p| p.rate_dps - est(kind, p)).collect();
-                    let stats = ErrorStats::from_errors_dps(&residuals)?;
-                    let reduction = Reduction::between(&before, &stats)?;
-                    Ok(After {
-                        kind,
-                        stats,
-                        reduction,
-                    })
-                })
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            Ok(SetFigures { before, after })
+    /// The table of a report; the modelling set's reductions (which the report does
+    /// not state) are computed the same way as the verification set's.
+    pub fn of_report(r: &Report) -> Result<Self, StatsError> {
+        let mut modelling = SetFigures {
+            before: r.modelling.before,
+            after: Vec::new(),
         };
+        let mut verification = SetFigures {
+            before: r.verification.before,
+            after: Vec::new(),
+        };
+        for row in &r.comparison {
+            modelling.after.push(After {
+                method: row.method,
+                stats: row.modelling_after,
+                reduction: Reduction::between(&r.modelling.before, &row.modelling_after)?,
+            });
+            verification.after.push(After {
+                method: row.method,
+                stats: row.verification_after,
+                reduction: row.reduction_pct,
+            });
+        }
         Ok(Self {
-            modelling: figures(modelling)?,
-            verification: figures(verification)?,
+            modelling,
+            verification,
         })
     }
 }
