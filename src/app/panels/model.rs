@@ -228,8 +228,9 @@ impl WorkbenchApp {
             id: "mse_neurons",
             title: "Training MSE against neurons",
             x: "neurons",
-            y: "log10 MSE [(deg/s)²]",
+            y: "MSE [(deg/s)²] (log scale)",
             height,
+            log_y: true,
             ..Figure::default()
         }
         .show(ui, &mut self.plots, |p| {
@@ -265,9 +266,10 @@ impl WorkbenchApp {
             id: "tuning",
             title: "Auto-tune: RMS error against spread, per goal",
             x: "spread (log scale)",
-            y: "RMS [deg/s]",
+            y: "RMS [deg/s] (log scale)",
             height,
             log_x: true,
+            log_y: true,
             ..Figure::default()
         }
         .show(ui, &mut self.plots, |p| {
@@ -276,7 +278,7 @@ impl WorkbenchApp {
                     crate::app::theme::temperature_colour(goal.log10(), lo.log10(), hi.log10());
                 let pts: Vec<[f64; 2]> = r
                     .curve(g)
-                    .filter_map(|c| Some([c.spread.log10(), c.verification_rms?]))
+                    .filter_map(|c| Some([c.spread.log10(), c.verification_rms?.log10()]))
                     .collect();
                 p.line(
                     Line::new(
@@ -290,7 +292,7 @@ impl WorkbenchApp {
                 .cells
                 .iter()
                 .filter(|c| c.goal == best.goal)
-                .map(|c| [c.spread.log10(), c.cv_rms])
+                .map(|c| [c.spread.log10(), c.cv_rms.log10()])
                 .collect();
             p.line(
                 Line::new(
@@ -303,7 +305,7 @@ impl WorkbenchApp {
             p.points(
                 egui_plot::Points::new(
                     format!("chosen: spread {:.3}, goal {:.1e}", best.spread, best.goal),
-                    PlotPoints::from(vec![[best.spread.log10(), best.cv_rms]]),
+                    PlotPoints::from(vec![[best.spread.log10(), best.cv_rms.log10()]]),
                 )
                 .color(palette.warning)
                 .radius(6.0)

@@ -75,6 +75,8 @@ pub struct Figure<'s> {
     pub legend: bool,
     /// The x values are log10 of the quantity; ticks show the quantity itself.
     pub log_x: bool,
+    /// The y values are log10 of the quantity; ticks show the quantity itself.
+    pub log_y: bool,
 }
 
 impl Default for Figure<'_> {
@@ -89,6 +91,7 @@ impl Default for Figure<'_> {
             x_bounds: None,
             legend: true,
             log_x: false,
+            log_y: false,
         }
     }
 }
@@ -145,17 +148,14 @@ impl Figure<'_> {
     /// The configured plot (and consume a pending reset of it).
     fn plot(&self, registry: &mut PlotRegistry) -> Plot<'static> {
         let (x, y) = (self.x.to_owned(), self.y.to_owned());
+        let log = [self.log_x, self.log_y];
         let mut plot = Plot::new(self.id)
             .height(self.height)
             // Denser tick labels than egui_plot's default, so that a 10 °C grid on a
             // narrow plot is labelled.
             .custom_x_axes(vec![x_axis(self.x, self.log_x)])
-            .custom_y_axes(vec![
-                AxisHints::new_y()
-                    .label(self.y.to_owned())
-                    .label_spacing(16.0..=26.0),
-            ])
-            .label_formatter(move |pos| Some(hover_text(pos, &x, &y)));
+            .custom_y_axes(vec![y_axis(self.y, self.log_y)])
+            .label_formatter(move |pos| Some(hover_text(pos, &x, &y, log)));
         if self.legend {
             plot = plot.legend(
                 Legend::default()
@@ -178,6 +178,18 @@ impl Figure<'_> {
     }
 }
 
+/// The y axis: label, dense tick labels, log10 ticks as for [`x_axis`].
+fn y_axis(label: &str, log: bool) -> AxisHints<'static> {
+    let axis = AxisHints::new_y()
+        .label(label.to_owned())
+        .label_spacing(16.0..=26.0);
+    if log {
+        axis.formatter(|mark, _| log_tick(mark.value))
+    } else {
+        axis
+    }
+}
+
 /// The x axis: label, dense tick labels, and for a log10 axis ticks that read as the
 /// quantity (10^x).
 fn x_axis(label: &str, log: bool) -> AxisHints<'static> {
@@ -185,14 +197,35 @@ fn x_axis(label: &str, log: bool) -> AxisHints<'static> {
         .label(label.to_owned())
         .label_spacing(34.0..=56.0);
     if log {
-        axis.formatter(|mark, _| short(10f64.powf(mark.value)))
+        axis.formatter(|mark, _| log_tick(mark.value))
     } else {
         axis
     }
 }
 
+/// The label of a tick on a log10 axis: 1, 2 and 5 times a power of ten, nothing
+/// between them.
+pub fn log_tick(v: f64) -> String {
+    let decade = v.floor();
+    let frac = v - decade;
+    let mantissa = [
+        (0.0, 1.0),
+        (2f64.log10(), 2.0),
+        (5f64.log10(), 5.0),
+        (1.0, 10.0),
+    ]
+    .into_iter()
+    .find(|(f, _)| (frac - f).abs() < 0.02)
+    .map(|(_, m)| m);
+    match mantissa {
+        Some(m) => format!("{}", m * 10f64.powi(decade as i32)),
+        None => String::new(),
+    }
+}
+
 /// The hover readout: series name, then both coordinates with their axis labels.
-fn hover_text(pos: &HoverPosition<'_>, x: &str, y: &str) -> String {
+fn hover_text(pos: &HoverPosition<'_>, x: &str, y: &str, log: [bool; 2]) -> String {
+    let show = |v: f64, log: bool| short(if log { 10f64.powf(v) } else { v });
     match pos {
         HoverPosition::NearDataPoint {
             plot_name,
@@ -200,12 +233,14 @@ fn hover_text(pos: &HoverPosition<'_>, x: &str, y: &str) -> String {
             ..
         } => format!(
             "{plot_name}\n{x} = {}\n{y} = {}",
-            short(position.x),
-            short(position.y)
+            show(position.x, log[0]),
+            show(position.y, log[1])
         ),
-        HoverPosition::Elsewhere { position } => {
-            format!("{x} = {}\n{y} = {}", short(position.x), short(position.y))
-        }
+        HoverPosition::Elsewhere { position } => format!(
+            "{x} = {}\n{y} = {}",
+            show(position.x, log[0]),
+            show(position.y, log[1])
+        ),
     }
 }
 
@@ -229,6 +264,14 @@ pub fn short(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_log_axis_labels_one_two_and_five_per_decade() {
+        assert_eq!(log_tick(0.0), "1");
+        assert_eq!(log_tick(-1.0 + 2f64.log10()), "0.2");
+        assert_eq!(log_tick(5f64.log10() + 1.0), "50");
+        assert_eq!(log_tick(0.5), "");
+    }
 
     #[test]
     fn numbers_read_naturally_at_every_magnitude() {
