@@ -2,6 +2,8 @@
 //! and 162 verification points, two 33,000-row logs), driven headlessly:
 //! - `frame/<step>`: CPU time of one frame — layout of the whole window and
 //!   tessellation of its shapes (what the GPU then draws is not included);
+//! - `frame/Model while auto-tuning`: the same while the spread/goal search runs on
+//!   the worker (the other core);
 //! - `retrain_after_release`: from a spread change with "retrain now" (a slider's
 //!   release) to the frame that shows the new model, training on the worker included.
 //!
@@ -79,6 +81,28 @@ fn frames(c: &mut Criterion) {
     }
 }
 
+fn frames_while_tuning(c: &mut Criterion) {
+    let mut w = Window::new();
+    w.app.show_step(Step::Model);
+    w.frame();
+    c.bench_function("frame/Model while auto-tuning", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                if !w.app.is_busy() {
+                    w.app.start_auto_tune();
+                    w.frame();
+                }
+                let t = Instant::now();
+                black_box(w.frame());
+                total += t.elapsed();
+            }
+            total
+        })
+    });
+    w.settle();
+}
+
 fn retrain(c: &mut Criterion) {
     let mut w = Window::new();
     w.app.show_step(Step::Results);
@@ -100,5 +124,5 @@ fn retrain(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, frames, retrain);
+criterion_group!(benches, frames, frames_while_tuning, retrain);
 criterion_main!(benches);

@@ -125,6 +125,11 @@ impl WorkbenchApp {
         self.push(Command::SetModel(settings, immediate));
     }
 
+    /// Start the spread/goal search, as the Auto-tune button does.
+    pub fn start_auto_tune(&mut self) {
+        self.push(Command::AutoTune);
+    }
+
     /// Show a workflow step, as its tab does.
     pub fn show_step(&mut self, step: Step) {
         self.push(Command::Show(step));

@@ -67,14 +67,17 @@ impl WorkbenchApp {
 
     /// Ask for a retrain; `debounce` waits for the settings to rest a moment.
     pub(crate) fn schedule_training(&mut self, debounce: bool) {
-        let now = self.ctx.input(|i| i.time);
-        let delay = if debounce {
-            self.state.settings.retrain_debounce_ms as f64 / 1e3
-        } else {
-            0.0
-        };
-        self.model.due_at = Some(now + delay);
         self.model.requested = Some(Instant::now());
+        if !debounce {
+            // Start now rather than on the next frame: a frame less between a
+            // slider's release and the new results.
+            self.model.due_at = None;
+            self.start_training();
+            return;
+        }
+        let now = self.ctx.input(|i| i.time);
+        let delay = self.state.settings.retrain_debounce_ms as f64 / 1e3;
+        self.model.due_at = Some(now + delay);
         self.ctx
             .request_repaint_after(std::time::Duration::from_secs_f64(delay));
     }
