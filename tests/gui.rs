@@ -143,6 +143,8 @@ fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
         "the start settings come from the auto-tune search"
     );
     assert_eq!(t.settings, h.state().model_settings());
+    let tuning = h.state().tuning().expect("the search is kept for its plot");
+    assert_eq!(tuning.best_cell().spread, t.settings.spread);
     assert_eq!(t.table.modelling.before.count, 135);
     assert_eq!(t.table.verification.before.count, 162);
     h.get_by_label("Verification set (162 points)");

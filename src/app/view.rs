@@ -1,11 +1,13 @@
 //! Choices that only change what is shown, not any result: which run the raw-log plot
 //! shows, which temperature the per-temperature figures show.
 
+use super::plots::decimate::EnvelopeCache;
 use super::session::RunKind;
 
 /// View-only selections of the workbench.
-#[derive(Clone, Debug)]
 pub struct ViewState {
+    /// Decimated raw-log traces of the last frames.
+    pub envelopes: EnvelopeCache,
     /// The run shown in the Points step's raw-log plot.
     pub points_run: RunKind,
     /// The sweep (chamber temperature) shown, or the whole log.
@@ -19,6 +21,7 @@ pub struct ViewState {
 impl Default for ViewState {
     fn default() -> Self {
         Self {
+            envelopes: EnvelopeCache::default(),
             points_run: RunKind::Modelling,
             sweep: Some(5),
             figure: ResultsFigure::Error,

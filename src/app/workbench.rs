@@ -125,6 +125,11 @@ impl WorkbenchApp {
         self.push(Command::SetModel(settings, immediate));
     }
 
+    /// The last spread/goal search (what the Model step plots), if one ran.
+    pub fn tuning(&self) -> Option<&crate::rbf::tune::TuneResult> {
+        self.model.tuning.as_ref()
+    }
+
     /// Start the spread/goal search, as the Auto-tune button does.
     pub fn start_auto_tune(&mut self) {
         self.push(Command::AutoTune);

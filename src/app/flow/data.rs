@@ -220,6 +220,7 @@ impl WorkbenchApp {
                     self.notices.clear_step(Step::Data);
                     self.check_hashes(run, &imported);
                     self.data.runs[run.index()] = Some(imported);
+                    self.view.envelopes.clear();
                     self.recompute_points();
                 }
                 Poll::Failed(e) => {

@@ -149,6 +149,27 @@ impl WorkbenchApp {
         if !self.is_busy() {
             return;
         }
+        let jobs = self
+            .data
+            .imports
+            .iter()
+            .flatten()
+            .map(|w| (w.label().to_owned(), w.status()))
+            .chain(
+                self.model
+                    .job
+                    .as_ref()
+                    .map(|j| (j.worker.label().to_owned(), j.worker.status())),
+            );
+        for (label, status) in jobs {
+            let fraction = status.progress.and_then(|p| p.fraction()).unwrap_or(0.0) as f32;
+            ui.add(
+                egui::ProgressBar::new(fraction)
+                    .desired_width(230.0)
+                    .text(label),
+            )
+            .on_hover_text(status.message);
+        }
         if ui
             .button("Cancel")
             .on_hover_text("Stop the running job")

@@ -87,9 +87,15 @@ impl WorkbenchApp {
             .desired_width(f32::INFINITY);
         let response = ui.add(edit).on_hover_text(hint);
         if response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-            let t = text.trim();
-            let source = (!t.is_empty()).then(|| SourceSpec::File(t.into()));
-            self.push(Command::SetSource(slot, source));
+            let t = text.trim().to_owned();
+            let current = self.data.specs[run.index()]
+                .source(log)
+                .map(SourceSpec::display);
+            // Enter on the name of the log already chosen changes nothing.
+            if current.as_deref() != Some(t.as_str()) {
+                let source = (!t.is_empty()).then(|| SourceSpec::File(t.into()));
+                self.push(Command::SetSource(slot, source));
+            }
         }
     }
 

@@ -76,12 +76,36 @@ impl WorkbenchApp {
             .run(run)
             .map(|rp| sweep_temperatures(&sweeps, &rp.points))
             .unwrap_or_default();
-        ui.horizontal_wrapped(|ui| {
-            ui.label("show").on_hover_text("The log has one sweep of the table per chamber temperature; show one, or the whole log");
-            ui.selectable_value(&mut self.view.sweep, None, "whole log");
-            for (i, t) in temps.iter().enumerate() {
-                let label = t.map_or(format!("sweep {}", i + 1), |t| format!("{t:.0} °C"));
-                ui.selectable_value(&mut self.view.sweep, Some(i), label);
+        let name = |i: Option<usize>| match i {
+            None => "whole log".to_owned(),
+            Some(i) => match temps.get(i).copied().flatten() {
+                Some(t) => format!("sweep {} at {t:.0} °C", i + 1),
+                None => format!("sweep {}", i + 1),
+            },
+        };
+        if self.view.sweep.is_some_and(|i| i >= temps.len()) {
+            self.view.sweep = None;
+        }
+        ui.horizontal(|ui| {
+            let label = ui.label("show").on_hover_text(
+                "The log has one sweep of the table per chamber temperature; show one, or the whole log",
+            );
+            egui::ComboBox::from_id_salt("sweep")
+                .selected_text(name(self.view.sweep))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.view.sweep, None, name(None));
+                    for i in 0..temps.len() {
+                        ui.selectable_value(&mut self.view.sweep, Some(i), name(Some(i)));
+                    }
+                })
+                .response
+                .labelled_by(label.id);
+            let last = temps.len().saturating_sub(1);
+            if ui.button("‹").on_hover_text("Previous sweep").clicked() {
+                self.view.sweep = Some(self.view.sweep.map_or(last, |i| i.saturating_sub(1)));
+            }
+            if ui.button("›").on_hover_text("Next sweep").clicked() {
+                self.view.sweep = Some(self.view.sweep.map_or(0, |i| (i + 1).min(last)));
             }
         });
         if (self.view.points_run, self.view.sweep) != before {
@@ -112,7 +136,15 @@ impl WorkbenchApp {
         ui.horizontal_top(|ui| {
             ui.vertical(|ui| {
                 ui.set_width(plot_width);
-                raw_log_ui(ui, &mut self.plots, imported, points, x_bounds, plot_height);
+                raw_log_ui(
+                    ui,
+                    &mut self.plots,
+                    imported,
+                    points,
+                    x_bounds,
+                    plot_height,
+                    &mut self.view.envelopes,
+                );
             });
             ui.separator();
             let Some(rp) = points else {

@@ -5,7 +5,7 @@
 use egui::Ui;
 use egui_plot::{Line, PlotPoints, PlotUi, Span};
 
-use super::decimate::envelope;
+use super::decimate::{EnvelopeCache, envelope};
 use super::figure::{Figure, PlotRegistry};
 use crate::app::flow::points::RunPoints;
 use crate::app::session::ImportedRun;
@@ -32,6 +32,7 @@ pub fn raw_log_ui(
     points: Option<&RunPoints>,
     x_bounds: Option<(f64, f64)>,
     height: f32,
+    cache: &mut EnvelopeCache,
 ) {
     let palette = Palette::of(ui.ctx());
     let times = &run.times_s;
@@ -72,9 +73,21 @@ pub fn raw_log_ui(
         }
         .show(ui, registry, |plot_ui| {
             shade_plateaus(plot_ui, points, palette);
-            for segment in visible_envelope(plot_ui, times, &run.samples, value) {
+            let (lo, hi, pixels) = visible_range(plot_ui, times);
+            let key = (
+                times.as_ptr() as usize,
+                times.len(),
+                id,
+                lo.to_bits(),
+                hi.to_bits(),
+                pixels,
+            );
+            let segments = cache.get(key, || {
+                envelope(times, |i| value(&run.samples[i]), lo, hi, pixels)
+            });
+            for segment in segments {
                 plot_ui.line(
-                    Line::new(title, PlotPoints::from(segment))
+                    Line::new(title, PlotPoints::from(segment.clone()))
                         .color(colour)
                         .width(1.2),
                 );
@@ -83,37 +96,20 @@ pub fn raw_log_ui(
     }
 }
 
-/// The envelope of the samples in the plot's current x range, one bucket per pixel.
-fn visible_envelope(
-    plot_ui: &PlotUi<'_>,
-    times: &[f64],
-    samples: &[TurntableSample],
-    value: SampleValue,
-) -> Vec<Vec<[f64; 2]>> {
-    let (Some(&t0), Some(&t1)) = (times.first(), times.last()) else {
-        return Vec::new();
-    };
+/// The plot's current x range (the whole log before the plot has one) and its width
+/// in pixels: one envelope bucket per pixel.
+fn visible_range(plot_ui: &PlotUi<'_>, times: &[f64]) -> (f64, f64, usize) {
+    let (t0, t1) = (
+        times.first().copied().unwrap_or(0.0),
+        times.last().copied().unwrap_or(1.0),
+    );
     let b = plot_ui.plot_bounds();
     let (mut lo, mut hi) = (b.min()[0], b.max()[0]);
     if !(lo.is_finite() && hi.is_finite()) || hi <= t0 || lo >= t1 || hi - lo <= 0.0 {
         (lo, hi) = (t0, t1);
     }
     let pixels = plot_ui.response().rect.width().max(100.0) as usize;
-    envelope_by(times, |i| value(&samples[i]), lo, hi, pixels)
-}
-
-/// [`envelope`] over a value computed per sample index.
-fn envelope_by(
-    times: &[f64],
-    y: impl Fn(usize) -> f64,
-    lo: f64,
-    hi: f64,
-    buckets: usize,
-) -> Vec<Vec<[f64; 2]>> {
-    let start = times.partition_point(|&t| t < lo).saturating_sub(1);
-    let end = (times.partition_point(|&t| t <= hi) + 1).min(times.len());
-    let ys: Vec<f64> = (start..end).map(y).collect();
-    envelope(&times[start..end], &ys, lo, hi, buckets)
+    (lo, hi, pixels)
 }
 
 /// Shade the averaged part of every plateau.
