@@ -4,8 +4,10 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use assert_cmd::cargo::cargo_bin_cmd;
 use fogcal::model_file::CalibrationModel;
@@ -13,29 +15,13 @@ use fogcal::points::table::read_points_file;
 use predicates::prelude::*;
 use serde_json::Value;
 
-const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
-
-/// `fogcal points` on one run of the sample session.
-fn points(dir: &Path, run: &str) -> PathBuf {
-    let out = dir.join(format!("{run}.csv"));
-    if out.exists() {
-        return out;
-    }
-    cargo_bin_cmd!("fogcal")
-        .arg("points")
-        .arg("--turntable")
-        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
-        .arg("--thermostat")
-        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    out
-}
+use common::SAMPLE;
 
 fn fit(dir: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
-    let (m, v) = (points(dir, "modelling"), points(dir, "verification"));
+    let (m, v) = (
+        common::sample_points_file(dir, "modelling"),
+        common::sample_points_file(dir, "verification"),
+    );
     cargo_bin_cmd!("fogcal")
         .arg("fit")
         .arg("--modelling")
@@ -129,8 +115,8 @@ fn fit_refuses_to_overwrite_without_force_and_leaves_the_file_alone() {
 fn fit_names_the_bad_flag_value() {
     let dir = tempfile::tempdir().unwrap();
     let (m, v) = (
-        points(dir.path(), "modelling"),
-        points(dir.path(), "verification"),
+        common::sample_points_file(dir.path(), "modelling"),
+        common::sample_points_file(dir.path(), "verification"),
     );
     cargo_bin_cmd!("fogcal")
         .arg("fit")
@@ -233,8 +219,8 @@ fn apply_compensates_a_raw_turntable_log_row_for_row() {
 fn tune_prints_the_grid_and_its_choice() {
     let dir = tempfile::tempdir().unwrap();
     let (m, v) = (
-        points(dir.path(), "modelling"),
-        points(dir.path(), "verification"),
+        common::sample_points_file(dir.path(), "modelling"),
+        common::sample_points_file(dir.path(), "verification"),
     );
     let json = dir.path().join("tune.json");
     cargo_bin_cmd!("fogcal")

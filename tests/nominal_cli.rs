@@ -4,6 +4,8 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -13,27 +15,11 @@ use fogcal::points::table::read_points_file;
 use fogcal::sim::SessionTruth;
 use predicates::str::contains;
 
-const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
+use common::SAMPLE;
 
 fn truth() -> SessionTruth {
     SessionTruth::from_json(&fs::read_to_string(Path::new(SAMPLE).join("truth.json")).unwrap())
         .unwrap()
-}
-
-/// `fogcal points` on the sample session's `run`, written to `dir/<run>.csv`.
-fn sample_points(dir: &Path, run: &str) -> PathBuf {
-    let out = dir.join(format!("{run}.csv"));
-    cargo_bin_cmd!("fogcal")
-        .arg("points")
-        .arg("--turntable")
-        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
-        .arg("--thermostat")
-        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    out
 }
 
 fn json(path: &Path) -> serde_json::Value {
@@ -43,7 +29,7 @@ fn json(path: &Path) -> serde_json::Value {
 #[test]
 fn delta_omega_under_the_factory_calibration_is_in_the_papers_range() {
     let dir = tempfile::tempdir().unwrap();
-    let points_file = sample_points(dir.path(), "modelling");
+    let points_file = common::sample_points_file(dir.path(), "modelling");
     let truth = truth();
     let f = &truth.factory;
     let out = dir.path().join("nominal.json");
@@ -102,7 +88,7 @@ fn delta_omega_under_the_factory_calibration_is_in_the_papers_range() {
 #[test]
 fn fits_k0_and_u0_on_the_sample_session_close_to_the_data_sheet() {
     let dir = tempfile::tempdir().unwrap();
-    let points_file = sample_points(dir.path(), "modelling");
+    let points_file = common::sample_points_file(dir.path(), "modelling");
     let out = dir.path().join("nominal.json");
     cargo_bin_cmd!("fogcal")
         .arg("nominal")

@@ -8,7 +8,7 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::Path;
+mod common;
 
 use assert_cmd::cargo::cargo_bin_cmd;
 use fogcal::calib::SplitStrategy;
@@ -21,24 +21,8 @@ use fogcal::rbf::InputMode;
 use fogcal::report::{FitSpec, Method, Report, Setting, Sources, fit_and_report};
 use fogcal::sim::{ExperimentPlan, GyroModel, simulate, write_thermostat_log, write_turntable_log};
 
-const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
 /// The paper's verification reductions, % (max, min, RMS).
 const PAPER: [f64; 3] = [97.0, 97.1, 96.5];
-
-fn sample_points(dir: &Path, run: &str) -> std::path::PathBuf {
-    let out = dir.join(format!("{run}.csv"));
-    cargo_bin_cmd!("fogcal")
-        .arg("points")
-        .arg("--turntable")
-        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
-        .arg("--thermostat")
-        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    out
-}
 
 /// Points of both runs of a session simulated in memory with `gyro`.
 fn simulated_points(gyro: &GyroModel, seed: u64) -> [Vec<CalibrationPoint>; 2] {
@@ -132,8 +116,8 @@ fn print(label: &str, r: &Report) {
 fn fit_with_auto_settings_meets_the_papers_reductions_on_the_sample_session() {
     let dir = tempfile::tempdir().unwrap();
     let (m, v) = (
-        sample_points(dir.path(), "modelling"),
-        sample_points(dir.path(), "verification"),
+        common::sample_points_file(dir.path(), "modelling"),
+        common::sample_points_file(dir.path(), "verification"),
     );
     let report = dir.path().join("report.json");
     cargo_bin_cmd!("fogcal")

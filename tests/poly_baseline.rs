@@ -5,31 +5,21 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::fs;
-use std::path::{Path, PathBuf};
+mod common;
 
-use assert_cmd::cargo::cargo_bin_cmd;
+use std::fs;
+use std::path::Path;
+
 use fogcal::calib::{ErrorStats, Nominal, Reduction};
 use fogcal::points::CalibrationPoint;
 use fogcal::points::table::read_points_file;
 use fogcal::poly::{PolyParams, choose_degree};
 use fogcal::sim::SessionTruth;
 
-const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
+use common::SAMPLE;
 
 fn sample_points(dir: &Path, run: &str) -> Vec<CalibrationPoint> {
-    let out: PathBuf = dir.join(format!("{run}.csv"));
-    cargo_bin_cmd!("fogcal")
-        .arg("points")
-        .arg("--turntable")
-        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
-        .arg("--thermostat")
-        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    read_points_file(&out).unwrap()
+    read_points_file(&common::sample_points_file(dir, run)).unwrap()
 }
 
 #[test]

@@ -179,3 +179,26 @@ pub fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// The bundled sample session.
+pub const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data");
+
+/// Run `fogcal points` on the sample session's `run` ("modelling" or "verification")
+/// with its thermostat log, writing `dir/{run}.csv` (reused when it is already there).
+pub fn sample_points_file(dir: &Path, run: &str) -> std::path::PathBuf {
+    let out = dir.join(format!("{run}.csv"));
+    if out.exists() {
+        return out;
+    }
+    assert_cmd::cargo::cargo_bin_cmd!("fogcal")
+        .arg("points")
+        .arg("--turntable")
+        .arg(Path::new(SAMPLE).join(format!("{run}_turntable.csv")))
+        .arg("--thermostat")
+        .arg(Path::new(SAMPLE).join(format!("{run}_thermostat.csv")))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    out
+}
