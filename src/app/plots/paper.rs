@@ -145,11 +145,20 @@ pub fn error_per_temperature(
     });
 }
 
-/// Fig. 10: fitting error of the model on the modelling set, Δω − Δω̂ = ω − ω̂.
-pub fn fitting_error(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, height: f32) {
+/// The rate residual ω − ω̂ per temperature on one set: the fitting error on the
+/// modelling set (Fig. 10) or the residual after compensation on the verification set
+/// (Fig. 12).
+fn residual_figure(
+    ui: &mut Ui,
+    reg: &mut PlotRegistry,
+    r: &ResultPoints,
+    height: f32,
+    (id, title): (&'static str, &'static str),
+    set: SetRole,
+) {
     Figure {
-        id: "fig10",
-        title: "Fig. 10 — fitting error on the modelling set (ω − ω_est)",
+        id,
+        title,
         x: "ω [deg/s]",
         y: "ω − ω_est [deg/s]",
         height,
@@ -159,11 +168,20 @@ pub fn fitting_error(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, heig
         per_temperature(
             p,
             r,
-            Some(SetRole::Modelling),
+            Some(set),
             |q| Some([q.rate_dps, q.residual_dps()?]),
             true,
         )
     });
+}
+
+/// Fig. 10: fitting error of the model on the modelling set, Δω − Δω̂ = ω − ω̂.
+pub fn fitting_error(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, height: f32) {
+    let fig = (
+        "fig10",
+        "Fig. 10 — fitting error on the modelling set (ω − ω_est)",
+    );
+    residual_figure(ui, reg, r, height, fig, SetRole::Modelling);
 }
 
 /// Fig. 11: estimated against actual Δω at the verification points, with the ideal line.
@@ -205,21 +223,9 @@ pub fn estimated_vs_actual(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints
 
 /// Fig. 12: residual after compensation, ω − ω̂, per temperature, verification set.
 pub fn residual_after(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, height: f32) {
-    Figure {
-        id: "fig12",
-        title: "Fig. 12 — residual after compensation (ω − ω_est), verification set",
-        x: "ω [deg/s]",
-        y: "ω − ω_est [deg/s]",
-        height,
-        ..Figure::default()
-    }
-    .show(ui, reg, |p| {
-        per_temperature(
-            p,
-            r,
-            Some(SetRole::Verification),
-            |q| Some([q.rate_dps, q.residual_dps()?]),
-            true,
-        )
-    });
+    let fig = (
+        "fig12",
+        "Fig. 12 — residual after compensation (ω − ω_est), verification set",
+    );
+    residual_figure(ui, reg, r, height, fig, SetRole::Verification);
 }
