@@ -13,7 +13,16 @@
 //! hold to rounding.
 
 use super::kernel::{BLOCK, dot, dots, sub_combination, sub_scaled};
-use super::select::DEPENDENT_REL_NORM2;
+use super::select::numerically_dependent;
+
+/// A candidate column as the selection holds it.
+#[derive(Clone, Copy, Debug)]
+pub enum Column<'a> {
+    /// The kernel column `g` itself.
+    Kernel(&'a [f64]),
+    /// `g` with its components along the basis already removed.
+    Orthogonalised(&'a [f64]),
+}
 
 /// Incremental QR of `[chosen kernel columns, 1]` and the target's residual.
 pub struct Basis {
@@ -56,71 +65,107 @@ impl Basis {
         self.beta.len()
     }
 
-    /// Add kernel column `g` (original squared norm `norm2_0`), given its classical
-    /// Gram–Schmidt coefficients `h_m = q_mᵀg` (the selection has computed them
-    /// already). Returns the new unit vector `q_k` and `β_k = q_kᵀt`, or `None` when
-    /// `g` is numerically in the span already (remaining
-    /// `‖g'‖² ≤ DEPENDENT_REL_NORM2·norm2_0`), leaving the basis unchanged.
+    /// Add a candidate column, given its Gram–Schmidt coefficients `h_m = q_mᵀg` so far
+    /// (the selection has computed them already) and its original squared norm
+    /// `norm2_0`. Returns whether it added a direction: `false` when the column is
+    /// numerically in the span already (see [`numerically_dependent`]), leaving the
+    /// basis unchanged; the new unit vector and `β_k` are then [`Basis::last`].
     ///
-    /// The first pass subtracts `Σ h_m q_m`; the second re-orthogonalises the result
-    /// against the basis in blocks of eight (classical within a block, sequential
-    /// between blocks, so one read of the basis) and adds its coefficients to `R`'s
-    /// column.
-    pub fn add(&mut self, g: &[f64], h: &[f64], norm2_0: f64) -> Option<(&[f64], f64)> {
-        let q = self.q;
+    /// A [`Column::Kernel`] is first reduced by `Σ h_m q_m`; a
+    /// [`Column::Orthogonalised`] has been already. Either is then re-orthogonalised
+    /// against the basis once more ([`Basis::reorthogonalise`]), whose coefficients
+    /// are added to `R`'s column.
+    pub fn add(&mut self, column: Column<'_>, h: &[f64], norm2_0: f64) -> bool {
         debug_assert_eq!(h.len(), self.len());
-        self.work.clear();
-        self.work.extend_from_slice(g);
+        let mut work = std::mem::take(&mut self.work);
+        work.clear();
+        match column {
+            Column::Kernel(g) => {
+                work.extend_from_slice(g);
+                self.subtract(&mut work, h);
+            }
+            Column::Orthogonalised(g) => work.extend_from_slice(g),
+        }
+        let mut coef = std::mem::take(&mut self.coef_sum);
+        coef.clear();
+        coef.extend_from_slice(h);
+        self.reorthogonalise(&mut work, &mut coef);
+        let norm2 = dot(&work, &work);
+        let added = !numerically_dependent(norm2, norm2_0);
+        if added {
+            let rkk = norm2.sqrt();
+            self.r.extend_from_slice(&coef);
+            self.r.push(rkk);
+            let start = self.vecs.len();
+            self.vecs.extend(work.iter().map(|w| w / rkk));
+            let v = &self.vecs[start..];
+            let beta = dot(v, &self.resid);
+            sub_scaled(&mut self.resid, beta, v);
+            let gamma = dot(v, &self.ones_resid);
+            sub_scaled(&mut self.ones_resid, gamma, v);
+            self.beta.push(beta);
+            self.gamma.push(gamma);
+        }
+        self.work = work;
+        self.coef_sum = coef;
+        added
+    }
+
+    /// The newest unit vector `q_k` and `β_k = q_kᵀt`.
+    pub fn last(&self) -> Option<(&[f64], f64)> {
         let k = self.len();
-        let full = k / BLOCK * BLOCK;
-        let vec = |m: usize| &self.vecs[m * q..(m + 1) * q];
+        let beta = *self.beta.last()?;
+        Some((self.vector(k - 1), beta))
+    }
+
+    /// Unit vector `q_m`.
+    pub fn vector(&self, m: usize) -> &[f64] {
+        &self.vecs[m * self.q..(m + 1) * self.q]
+    }
+
+    /// The target's residual `r = t − Q·β`, orthogonal to the basis.
+    pub fn residual(&self) -> &[f64] {
+        &self.resid
+    }
+
+    /// `y ← y − Σ_m h_m q_m` over the first `h.len()` basis vectors, in blocks of eight
+    /// (classical within a block, sequential between blocks, so one read of the basis).
+    pub fn subtract(&self, y: &mut [f64], h: &[f64]) {
+        let full = h.len() / BLOCK * BLOCK;
         for m0 in (0..full).step_by(BLOCK) {
             let c: [f64; BLOCK] = std::array::from_fn(|l| h[m0 + l]);
-            sub_combination(&mut self.work, c, std::array::from_fn(|l| vec(m0 + l)));
+            sub_combination(y, c, std::array::from_fn(|l| self.vector(m0 + l)));
         }
         for (m, &hm) in h.iter().enumerate().skip(full) {
-            sub_scaled(&mut self.work, hm, vec(m));
+            sub_scaled(y, hm, self.vector(m));
         }
-        self.coef_sum.clear();
-        self.coef_sum.extend_from_slice(h);
+    }
+
+    /// One more projection pass: `c_m = q_mᵀy`, `y ← y − c_m q_m` for every basis vector
+    /// (blocks of eight as in [`Basis::subtract`]), adding `c_m` to `coef[m]`.
+    pub fn reorthogonalise(&self, y: &mut [f64], coef: &mut [f64]) {
+        let k = self.len();
+        debug_assert!(coef.len() >= k);
+        let full = k / BLOCK * BLOCK;
         for m0 in (0..full).step_by(BLOCK) {
-            let xs: [&[f64]; BLOCK] = std::array::from_fn(|l| vec(m0 + l));
-            let c = dots(xs, &self.work);
-            sub_combination(&mut self.work, c, xs);
-            for (sum, cl) in self.coef_sum[m0..m0 + BLOCK].iter_mut().zip(c) {
+            let xs: [&[f64]; BLOCK] = std::array::from_fn(|l| self.vector(m0 + l));
+            let c = dots(xs, y);
+            sub_combination(y, c, xs);
+            for (sum, cl) in coef[m0..m0 + BLOCK].iter_mut().zip(c) {
                 *sum += cl;
             }
         }
-        for m in full..k {
-            let c = dot(vec(m), &self.work);
-            sub_scaled(&mut self.work, c, vec(m));
-            self.coef_sum[m] += c;
+        for (m, sum) in coef.iter_mut().enumerate().take(k).skip(full) {
+            let c = dot(self.vector(m), y);
+            sub_scaled(y, c, self.vector(m));
+            *sum += c;
         }
-        let norm2 = dot(&self.work, &self.work);
-        // NaN-safe: anything but a clearly positive remainder is dependent.
-        if norm2.partial_cmp(&(DEPENDENT_REL_NORM2 * norm2_0)) != Some(std::cmp::Ordering::Greater)
-        {
-            return None;
-        }
-        let rkk = norm2.sqrt();
-        self.r.extend_from_slice(&self.coef_sum);
-        self.r.push(rkk);
-        let start = self.vecs.len();
-        self.vecs.extend(self.work.iter().map(|w| w / rkk));
-        let v = &self.vecs[start..];
-        let beta = dot(v, &self.resid);
-        sub_scaled(&mut self.resid, beta, v);
-        let gamma = dot(v, &self.ones_resid);
-        sub_scaled(&mut self.ones_resid, gamma, v);
-        self.beta.push(beta);
-        self.gamma.push(gamma);
-        Some((v, beta))
     }
 
     /// Whether the bias column is numerically independent of the chosen columns
-    /// (`‖e‖² > DEPENDENT_REL_NORM2·Q`).
+    /// (its remainder `e` passes the same test as a candidate's, against `‖1‖² = Q`).
     pub fn bias_independent(&self) -> bool {
-        dot(&self.ones_resid, &self.ones_resid) > DEPENDENT_REL_NORM2 * self.q as f64
+        !numerically_dependent(dot(&self.ones_resid, &self.ones_resid), self.q as f64)
     }
 
     /// Mean squared training error of the least-squares fit with bias over the chosen

@@ -24,7 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::basis::Basis;
+use super::basis::{Basis, Column};
 use super::error::FitError;
 use super::kernel::{bias_from_spread, kernel_matrix};
 use super::min_norm::min_norm_weights;
@@ -111,17 +111,20 @@ pub fn newrb_path(
         // `mn ≤ Q` and each step removes one of the Q candidates, so one remains.
         let Some(pick) = candidates.pick() else { break };
         picked.push(pick.index);
-        candidates.take(pick);
-        let added = if pick.dependent {
-            None
-        } else {
-            candidates.coefficients(pick.index, basis.len(), &mut h);
-            let g = candidates.row(pick.index);
-            basis.add(g, &h, candidates.norm2_0(pick.index))
+        candidates.coefficients(pick.index, basis.len(), &mut h);
+        let orthogonalised = candidates.take(pick);
+        let added = !pick.dependent && {
+            let norm2_0 = candidates.norm2_0(pick.index);
+            let column = match &orthogonalised {
+                Some(g) => Column::Orthogonalised(g),
+                None => Column::Kernel(candidates.row(pick.index)),
+            };
+            basis.add(column, &h, norm2_0)
         };
-        match added {
-            Some((q_k, beta)) => candidates.project_out(q_k, beta),
-            None => any_dependent = true,
+        if added {
+            candidates.project_out(&basis);
+        } else {
+            any_dependent = true;
         }
         let mse = basis.mse();
         mse_history.push(mse);

@@ -4,3 +4,4 @@
 mod agreement;
 mod reference;
 mod rule;
+mod wide;
