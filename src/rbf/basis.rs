@@ -15,13 +15,15 @@
 use super::kernel::{BLOCK, dot, dots, sub_combination, sub_scaled};
 use super::select::numerically_dependent;
 
-/// A candidate column as the selection holds it.
+/// A candidate column as the selection holds it: `values` is the kernel column `g`
+/// with its components along the first `from` basis vectors already removed (`from = 0`
+/// for the kernel column itself).
 #[derive(Clone, Copy, Debug)]
-pub enum Column<'a> {
-    /// The kernel column `g` itself.
-    Kernel(&'a [f64]),
-    /// `g` with its components along the basis already removed.
-    Orthogonalised(&'a [f64]),
+pub struct Column<'a> {
+    /// The column's entries.
+    pub values: &'a [f64],
+    /// How many basis vectors it is already orthogonal to.
+    pub from: usize,
 }
 
 /// Incremental QR of `[chosen kernel columns, 1]` and the target's residual.
@@ -71,21 +73,15 @@ impl Basis {
     /// numerically in the span already (see [`numerically_dependent`]), leaving the
     /// basis unchanged; the new unit vector and `β_k` are then [`Basis::last`].
     ///
-    /// A [`Column::Kernel`] is first reduced by `Σ h_m q_m`; a
-    /// [`Column::Orthogonalised`] has been already. Either is then re-orthogonalised
-    /// against the basis once more ([`Basis::reorthogonalise`]), whose coefficients
-    /// are added to `R`'s column.
+    /// The column is first reduced by `Σ h_m q_m` over the basis vectors it is not yet
+    /// orthogonal to, then re-orthogonalised against the whole basis once more
+    /// ([`Basis::reorthogonalise`]), whose coefficients are added to `R`'s column.
     pub fn add(&mut self, column: Column<'_>, h: &[f64], norm2_0: f64) -> bool {
         debug_assert_eq!(h.len(), self.len());
         let mut work = std::mem::take(&mut self.work);
         work.clear();
-        match column {
-            Column::Kernel(g) => {
-                work.extend_from_slice(g);
-                self.subtract(&mut work, h);
-            }
-            Column::Orthogonalised(g) => work.extend_from_slice(g),
-        }
+        work.extend_from_slice(column.values);
+        self.subtract(&mut work, h, column.from);
         let mut coef = std::mem::take(&mut self.coef_sum);
         coef.clear();
         coef.extend_from_slice(h);
@@ -128,15 +124,15 @@ impl Basis {
         &self.resid
     }
 
-    /// `y ← y − Σ_m h_m q_m` over the first `h.len()` basis vectors, in blocks of eight
-    /// (classical within a block, sequential between blocks, so one read of the basis).
-    pub fn subtract(&self, y: &mut [f64], h: &[f64]) {
-        let full = h.len() / BLOCK * BLOCK;
-        for m0 in (0..full).step_by(BLOCK) {
+    /// `y ← y − Σ_m h_m q_m` for `m` in `from..h.len()`, in blocks of eight (classical
+    /// within a block, sequential between blocks, so one read of those vectors).
+    pub fn subtract(&self, y: &mut [f64], h: &[f64], from: usize) {
+        let full = from + (h.len() - from.min(h.len())) / BLOCK * BLOCK;
+        for m0 in (from..full).step_by(BLOCK) {
             let c: [f64; BLOCK] = std::array::from_fn(|l| h[m0 + l]);
             sub_combination(y, c, std::array::from_fn(|l| self.vector(m0 + l)));
         }
-        for (m, &hm) in h.iter().enumerate().skip(full) {
+        for (m, &hm) in h.iter().enumerate().skip(full.max(from)) {
             sub_scaled(y, hm, self.vector(m));
         }
     }

@@ -14,21 +14,23 @@
 //! they are the first Gram–Schmidt coefficients of a candidate once it is chosen
 //! ([`Basis::add`]).
 //!
-//! The running `‖g_j'‖²` is a difference of large numbers: after `k` steps it carries
-//! an error of about `k·ε·‖g_j‖²`. That is harmless while `‖g_j'‖²` stays large, but
-//! with wide spreads (a smooth, ill-conditioned kernel) most columns soon lie nearly in
-//! the span of the chosen ones, and the difference would be rounding noise. So once a
-//! candidate's remaining norm² falls to [`EXPLICIT_REL_NORM2`] of its original, its
-//! orthogonalised column `g_j'` is formed explicitly (two Gram–Schmidt passes) and from
-//! then on kept orthogonal to each new `q_k` (modified Gram–Schmidt), as MATLAB keeps
-//! all of them; its norm is then recomputed from the column, with an error relative
-//! to `‖g_j'‖` rather than to `‖g_j‖`. A column counts as dependent only when that
-//! explicit norm has fallen to rounding level ([`DEPENDENT_REL_NORM2`]).
+//! The running `‖g_j'‖²` is a difference of large numbers. That is harmless while it
+//! stays large, but with wide spreads (a smooth, ill-conditioned kernel) most columns
+//! soon lie nearly in the span of the chosen ones, and the difference would be
+//! rounding noise. So each candidate carries a bound on the rounding error of its
+//! running norm (the products' errors, which scale with the column they are taken
+//! from, and the subtractions'). When the bound exceeds [`REFRESH_REL_ERROR`] of the
+//! norm, the candidate is refreshed: its orthogonalised column `g_j'` is formed
+//! explicitly (two Gram–Schmidt passes) and its norm and numerator recomputed from
+//! it. From then on its products are taken with that column, whose errors scale with
+//! `‖g_j'‖` instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for later `m` is
+//! orthogonal to what was removed. A column counts as dependent only when its
+//! explicitly computed norm has fallen to rounding level ([`DEPENDENT_REL_NORM2`]).
 //!
 //! [`Basis::add`]: super::basis::Basis::add
 
-use super::basis::Basis;
-use super::kernel::{BLOCK, dot, dots, sub_scaled};
+use super::basis::{Basis, Column};
+use super::kernel::{BLOCK, dot, dots};
 
 /// A candidate whose remaining squared norm `‖g_j'‖²` (computed explicitly) is at most
 /// this fraction of its original `‖g_j‖²` is numerically in the span of the chosen
@@ -41,11 +43,10 @@ use super::kernel::{BLOCK, dot, dots, sub_scaled};
 /// genuine, if small, new direction, as it is to MATLAB.
 pub const DEPENDENT_REL_NORM2: f64 = 1e-24;
 
-/// A candidate whose running `‖g_j'‖²` has fallen to this fraction of `‖g_j‖²` gets
-/// its orthogonalised column formed explicitly (see the module docs). Above it the
-/// running value is still good to about `k·ε/1e-6 ≈ 2e-7` relative after a thousand
-/// neurons.
-pub const EXPLICIT_REL_NORM2: f64 = 1e-6;
+/// A candidate is refreshed (see the module docs) when the rounding-error bound of its
+/// running `‖g_j'‖²` exceeds this fraction of it, so every score is good to about
+/// eight digits.
+pub const REFRESH_REL_ERROR: f64 = 1e-8;
 
 /// Whether a column with remaining squared norm `norm2`, of original `norm2_0`, is
 /// numerically in the span of the chosen columns ([`DEPENDENT_REL_NORM2`]). NaN-safe:
@@ -69,19 +70,24 @@ pub struct Candidates {
     q: usize,
     /// The kernel matrix, row-major `Q×Q`, bitwise symmetric.
     a: Vec<f64>,
-    /// Live candidates tracked through their kernel row (running norms), ascending.
+    /// Live candidates (not chosen, not dependent), ascending.
     live: Vec<usize>,
-    /// Live candidates whose orthogonalised column is held explicitly, ascending.
-    explicit: Vec<usize>,
     /// Remaining candidates found dependent (score 0 for good: their remaining norm
     /// only shrinks), ascending.
     dependent: Vec<usize>,
-    /// The orthogonalised column `g_j'` of each explicit candidate (empty otherwise).
+    /// A refreshed candidate's orthogonalised column, as of its last refresh (empty:
+    /// never refreshed, the kernel row serves).
     columns: Vec<Vec<f64>>,
+    /// How many basis vectors that column is orthogonal to.
+    from: Vec<usize>,
+    /// `‖·‖` of the column the products are taken with.
+    column_norm: Vec<f64>,
     /// Running `g_j'ᵀd`, by training index.
     num: Vec<f64>,
-    /// `‖g_j'‖²` (running, or explicit once the column is), by training index.
+    /// Running `‖g_j'‖²`, by training index.
     norm2: Vec<f64>,
+    /// Bound on the rounding error of `norm2`.
+    norm2_err: Vec<f64>,
     /// Original `‖g_j‖²`, by training index.
     norm2_0: Vec<f64>,
     /// `z` of step `m` at `[m·Q + j]`: `q_mᵀg_j` (valid for `j` live at step `m`).
@@ -89,6 +95,8 @@ pub struct Candidates {
     z: Vec<f64>,
     /// `dᵀd`.
     dd: f64,
+    /// Rounding error of one product, relative to the norms of its operands.
+    dot_err: f64,
 }
 
 impl Candidates {
@@ -103,25 +111,46 @@ impl Candidates {
             num.push(dot(row, d));
             norm2.push(dot(row, row));
         }
+        // A sum of Q rounded products with a few partial sums: √Q·ε is the usual size
+        // of its error, and the bound takes four times that.
+        let dot_err = 4.0 * (q as f64).sqrt() * f64::EPSILON;
         Self {
             q,
             a,
             live: (0..q).collect(),
-            explicit: Vec::new(),
             dependent: Vec::new(),
             columns: vec![Vec::new(); q],
+            from: vec![0; q],
+            column_norm: norm2.iter().map(|n| n.sqrt()).collect(),
+            norm2_err: norm2.iter().map(|n| dot_err * n).collect(),
             norm2_0: norm2.clone(),
             num,
             norm2,
             z_history: Vec::new(),
             z: vec![0.0; q],
             dd: dot(d, d),
+            dot_err,
         }
     }
 
     /// Kernel row (= column) `j`: candidate `j`'s output at every training input.
     pub fn row(&self, j: usize) -> &[f64] {
         &self.a[j * self.q..(j + 1) * self.q]
+    }
+
+    /// The column candidate `j`'s products are taken with (see [`Column`]).
+    fn column(&self, j: usize) -> Column<'_> {
+        if self.columns[j].is_empty() {
+            Column {
+                values: self.row(j),
+                from: 0,
+            }
+        } else {
+            Column {
+                values: &self.columns[j],
+                from: self.from[j],
+            }
+        }
     }
 
     /// `q_mᵀg_j` for `m = 0..k`, from the stored products (`j` was live throughout).
@@ -146,9 +175,9 @@ impl Candidates {
     /// dependent candidates included. `None` when no candidate remains.
     pub fn pick(&self) -> Option<Pick> {
         let mut best: Option<(f64, usize)> = None;
-        for &j in self.live.iter().chain(&self.explicit) {
+        for &j in &self.live {
             let s = self.score(j);
-            if best.is_none_or(|(bs, bj)| s > bs || (s == bs && j < bj)) {
+            if best.is_none_or(|(bs, _)| s > bs) {
                 best = Some((s, j));
             }
         }
@@ -170,108 +199,96 @@ impl Candidates {
         }
     }
 
-    /// Remove the picked candidate from the pool; returns its orthogonalised column
-    /// when it was held explicitly.
-    pub fn take(&mut self, pick: Pick) -> Option<Vec<f64>> {
+    /// Remove the picked candidate from the pool and hand over the column to add to
+    /// the basis.
+    pub fn take(&mut self, pick: Pick) -> Column<'_> {
         let j = pick.index;
-        for list in [&mut self.live, &mut self.explicit, &mut self.dependent] {
-            if let Ok(p) = list.binary_search(&j) {
-                list.remove(p);
-            }
+        let list = if pick.dependent {
+            &mut self.dependent
+        } else {
+            &mut self.live
+        };
+        if let Ok(p) = list.binary_search(&j) {
+            list.remove(p);
         }
-        let column = std::mem::take(&mut self.columns[j]);
-        (!column.is_empty()).then_some(column)
+        self.column(j)
     }
 
     /// Project the basis' newest vector `q_k` (with `β_k = q_kᵀd`) out of every live
-    /// candidate: `z = A·q_k`, `num −= z·β`, `norm2 −= z²` for the running ones;
-    /// `z = q_kᵀg'`, `g' −= z·q_k`, `norm2 = ‖g'‖²` for the explicit ones. Running
-    /// candidates that reach [`EXPLICIT_REL_NORM2`] become explicit, and explicit ones
-    /// that reach [`DEPENDENT_REL_NORM2`] leave the live pool.
+    /// candidate: `z = c_jᵀq_k` with `c_j` its kernel row or refreshed column,
+    /// `num −= z·β`, `norm2 −= z²`. Candidates whose running norm has become too
+    /// uncertain are refreshed; those found dependent leave the live pool.
     pub fn project_out(&mut self, basis: &Basis) {
         let Some((q_k, beta)) = basis.last() else {
             return;
         };
-        let q = self.q;
         let (blocks, rest) = self.live.as_chunks::<BLOCK>();
         for block in blocks {
-            let z = dots(block.map(|j| &self.a[j * q..(j + 1) * q]), q_k);
+            let z = dots(block.map(|j| self.column(j).values), q_k);
             for (&j, zj) in block.iter().zip(z) {
                 self.z[j] = zj;
             }
         }
         for &j in rest {
-            self.z[j] = dot(&self.a[j * q..(j + 1) * q], q_k);
+            self.z[j] = dot(self.column(j).values, q_k);
         }
+        let eps = f64::EPSILON;
+        let mut stale = Vec::new();
         for &j in &self.live {
             let z = self.z[j];
             self.num[j] -= z * beta;
             self.norm2[j] -= z * z;
-        }
-        for &j in &self.explicit {
-            let column = &mut self.columns[j];
-            let z = dot(column, q_k);
-            sub_scaled(column, z, q_k);
-            self.z[j] = z;
-            self.num[j] -= z * beta;
-            self.norm2[j] = dot(column, column);
+            self.norm2_err[j] += eps * (self.norm2[j].abs() + z * z)
+                + 2.0 * self.dot_err * self.column_norm[j] * z.abs();
+            // NaN-safe: an error bound not clearly within the tolerance refreshes.
+            let trusted = self.norm2_err[j].partial_cmp(&(REFRESH_REL_ERROR * self.norm2[j]));
+            if trusted != Some(std::cmp::Ordering::Less) {
+                stale.push(j);
+            }
         }
         self.z_history.extend_from_slice(&self.z);
-
-        let (norm2, norm2_0) = (&self.norm2, &self.norm2_0);
-        let mut newly_explicit = Vec::new();
-        self.live.retain(|&j| {
-            let running = norm2[j] > EXPLICIT_REL_NORM2 * norm2_0[j];
-            if !running {
-                newly_explicit.push(j);
-            }
-            running
-        });
         let mut newly_dependent = Vec::new();
-        self.explicit.retain(|&j| {
-            let live = !numerically_dependent(norm2[j], norm2_0[j]);
-            if !live {
-                newly_dependent.push(j);
-            }
-            live
-        });
-        for &j in &newly_dependent {
-            self.columns[j] = Vec::new();
-        }
-        for j in newly_explicit {
-            if self.make_explicit(j, basis) {
-                self.explicit.push(j);
-            } else {
+        for j in stale {
+            if !self.refresh(j, basis) {
                 newly_dependent.push(j);
             }
         }
-        self.explicit.sort_unstable();
         if !newly_dependent.is_empty() {
+            self.live
+                .retain(|j| newly_dependent.binary_search(j).is_err());
             self.dependent.extend(newly_dependent);
             self.dependent.sort_unstable();
         }
     }
 
-    /// Form candidate `j`'s orthogonalised column `g_j' = g_j − Σ_m z_jm q_m` and
-    /// re-orthogonalise it once more against the whole basis, folding the second
-    /// pass's coefficients into `j`'s stored `z` (so they stay its Gram–Schmidt
-    /// coefficients); then take its norm and numerator from the column. Returns
-    /// whether it is still independent (if not, the column is dropped).
-    fn make_explicit(&mut self, j: usize, basis: &Basis) -> bool {
+    /// Refresh candidate `j`: bring its column up to date, `c ← c − Σ z_jm q_m` over
+    /// the basis vectors added since it was last formed, re-orthogonalise it against
+    /// the whole basis, folding that pass's coefficients into `j`'s stored `z` (so they
+    /// stay its Gram–Schmidt coefficients), and recompute its norm and numerator from
+    /// it. Returns whether it is still independent (if not, its column is dropped).
+    fn refresh(&mut self, j: usize, basis: &Basis) -> bool {
         let (q, k) = (self.q, basis.len());
         let mut h = Vec::with_capacity(k);
         self.coefficients(j, k, &mut h);
-        let mut column = self.row(j).to_vec();
-        basis.subtract(&mut column, &h);
+        let from = self.from[j];
+        let mut column = std::mem::take(&mut self.columns[j]);
+        if column.is_empty() {
+            column.extend_from_slice(self.row(j));
+        }
+        basis.subtract(&mut column, &h, from);
         let mut second = vec![0.0; k];
         basis.reorthogonalise(&mut column, &mut second);
         for (m, c) in second.into_iter().enumerate() {
             self.z_history[m * q + j] += c;
         }
-        self.norm2[j] = dot(&column, &column);
+        let norm2 = dot(&column, &column);
+        self.norm2[j] = norm2;
         // g_j' ⟂ Q, so g_j'ᵀd = g_j'ᵀr with r the target's residual.
         self.num[j] = dot(&column, basis.residual());
-        if numerically_dependent(self.norm2[j], self.norm2_0[j]) {
+        self.column_norm[j] = norm2.sqrt();
+        self.norm2_err[j] = self.dot_err * norm2;
+        self.from[j] = k;
+        if numerically_dependent(norm2, self.norm2_0[j]) {
             return false;
         }
         self.columns[j] = column;

@@ -24,7 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::basis::{Basis, Column};
+use super::basis::Basis;
 use super::error::FitError;
 use super::kernel::{bias_from_spread, kernel_matrix};
 use super::min_norm::min_norm_weights;
@@ -112,15 +112,9 @@ pub fn newrb_path(
         let Some(pick) = candidates.pick() else { break };
         picked.push(pick.index);
         candidates.coefficients(pick.index, basis.len(), &mut h);
-        let orthogonalised = candidates.take(pick);
-        let added = !pick.dependent && {
-            let norm2_0 = candidates.norm2_0(pick.index);
-            let column = match &orthogonalised {
-                Some(g) => Column::Orthogonalised(g),
-                None => Column::Kernel(candidates.row(pick.index)),
-            };
-            basis.add(column, &h, norm2_0)
-        };
+        let norm2_0 = candidates.norm2_0(pick.index);
+        let column = candidates.take(pick);
+        let added = !pick.dependent && basis.add(column, &h, norm2_0);
         if added {
             candidates.project_out(&basis);
         } else {
