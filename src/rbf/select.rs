@@ -8,9 +8,10 @@
 //! and `‖g_j'‖² = ‖g_j‖² − Σ_m z_jm²`, where `z_jm = q_mᵀg_j` and `β_m = q_mᵀd` (taken
 //! from the running residual). So each step costs one product `z = A·q_k`.
 //!
-//! `A` is symmetric (the centres are the training inputs), so a row is a column: the
-//! product reads the live candidates' rows, eight at a time (memory bandwidth, not
-//! arithmetic, limits this once `A` is out of cache). The `z` of every step is kept:
+//! `A` is symmetric (the centres are the training inputs), so a row is a column, and
+//! the product reads only its lower triangle, eight rows at a time
+//! ([`symmetric_product`]: memory bandwidth, not arithmetic, limits this once `A` is
+//! out of cache). The `z` of every step is kept:
 //! they are the first Gram–Schmidt coefficients of a candidate once it is chosen
 //! ([`Basis::add`]).
 //!
@@ -30,7 +31,7 @@
 //! [`Basis::add`]: super::basis::Basis::add
 
 use super::basis::{Basis, Column};
-use super::kernel::{BLOCK, dot, dots};
+use super::kernel::{dot, symmetric_product};
 
 /// A candidate whose remaining squared norm `‖g_j'‖²` (computed explicitly) is at most
 /// this fraction of its original `‖g_j‖²` is numerically in the span of the chosen
@@ -222,15 +223,13 @@ impl Candidates {
         let Some((q_k, beta)) = basis.last() else {
             return;
         };
-        let (blocks, rest) = self.live.as_chunks::<BLOCK>();
-        for block in blocks {
-            let z = dots(block.map(|j| self.column(j).values), q_k);
-            for (&j, zj) in block.iter().zip(z) {
-                self.z[j] = zj;
+        // Every row's product at half the reads of the live rows' own products; the
+        // refreshed candidates then take theirs with their own columns.
+        symmetric_product(&self.a, q_k, &mut self.z);
+        for &j in &self.live {
+            if !self.columns[j].is_empty() {
+                self.z[j] = dot(&self.columns[j], q_k);
             }
-        }
-        for &j in rest {
-            self.z[j] = dot(self.column(j).values, q_k);
         }
         let eps = f64::EPSILON;
         let mut stale = Vec::new();

@@ -14,7 +14,7 @@
 //!    (at most `Q`).
 //!
 //! How it is computed: the kernel matrix is built once (`Q×Q`, the only large
-//! allocation); a step costs one pass `A·q_k` over the live candidates plus O(Q·k)
+//! allocation); a step costs one product `A·q_k` (a read of `A`'s lower triangle) plus O(Q·k)
 //! to orthogonalise the chosen column (the `basis` module), and the MSE with bias
 //! is updated in O(Q), so nothing is re-solved from scratch. The final weights come
 //! from the triangular factor by back-substitution, or, when the design is rank
