@@ -104,7 +104,7 @@ pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
 }
 
 /// Rows per block of [`symmetric_product`].
-const SYMV_ROWS: usize = 8;
+pub const SYMV_ROWS: usize = 8;
 
 /// `z = A·v` for a symmetric `Q×Q` matrix `a` (row-major), reading only its lower
 /// triangle: row `i` contributes `a[i][..i]·v[..i] + a[i][i]·v[i]` to `z[i]` and
