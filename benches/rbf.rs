@@ -24,7 +24,7 @@ const SPREAD: f64 = 0.1;
 /// [`SPREAD`]. Found once by bisection on the goal with this data and seed (the
 /// `bisect_goal` function below, run with `FOGCAL_BENCH_BISECT=1`): 135 points →
 /// 45 neurons, 1,000 → 333, 3,000 → 1,000.
-const GOALS: [(usize, f64); 3] = [(135, 1.8791e-1), (1_000, 6.4269e-4), (3_000, 8.2876e-5)];
+const GOALS: [(usize, f64); 3] = [(135, 1.8791e-1), (1_000, 6.4269e-4), (3_000, 8.1836e-5)];
 
 fn data(n: usize) -> (Vec<Input>, Vec<f64>) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);

@@ -239,3 +239,76 @@ fn tune_prints_the_grid_and_its_choice() {
     assert_eq!(t["cells"].as_array().unwrap().len(), 6);
     assert_eq!(t["folds"], 5);
 }
+
+/// Raw turntable and thermostat logs given to `fit` make the same model as the points
+/// `fogcal points` extracts from them.
+#[test]
+fn fit_on_raw_logs_trains_the_same_network_as_on_their_points() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[]).success();
+    let raw_dir = dir.path().join("raw");
+    fs::create_dir(&raw_dir).unwrap();
+    let log = |run: &str, kind: &str| Path::new(SAMPLE).join(format!("{run}_{kind}.csv"));
+    cargo_bin_cmd!("fogcal")
+        .arg("fit")
+        .arg("--modelling")
+        .arg(log("modelling", "turntable"))
+        .arg("--modelling-thermostat")
+        .arg(log("modelling", "thermostat"))
+        .arg("--verification")
+        .arg(log("verification", "turntable"))
+        .arg("--verification-thermostat")
+        .arg(log("verification", "thermostat"))
+        .args(["--spread", "0.4", "--goal", "1e-3"])
+        .arg("--out")
+        .arg(raw_dir.join("model.json"))
+        .arg("--report")
+        .arg(raw_dir.join("report.json"))
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "135 calibration points extracted from the raw log",
+        ))
+        .stderr(predicate::str::contains(
+            "162 calibration points extracted from the raw log",
+        ));
+    let json =
+        |p: &Path| -> Value { serde_json::from_str(&fs::read_to_string(p).unwrap()).unwrap() };
+    let (via_points, via_logs) = (
+        json(&dir.path().join("model.json")),
+        json(&raw_dir.join("model.json")),
+    );
+    assert_eq!(via_points["network"], via_logs["network"]);
+    assert_eq!(via_points["nominal"], via_logs["nominal"]);
+    let (rp, rl) = (
+        json(&dir.path().join("report.json")),
+        json(&raw_dir.join("report.json")),
+    );
+    for key in ["model", "modelling", "verification", "reduction_pct"] {
+        assert_eq!(rp[key], rl[key], "report.{key}");
+    }
+    // The provenance names the four logs, each with its digest.
+    let files = via_logs["provenance"]["input_files"].as_array().unwrap();
+    assert_eq!(files.len(), 4);
+    assert!(
+        files
+            .iter()
+            .all(|f| f["sha256"].as_str().unwrap().len() == 64)
+    );
+}
+
+#[test]
+fn a_thermostat_log_with_a_points_file_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let stale = dir.path().join("model.json");
+    fit(
+        dir.path(),
+        &[
+            "--modelling-thermostat",
+            &format!("{SAMPLE}/modelling_thermostat.csv"),
+        ],
+    )
+    .failure()
+    .stderr(predicate::str::contains("is a points file"));
+    assert!(!stale.exists());
+}

@@ -15,7 +15,7 @@ use anyhow::{Context, bail};
 use fogcal::fsio::{self, Overwrite};
 use fogcal::import::{LogSource, read_thermostat, stream_turntable};
 use fogcal::model_file::CalibrationModel;
-use fogcal::points::table::{COLUMNS, read_points_file};
+use fogcal::points::table::{is_points_file, read_points_file};
 use fogcal::progress::CancelToken;
 
 use super::import_args::MappingArgs;
@@ -81,18 +81,6 @@ fn added(
     ]
 }
 
-/// Whether `path` starts (after comment lines) with a points file header.
-fn is_points_file(path: &Path) -> anyhow::Result<bool> {
-    let text = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let first = String::from_utf8_lossy(&text[..text.len().min(1 << 16)])
-        .lines()
-        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .unwrap_or_default()
-        .to_owned();
-    let cells: Vec<&str> = first.split(',').map(str::trim).collect();
-    Ok(COLUMNS[..3].iter().all(|c| cells.contains(c)))
-}
-
 pub fn run(args: ApplyArgs) -> anyhow::Result<()> {
     let overwrite = Overwrite::from_force(args.force);
     if args.input == args.out {
@@ -107,7 +95,9 @@ pub fn run(args: ApplyArgs) -> anyhow::Result<()> {
         rows: 0,
         outside: 0,
     };
-    if is_points_file(&args.input)? {
+    if is_points_file(&args.input)
+        .with_context(|| format!("{}: cannot read", args.input.display()))?
+    {
         apply_points(&model, &args.input, &args.out, overwrite, &mut counts)?;
     } else {
         apply_log(&model, &args, overwrite, &mut counts)?;

@@ -2,18 +2,25 @@
 //! [--max-neurons N] [--inputs raw|scaled] [--target error|rate] [--k0 K --u0 U]
 //! --out model.json [--report report.json] [--force]`: train the compensation model,
 //! print the paper's before/after table with the comparison of methods, and save.
+//!
+//! M and V are points files, or raw turntable logs: those are turned into points
+//! first, exactly as `fogcal points` would (same column and plateau flags, and
+//! `--modelling-thermostat`/`--verification-thermostat` for the chamber logs).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use fogcal::calib::{Nominal, SplitStrategy};
 use fogcal::fsio::{self, Overwrite};
+use fogcal::import::LogSource;
 use fogcal::model_file::{InputFile, Target};
-use fogcal::points::table::read_points_file;
-use fogcal::points::{CalibrationPoint, SetRole};
+use fogcal::points::table::{is_points_file, read_points_file};
+use fogcal::points::{CalibrationPoint, ExtractInput, SetRole, extract_points};
 use fogcal::progress::CancelToken;
 use fogcal::rbf::InputMode;
 use fogcal::report::{FitSpec, FitStage, Setting, Sources, fit_and_report, render_table};
+
+use super::import_args::{MappingArgs, PlateauArgs};
 
 /// Input scaling, as named on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -54,14 +61,27 @@ impl From<TargetArg> for Target {
 /// The data and settings shared by `fogcal fit` and `fogcal tune`.
 #[derive(Debug, clap::Args)]
 pub struct TrainingArgs {
-    /// Modelling points (from `fogcal points` or `fogcal split`). A file with a `set`
-    /// column contributes its modelling points.
+    /// Modelling points (from `fogcal points` or `fogcal split`), or the modelling
+    /// run's raw turntable log. A points file with a `set` column contributes its
+    /// modelling points.
     #[arg(long, value_name = "M.csv")]
     pub modelling: PathBuf,
-    /// Verification points. A file with a `set` column contributes its verification
-    /// points (so one split file may be given to both flags).
+    /// Verification points, or the verification run's raw turntable log. A points
+    /// file with a `set` column contributes its verification points (so one split
+    /// file may be given to both flags).
     #[arg(long, value_name = "V.csv")]
     pub verification: PathBuf,
+    /// Thermostat log of the modelling run, when --modelling is a raw turntable log
+    /// (its chamber temperature is used if the log has no gyro temperature column).
+    #[arg(long, value_name = "F")]
+    pub modelling_thermostat: Option<PathBuf>,
+    /// Thermostat log of the verification run, when --verification is a raw log.
+    #[arg(long, value_name = "F")]
+    pub verification_thermostat: Option<PathBuf>,
+    #[command(flatten)]
+    pub mapping: MappingArgs,
+    #[command(flatten)]
+    pub plateau: PlateauArgs,
     /// Most neurons to add [default: one per modelling point].
     #[arg(long, value_name = "N")]
     pub max_neurons: Option<usize>,
@@ -107,11 +127,37 @@ pub struct FitArgs {
 }
 
 /// The points of `role` in a points file (all of them when it has no `set` column),
-/// with the file's SHA-256.
-pub fn read_set(path: &Path, role: SetRole) -> anyhow::Result<(Vec<CalibrationPoint>, InputFile)> {
+/// or every point extracted from a raw turntable log (with `thermostat`), and the
+/// files' SHA-256.
+pub fn read_set(
+    path: &Path,
+    thermostat: Option<&Path>,
+    role: SetRole,
+    data: &TrainingArgs,
+) -> anyhow::Result<(Vec<CalibrationPoint>, Vec<InputFile>)> {
+    let digest = |role: &str, path: &Path| {
+        InputFile::hash(role, path).with_context(|| format!("{}: cannot read", path.display()))
+    };
+    let is_points =
+        is_points_file(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    if !is_points {
+        let points = extract_from_log(path, thermostat, data)?;
+        let mut files = vec![digest(role.as_str(), path)?];
+        if let Some(t) = thermostat {
+            files.push(digest(&format!("{}_thermostat", role.as_str()), t)?);
+        }
+        return Ok((points, files));
+    }
+    if let Some(t) = thermostat {
+        bail!(
+            "--{}-thermostat {}: {} is a points file, whose temperatures are already set; \
+             a thermostat log goes with a raw turntable log",
+            role.as_str(),
+            t.display(),
+            path.display()
+        );
+    }
     let points = read_points_file(path)?;
-    let digest = InputFile::hash(role.as_str(), path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
     let total = points.len();
     let chosen: Vec<CalibrationPoint> = points
         .into_iter()
@@ -124,23 +170,60 @@ pub fn read_set(path: &Path, role: SetRole) -> anyhow::Result<(Vec<CalibrationPo
             role.as_str()
         );
     }
-    Ok((chosen, digest))
+    Ok((chosen, vec![digest(role.as_str(), path)?]))
+}
+
+/// The calibration points of a raw turntable log, as `fogcal points` extracts them.
+fn extract_from_log(
+    path: &Path,
+    thermostat: Option<&Path>,
+    data: &TrainingArgs,
+) -> anyhow::Result<Vec<CalibrationPoint>> {
+    let params = data.plateau.params()?;
+    let turntable = LogSource::file(path);
+    let thermostat = thermostat.map(LogSource::file);
+    let (turntable_mapping, thermostat_mapping) =
+        (data.mapping.turntable(), data.mapping.thermostat());
+    let input = ExtractInput {
+        turntable: &turntable,
+        turntable_mapping: &turntable_mapping,
+        thermostat: thermostat.as_ref(),
+        thermostat_mapping: &thermostat_mapping,
+    };
+    let extraction = extract_points(&input, params, &mut |_| {}, &CancelToken::new())?;
+    eprintln!(
+        "{}: {} calibration points extracted from the raw log",
+        path.display(),
+        extraction.points.len()
+    );
+    Ok(extraction.points)
 }
 
 /// The modelling and verification points, and where they came from.
 pub fn read_sets(
     data: &TrainingArgs,
 ) -> anyhow::Result<(Vec<CalibrationPoint>, Vec<CalibrationPoint>, Sources)> {
-    let (modelling, md) = read_set(&data.modelling, SetRole::Modelling)?;
-    let (verification, vd) = read_set(&data.verification, SetRole::Verification)?;
+    let (modelling, mut files) = read_set(
+        &data.modelling,
+        data.modelling_thermostat.as_deref(),
+        SetRole::Modelling,
+        data,
+    )?;
+    let (verification, vfiles) = read_set(
+        &data.verification,
+        data.verification_thermostat.as_deref(),
+        SetRole::Verification,
+        data,
+    )?;
     // Two files are two runs (the paper's scheme); one file was split by `fogcal
     // split`, whose strategy its header comment records.
-    let split = (md.sha256 != vd.sha256).then_some(SplitStrategy::SeparateRuns);
+    let split = (files[0].sha256 != vfiles[0].sha256).then_some(SplitStrategy::SeparateRuns);
+    files.extend(vfiles);
     Ok((
         modelling,
         verification,
         Sources {
-            input_files: vec![md, vd],
+            input_files: files,
             split,
         },
     ))

@@ -129,6 +129,23 @@ fn fmt_f64(x: f64) -> String {
     format!("{x}")
 }
 
+/// Whether the file at `path` starts (after blank and `#` comment lines) with a points
+/// file header: one naming `command_dps`, `rate_dps` and `voltage_v`. Lab logs are
+/// anything else.
+pub fn is_points_file(path: &Path) -> std::io::Result<bool> {
+    let mut head = Vec::with_capacity(1 << 16);
+    std::fs::File::open(path)?
+        .take(1 << 16)
+        .read_to_end(&mut head)?;
+    let text = String::from_utf8_lossy(&head);
+    let first = text
+        .lines()
+        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .unwrap_or_default();
+    let cells: Vec<&str> = first.split(',').map(str::trim).collect();
+    Ok(COLUMNS[..3].iter().all(|c| cells.contains(c)))
+}
+
 /// Read a points file from disk.
 pub fn read_points_file(path: &Path) -> Result<Vec<CalibrationPoint>, PointsFileError> {
     let file = std::fs::File::open(path).map_err(|source| PointsFileError::Io {
