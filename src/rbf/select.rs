@@ -18,12 +18,12 @@
 //! The running `‖g_j'‖²` is a difference of large numbers. That is harmless while it
 //! stays large, but with wide spreads (a smooth, ill-conditioned kernel) most columns
 //! soon lie nearly in the span of the chosen ones, and the difference would be
-//! rounding noise. So each candidate carries a bound on the rounding error of its
-//! running norm (the products' errors, which scale with the column they are taken
-//! from, and the subtractions'). When the bound exceeds [`REFRESH_REL_ERROR`] of the
-//! norm, the candidate is refreshed: its orthogonalised column `g_j'` is formed
-//! explicitly (two Gram–Schmidt passes) and its norm and numerator recomputed from
-//! it. From then on its products are taken with that column, whose errors scale with
+//! rounding noise. So each candidate carries an estimate of the rounding error of its
+//! running norm: the root-sum-square of the products' errors, which scale with the
+//! column they are taken from, and of the subtractions'. When the estimate exceeds
+//! [`REFRESH_REL_ERROR`] of the norm, the candidate is refreshed: its orthogonalised
+//! column `g_j'` is formed explicitly (`c − Σ z_jm q_m` over the basis vectors added
+//! since it was last formed) and its norm and numerator recomputed from it. From then on its products are taken with that column, whose errors scale with
 //! `‖g_j'‖` instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for later `m` is
 //! orthogonal to what was removed. A column counts as dependent only when its
 //! explicitly computed norm has fallen to rounding level ([`DEPENDENT_REL_NORM2`]).
@@ -44,8 +44,8 @@ use super::kernel::{dot, symmetric_product};
 /// genuine, if small, new direction, as it is to MATLAB.
 pub const DEPENDENT_REL_NORM2: f64 = 1e-24;
 
-/// A candidate is refreshed (see the module docs) when the rounding-error bound of its
-/// running `‖g_j'‖²` exceeds this fraction of it, so every score is good to about
+/// A candidate is refreshed (see the module docs) when the estimated rounding error of
+/// its running `‖g_j'‖²` exceeds this fraction of it, so every score is good to about
 /// eight digits.
 pub const REFRESH_REL_ERROR: f64 = 1e-8;
 
@@ -87,8 +87,8 @@ pub struct Candidates {
     num: Vec<f64>,
     /// Running `‖g_j'‖²`, by training index.
     norm2: Vec<f64>,
-    /// Bound on the rounding error of `norm2`.
-    norm2_err: Vec<f64>,
+    /// Estimated squared rounding error of `norm2`.
+    norm2_err2: Vec<f64>,
     /// Original `‖g_j‖²`, by training index.
     norm2_0: Vec<f64>,
     /// `z` of step `m` at `[m·Q + j]`: `q_mᵀg_j` (valid for `j` live at step `m`).
@@ -96,7 +96,7 @@ pub struct Candidates {
     z: Vec<f64>,
     /// `dᵀd`.
     dd: f64,
-    /// Rounding error of one product, relative to the norms of its operands.
+    /// Typical rounding error of one product, relative to the norms of its operands.
     dot_err: f64,
 }
 
@@ -112,9 +112,9 @@ impl Candidates {
             num.push(dot(row, d));
             norm2.push(dot(row, row));
         }
-        // A sum of Q rounded products with a few partial sums: √Q·ε is the usual size
-        // of its error, and the bound takes four times that.
-        let dot_err = 4.0 * (q as f64).sqrt() * f64::EPSILON;
+        // The rounding errors of a sum of products partly cancel: relative to the
+        // product of the norms they come to about ε; twice that is the estimate.
+        let dot_err = 2.0 * f64::EPSILON;
         Self {
             q,
             a,
@@ -123,7 +123,7 @@ impl Candidates {
             columns: vec![Vec::new(); q],
             from: vec![0; q],
             column_norm: norm2.iter().map(|n| n.sqrt()).collect(),
-            norm2_err: norm2.iter().map(|n| dot_err * n).collect(),
+            norm2_err2: norm2.iter().map(|n| (dot_err * n).powi(2)).collect(),
             norm2_0: norm2.clone(),
             num,
             norm2,
@@ -237,10 +237,12 @@ impl Candidates {
             let z = self.z[j];
             self.num[j] -= z * beta;
             self.norm2[j] -= z * z;
-            self.norm2_err[j] += eps * (self.norm2[j].abs() + z * z)
-                + 2.0 * self.dot_err * self.column_norm[j] * z.abs();
-            // NaN-safe: an error bound not clearly within the tolerance refreshes.
-            let trusted = self.norm2_err[j].partial_cmp(&(REFRESH_REL_ERROR * self.norm2[j]));
+            let product = 2.0 * z.abs() * self.dot_err * self.column_norm[j];
+            let subtraction = eps * self.norm2[j].abs();
+            self.norm2_err2[j] += product * product + subtraction * subtraction;
+            // NaN-safe: an error estimate not clearly within the tolerance refreshes.
+            let tolerance = REFRESH_REL_ERROR * self.norm2[j];
+            let trusted = self.norm2_err2[j].partial_cmp(&(tolerance * tolerance.abs()));
             if trusted != Some(std::cmp::Ordering::Less) {
                 stale.push(j);
             }
@@ -261,12 +263,13 @@ impl Candidates {
     }
 
     /// Refresh candidate `j`: bring its column up to date, `c ← c − Σ z_jm q_m` over
-    /// the basis vectors added since it was last formed, re-orthogonalise it against
-    /// the whole basis, folding that pass's coefficients into `j`'s stored `z` (so they
-    /// stay its Gram–Schmidt coefficients), and recompute its norm and numerator from
-    /// it. Returns whether it is still independent (if not, its column is dropped).
+    /// the basis vectors added since it was last formed, and recompute its norm and
+    /// numerator from it. Returns whether it is still independent (if not, its column
+    /// is dropped). One pass is enough here: what it leaves along the basis is of the
+    /// order of `ε·‖g_j‖`, far below the dependence threshold, and a second pass
+    /// follows when the candidate is chosen ([`Basis::add`]).
     fn refresh(&mut self, j: usize, basis: &Basis) -> bool {
-        let (q, k) = (self.q, basis.len());
+        let k = basis.len();
         let mut h = Vec::with_capacity(k);
         self.coefficients(j, k, &mut h);
         let from = self.from[j];
@@ -275,17 +278,12 @@ impl Candidates {
             column.extend_from_slice(self.row(j));
         }
         basis.subtract(&mut column, &h, from);
-        let mut second = vec![0.0; k];
-        basis.reorthogonalise(&mut column, &mut second);
-        for (m, c) in second.into_iter().enumerate() {
-            self.z_history[m * q + j] += c;
-        }
         let norm2 = dot(&column, &column);
         self.norm2[j] = norm2;
         // g_j' ⟂ Q, so g_j'ᵀd = g_j'ᵀr with r the target's residual.
         self.num[j] = dot(&column, basis.residual());
         self.column_norm[j] = norm2.sqrt();
-        self.norm2_err[j] = self.dot_err * norm2;
+        self.norm2_err2[j] = (self.dot_err * norm2).powi(2);
         self.from[j] = k;
         if numerically_dependent(norm2, self.norm2_0[j]) {
             return false;
