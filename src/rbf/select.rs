@@ -11,9 +11,8 @@
 //! `A` is symmetric (the centres are the training inputs), so a row is a column, and
 //! the product reads only its lower triangle, eight rows at a time
 //! ([`symmetric_product`]: memory bandwidth, not arithmetic, limits this once `A` is
-//! out of cache). The `z` of every step is kept:
-//! they are the first Gram–Schmidt coefficients of a candidate once it is chosen
-//! ([`Basis::add`]).
+//! out of cache). The `z` of every step is kept: they are the first Gram–Schmidt
+//! coefficients of a candidate once it is chosen ([`Basis::add`]).
 //!
 //! The running `‖g_j'‖²` is a difference of large numbers. That is harmless while it
 //! stays large, but with wide spreads (a smooth, ill-conditioned kernel) most columns
@@ -23,8 +22,9 @@
 //! column they are taken from, and of the subtractions'. When the estimate exceeds
 //! [`REFRESH_REL_ERROR`] of the norm, the candidate is refreshed: its orthogonalised
 //! column `g_j'` is formed explicitly (`c − Σ z_jm q_m` over the basis vectors added
-//! since it was last formed) and its norm and numerator recomputed from it. From then on its products are taken with that column, whose errors scale with
-//! `‖g_j'‖` instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for later `m` is
+//! since it was last formed) and its norm and numerator recomputed from it. From then
+//! on its products are taken with that column, whose errors scale with `‖g_j'‖`
+//! instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for later `m` is
 //! orthogonal to what was removed. A column counts as dependent only when its
 //! explicitly computed norm has fallen to rounding level ([`DEPENDENT_REL_NORM2`]).
 //!
@@ -213,6 +213,12 @@ impl Candidates {
             list.remove(p);
         }
         self.column(j)
+    }
+
+    /// Free the refreshed column of a candidate taken (it is not needed after
+    /// [`Basis::add`]).
+    pub fn release(&mut self, j: usize) {
+        self.columns[j] = Vec::new();
     }
 
     /// Project the basis' newest vector `q_k` (with `β_k = q_kᵀd`) out of every live

@@ -115,6 +115,7 @@ pub fn newrb_path(
         let norm2_0 = candidates.norm2_0(pick.index);
         let column = candidates.take(pick);
         let added = !pick.dependent && basis.add(column, &h, norm2_0);
+        candidates.release(pick.index);
         if added {
             candidates.project_out(&basis);
         } else {
