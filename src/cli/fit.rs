@@ -12,15 +12,14 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use fogcal::calib::{Nominal, SplitStrategy};
 use fogcal::fsio::{self, Overwrite};
-use fogcal::import::LogSource;
 use fogcal::model_file::{InputFile, Target};
 use fogcal::points::table::{is_points_file, read_points_file};
-use fogcal::points::{CalibrationPoint, ExtractInput, SetRole, extract_points};
+use fogcal::points::{CalibrationPoint, SetRole};
 use fogcal::progress::CancelToken;
 use fogcal::rbf::InputMode;
 use fogcal::report::{FitSpec, FitStage, Setting, Sources, fit_and_report, render_table};
 
-use super::import_args::{MappingArgs, PlateauArgs};
+use super::import_args::{MappingArgs, PlateauArgs, extract_from_logs};
 
 /// Input scaling, as named on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -141,7 +140,14 @@ pub fn read_set(
     let is_points =
         is_points_file(path).with_context(|| format!("{}: cannot read", path.display()))?;
     if !is_points {
-        let points = extract_from_log(path, thermostat, data)?;
+        let params = data.plateau.params()?;
+        let extraction = extract_from_logs(path, thermostat, &data.mapping, params, &mut |_| {})?;
+        let points = extraction.points;
+        eprintln!(
+            "{}: {} calibration points extracted from the raw log",
+            path.display(),
+            points.len()
+        );
         let mut files = vec![digest(role.as_str(), path)?];
         if let Some(t) = thermostat {
             files.push(digest(&format!("{}_thermostat", role.as_str()), t)?);
@@ -171,32 +177,6 @@ pub fn read_set(
         );
     }
     Ok((chosen, vec![digest(role.as_str(), path)?]))
-}
-
-/// The calibration points of a raw turntable log, as `fogcal points` extracts them.
-fn extract_from_log(
-    path: &Path,
-    thermostat: Option<&Path>,
-    data: &TrainingArgs,
-) -> anyhow::Result<Vec<CalibrationPoint>> {
-    let params = data.plateau.params()?;
-    let turntable = LogSource::file(path);
-    let thermostat = thermostat.map(LogSource::file);
-    let (turntable_mapping, thermostat_mapping) =
-        (data.mapping.turntable(), data.mapping.thermostat());
-    let input = ExtractInput {
-        turntable: &turntable,
-        turntable_mapping: &turntable_mapping,
-        thermostat: thermostat.as_ref(),
-        thermostat_mapping: &thermostat_mapping,
-    };
-    let extraction = extract_points(&input, params, &mut |_| {}, &CancelToken::new())?;
-    eprintln!(
-        "{}: {} calibration points extracted from the raw log",
-        path.display(),
-        extraction.points.len()
-    );
-    Ok(extraction.points)
 }
 
 /// The modelling and verification points, and where they came from.

@@ -1,8 +1,13 @@
 //! Command-line flags shared by every subcommand that reads lab logs: column mapping
 //! and plateau detection settings (flattened into each subcommand's arguments).
 
-use fogcal::import::{ThermostatMapping, TurntableMapping};
-use fogcal::points::{PlateauOptions, PlateauOptionsError, PlateauParams};
+use std::path::Path;
+
+use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::points::{
+    ExtractInput, Extraction, PlateauOptions, PlateauOptionsError, PlateauParams, extract_points,
+};
+use fogcal::progress::{CancelToken, Progress};
 
 /// Column mapping of the turntable and thermostat logs; a column not named is guessed
 /// from the header (names and units such as `rate_cmd [deg/s]`, `u [V]`, `T_gyro [°C]`).
@@ -85,4 +90,30 @@ impl PlateauArgs {
             .max_gap_s(self.max_gap_s)
             .check()
     }
+}
+
+/// Extract the calibration points of a turntable log (with its thermostat log, if
+/// any) under these flags, reporting progress to `progress`.
+pub fn extract_from_logs(
+    turntable: &Path,
+    thermostat: Option<&Path>,
+    mapping: &MappingArgs,
+    params: PlateauParams,
+    progress: &mut dyn FnMut(Progress),
+) -> anyhow::Result<Extraction> {
+    let turntable = LogSource::file(turntable);
+    let thermostat = thermostat.map(LogSource::file);
+    let (turntable_mapping, thermostat_mapping) = (mapping.turntable(), mapping.thermostat());
+    let input = ExtractInput {
+        turntable: &turntable,
+        turntable_mapping: &turntable_mapping,
+        thermostat: thermostat.as_ref(),
+        thermostat_mapping: &thermostat_mapping,
+    };
+    Ok(extract_points(
+        &input,
+        params,
+        progress,
+        &CancelToken::new(),
+    )?)
 }

@@ -4,12 +4,12 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use fogcal::fsio::{Overwrite, ensure_writable, write_atomic_with};
-use fogcal::import::{LogSource, TempSource};
+use fogcal::import::TempSource;
 use fogcal::points::table::write_points;
-use fogcal::points::{ExtractInput, Extraction, PlateauParams, extract_points};
-use fogcal::progress::{CancelToken, Progress};
+use fogcal::points::{Extraction, PlateauParams};
+use fogcal::progress::Progress;
 
-use super::import_args::{MappingArgs, PlateauArgs};
+use super::import_args::{MappingArgs, PlateauArgs, extract_from_logs};
 
 /// Turntable logs smaller than this are read without a progress display, bytes.
 const PROGRESS_FROM_BYTES: u64 = 8 << 20;
@@ -43,22 +43,13 @@ pub fn run(args: PointsArgs) -> anyhow::Result<()> {
     let overwrite = Overwrite::from_force(args.force);
     ensure_writable(&args.out, overwrite)?;
     let params = args.plateau.params()?;
-    let turntable = LogSource::file(&args.turntable);
-    let thermostat = args.thermostat.as_ref().map(LogSource::file);
-    let (turntable_mapping, thermostat_mapping) =
-        (args.mapping.turntable(), args.mapping.thermostat());
-    let input = ExtractInput {
-        turntable: &turntable,
-        turntable_mapping: &turntable_mapping,
-        thermostat: thermostat.as_ref(),
-        thermostat_mapping: &thermostat_mapping,
-    };
     let mut shown = ProgressLine::new(args.turntable.display().to_string());
-    let extraction = extract_points(
-        &input,
+    let extraction = extract_from_logs(
+        &args.turntable,
+        args.thermostat.as_deref(),
+        &args.mapping,
         params,
         &mut |p| shown.update(p),
-        &CancelToken::new(),
     );
     shown.finish();
     let extraction = extraction?;
