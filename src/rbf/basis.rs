@@ -127,12 +127,13 @@ impl Basis {
     /// `y ← y − Σ_m h_m q_m` for `m` in `from..h.len()`, in blocks of eight (classical
     /// within a block, sequential between blocks, so one read of those vectors).
     pub fn subtract(&self, y: &mut [f64], h: &[f64], from: usize) {
-        let full = from + (h.len() - from.min(h.len())) / BLOCK * BLOCK;
+        debug_assert!(from <= h.len());
+        let full = from + (h.len() - from) / BLOCK * BLOCK;
         for m0 in (from..full).step_by(BLOCK) {
             let c: [f64; BLOCK] = std::array::from_fn(|l| h[m0 + l]);
             sub_combination(y, c, std::array::from_fn(|l| self.vector(m0 + l)));
         }
-        for (m, &hm) in h.iter().enumerate().skip(full.max(from)) {
+        for (m, &hm) in h.iter().enumerate().skip(full) {
             sub_scaled(y, hm, self.vector(m));
         }
     }

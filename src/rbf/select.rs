@@ -139,8 +139,9 @@ impl Candidates {
         &self.a[j * self.q..(j + 1) * self.q]
     }
 
-    /// The column candidate `j`'s products are taken with (see [`Column`]).
-    fn column(&self, j: usize) -> Column<'_> {
+    /// The column candidate `j`'s products are taken with (see [`Column`]): what
+    /// [`Basis::add`] starts from when it is chosen.
+    pub fn column(&self, j: usize) -> Column<'_> {
         if self.columns[j].is_empty() {
             Column {
                 values: self.row(j),
@@ -200,25 +201,17 @@ impl Candidates {
         }
     }
 
-    /// Remove the picked candidate from the pool and hand over the column to add to
-    /// the basis.
-    pub fn take(&mut self, pick: Pick) -> Column<'_> {
-        let j = pick.index;
+    /// Remove the picked candidate from the pool, and free its refreshed column.
+    pub fn take(&mut self, pick: Pick) {
         let list = if pick.dependent {
             &mut self.dependent
         } else {
             &mut self.live
         };
-        if let Ok(p) = list.binary_search(&j) {
+        if let Ok(p) = list.binary_search(&pick.index) {
             list.remove(p);
         }
-        self.column(j)
-    }
-
-    /// Free the refreshed column of a candidate taken (it is not needed after
-    /// [`Basis::add`]).
-    pub fn release(&mut self, j: usize) {
-        self.columns[j] = Vec::new();
+        self.columns[pick.index] = Vec::new();
     }
 
     /// Project the basis' newest vector `q_k` (with `β_k = q_kᵀd`) out of every live

@@ -111,11 +111,12 @@ pub fn newrb_path(
         // `mn ≤ Q` and each step removes one of the Q candidates, so one remains.
         let Some(pick) = candidates.pick() else { break };
         picked.push(pick.index);
-        candidates.coefficients(pick.index, basis.len(), &mut h);
-        let norm2_0 = candidates.norm2_0(pick.index);
-        let column = candidates.take(pick);
-        let added = !pick.dependent && basis.add(column, &h, norm2_0);
-        candidates.release(pick.index);
+        let added = !pick.dependent && {
+            candidates.coefficients(pick.index, basis.len(), &mut h);
+            let column = candidates.column(pick.index);
+            basis.add(column, &h, candidates.norm2_0(pick.index))
+        };
+        candidates.take(pick);
         if added {
             candidates.project_out(&basis);
         } else {
