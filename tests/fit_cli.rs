@@ -22,12 +22,7 @@ fn fit(dir: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
         common::sample_points_file(dir, "modelling"),
         common::sample_points_file(dir, "verification"),
     );
-    cargo_bin_cmd!("fogcal")
-        .arg("fit")
-        .arg("--modelling")
-        .arg(m)
-        .arg("--verification")
-        .arg(v)
+    common::training_command("fit", &m, &v)
         .args(["--spread", "0.4", "--goal", "1e-3"])
         .arg("--out")
         .arg(dir.join("model.json"))
@@ -118,12 +113,7 @@ fn fit_names_the_bad_flag_value() {
         common::sample_points_file(dir.path(), "modelling"),
         common::sample_points_file(dir.path(), "verification"),
     );
-    cargo_bin_cmd!("fogcal")
-        .arg("fit")
-        .arg("--modelling")
-        .arg(&m)
-        .arg("--verification")
-        .arg(&v)
+    common::training_command("fit", &m, &v)
         .args(["--spread", "wide", "--goal", "1e-3", "--out"])
         .arg(dir.path().join("m.json"))
         .assert()
@@ -131,12 +121,7 @@ fn fit_names_the_bad_flag_value() {
         .stderr(predicate::str::contains(
             "'wide': expected a number or 'auto'",
         ));
-    cargo_bin_cmd!("fogcal")
-        .arg("fit")
-        .arg("--modelling")
-        .arg(&m)
-        .arg("--verification")
-        .arg(&v)
+    common::training_command("fit", &m, &v)
         .args(["--spread", "-1", "--goal", "1e-3", "--out"])
         .arg(dir.path().join("m.json"))
         .assert()
@@ -223,12 +208,7 @@ fn tune_prints_the_grid_and_its_choice() {
         common::sample_points_file(dir.path(), "verification"),
     );
     let json = dir.path().join("tune.json");
-    cargo_bin_cmd!("fogcal")
-        .arg("tune")
-        .arg("--modelling")
-        .arg(m)
-        .arg("--verification")
-        .arg(v)
+    common::training_command("tune", &m, &v)
         .args(["--spreads", "0.2,0.5,1", "--goals", "1e-2,1e-4", "--json"])
         .arg(&json)
         .assert()
@@ -249,29 +229,28 @@ fn fit_on_raw_logs_trains_the_same_network_as_on_their_points() {
     let raw_dir = dir.path().join("raw");
     fs::create_dir(&raw_dir).unwrap();
     let log = |run: &str, kind: &str| Path::new(SAMPLE).join(format!("{run}_{kind}.csv"));
-    cargo_bin_cmd!("fogcal")
-        .arg("fit")
-        .arg("--modelling")
-        .arg(log("modelling", "turntable"))
-        .arg("--modelling-thermostat")
-        .arg(log("modelling", "thermostat"))
-        .arg("--verification")
-        .arg(log("verification", "turntable"))
-        .arg("--verification-thermostat")
-        .arg(log("verification", "thermostat"))
-        .args(["--spread", "0.4", "--goal", "1e-3"])
-        .arg("--out")
-        .arg(raw_dir.join("model.json"))
-        .arg("--report")
-        .arg(raw_dir.join("report.json"))
-        .assert()
-        .success()
-        .stderr(predicate::str::contains(
-            "135 calibration points extracted from the raw log",
-        ))
-        .stderr(predicate::str::contains(
-            "162 calibration points extracted from the raw log",
-        ));
+    common::training_command(
+        "fit",
+        &log("modelling", "turntable"),
+        &log("verification", "turntable"),
+    )
+    .arg("--modelling-thermostat")
+    .arg(log("modelling", "thermostat"))
+    .arg("--verification-thermostat")
+    .arg(log("verification", "thermostat"))
+    .args(["--spread", "0.4", "--goal", "1e-3"])
+    .arg("--out")
+    .arg(raw_dir.join("model.json"))
+    .arg("--report")
+    .arg(raw_dir.join("report.json"))
+    .assert()
+    .success()
+    .stderr(predicate::str::contains(
+        "135 calibration points extracted from the raw log",
+    ))
+    .stderr(predicate::str::contains(
+        "162 calibration points extracted from the raw log",
+    ));
     let json =
         |p: &Path| -> Value { serde_json::from_str(&fs::read_to_string(p).unwrap()).unwrap() };
     let (via_points, via_logs) = (

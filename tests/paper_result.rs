@@ -10,7 +10,6 @@
 
 mod common;
 
-use assert_cmd::cargo::cargo_bin_cmd;
 use fogcal::calib::SplitStrategy;
 use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
 use fogcal::model_file::Target;
@@ -120,12 +119,7 @@ fn fit_with_auto_settings_meets_the_papers_reductions_on_the_sample_session() {
         common::sample_points_file(dir.path(), "verification"),
     );
     let report = dir.path().join("report.json");
-    cargo_bin_cmd!("fogcal")
-        .arg("fit")
-        .arg("--modelling")
-        .arg(&m)
-        .arg("--verification")
-        .arg(&v)
+    common::training_command("fit", &m, &v)
         .args(["--spread", "auto", "--goal", "auto", "--out"])
         .arg(dir.path().join("model.json"))
         .arg("--report")

@@ -202,3 +202,19 @@ pub fn sample_points_file(dir: &Path, run: &str) -> std::path::PathBuf {
         .success();
     out
 }
+
+/// `fogcal <subcommand> --modelling M --verification V`, for `fit` and `tune`; the
+/// caller adds the rest.
+pub fn training_command(
+    subcommand: &str,
+    modelling: &Path,
+    verification: &Path,
+) -> assert_cmd::Command {
+    let mut cmd = assert_cmd::cargo::cargo_bin_cmd!("fogcal");
+    cmd.arg(subcommand)
+        .arg("--modelling")
+        .arg(modelling)
+        .arg("--verification")
+        .arg(verification);
+    cmd
+}

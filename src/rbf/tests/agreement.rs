@@ -2,6 +2,7 @@
 
 use proptest::prelude::*;
 
+use super::jittered_grid;
 use super::reference::reference_newrb;
 use crate::progress::CancelToken;
 use crate::rbf::kernel::bias_from_spread;
@@ -19,12 +20,7 @@ fn problem() -> impl Strategy<Value = (Vec<[f64; 2]>, Vec<f64>)> {
             -3.0f64..3.0,
         )
             .prop_map(move |(jitter, noise, slope)| {
-                let x: Vec<[f64; 2]> = (0..n)
-                    .map(|i| {
-                        let (gx, gy) = ((i % nx) as f64, (i / nx) as f64);
-                        [gx + jitter[i].0, gy + jitter[i].1]
-                    })
-                    .collect();
+                let x = jittered_grid(nx, &jitter);
                 let t = x
                     .iter()
                     .zip(&noise)

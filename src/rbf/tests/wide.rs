@@ -9,6 +9,7 @@
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
+use super::jittered_grid;
 use crate::progress::CancelToken;
 use crate::rbf::kernel::{bias_from_spread, kernel_matrix};
 use crate::rbf::train::newrb;
@@ -47,12 +48,7 @@ fn problem() -> impl Strategy<Value = (Vec<[f64; 2]>, Vec<f64>)> {
             proptest::collection::vec(-0.05f64..0.05, n),
         )
             .prop_map(move |(jitter, noise)| {
-                let x: Vec<[f64; 2]> = (0..n)
-                    .map(|i| {
-                        let (gx, gy) = ((i % nx) as f64, (i / nx) as f64);
-                        [gx + jitter[i].0, gy + jitter[i].1]
-                    })
-                    .collect();
+                let x = jittered_grid(nx, &jitter);
                 let t = x
                     .iter()
                     .zip(&noise)
