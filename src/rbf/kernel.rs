@@ -103,46 +103,6 @@ pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
     out
 }
 
-/// Rows per block of [`symmetric_product`].
-pub const SYMV_ROWS: usize = 8;
-
-/// `z = A·v` for a symmetric `Q×Q` matrix `a` (row-major), reading only its lower
-/// triangle: row `i` contributes `a[i][..i]·v[..i] + a[i][i]·v[i]` to `z[i]` and
-/// `a[i][c]·v[i]` to every `z[c]`, `c < i`. Half the memory traffic of a full product,
-/// which is what limits it once `a` is out of cache. Rows go in blocks of
-/// [`SYMV_ROWS`] (one pass over the part left of the block, then the block's own
-/// triangle), in order, so the result is bitwise reproducible.
-pub fn symmetric_product(a: &[f64], v: &[f64], z: &mut [f64]) {
-    let q = v.len();
-    debug_assert!(a.len() >= q * q && z.len() >= q);
-    let full = q / SYMV_ROWS * SYMV_ROWS;
-    let mut i0 = 0;
-    while i0 < q {
-        let n = if i0 < full { SYMV_ROWS } else { 1 };
-        let mut blk = [0.0; SYMV_ROWS];
-        if n == SYMV_ROWS {
-            let rows: [&[f64]; SYMV_ROWS] =
-                std::array::from_fn(|l| &a[(i0 + l) * q..(i0 + l) * q + i0]);
-            let s: [f64; SYMV_ROWS] = std::array::from_fn(|l| v[i0 + l]);
-            blk = dots_and_axpy(rows, &v[..i0], s, &mut z[..i0]);
-        } else {
-            let [d] = dots_and_axpy([&a[i0 * q..i0 * q + i0]], &v[..i0], [v[i0]], &mut z[..i0]);
-            blk[0] = d;
-        }
-        for l in 0..n {
-            let i = i0 + l;
-            for c in 0..l {
-                let aic = a[i * q + i0 + c];
-                blk[l] += aic * v[i0 + c];
-                blk[c] += aic * v[i];
-            }
-            blk[l] += a[i * q + i] * v[i];
-        }
-        z[i0..i0 + n].copy_from_slice(&blk[..n]);
-        i0 += n;
-    }
-}
-
 /// For a block of rows `r_k` (each at least as long as `y`): `[r_k·x]`, two partial
 /// sums per row as in [`dots`], and `y ← y + Σ_k s_k·r_k` (the block's terms summed
 /// first, in order), in one pass over the rows.
@@ -261,23 +221,6 @@ mod tests {
             for i in 0..n {
                 let e = v[i] - 0.5 * rows[0][i] + 2.0 * rows[1][i] - 3.0 * rows[2][i];
                 assert_relative_eq!(y[i], e, epsilon = 1e-13);
-            }
-        }
-    }
-
-    #[test]
-    fn the_symmetric_product_agrees_with_the_full_matrix_vector_product() {
-        for q in [0, 1, 2, 9, 17, 40] {
-            let x: Vec<[f64; 2]> = (0..q)
-                .map(|i| [(i as f64 * 0.71).sin(), (i as f64 * 0.37).cos()])
-                .collect();
-            let a = kernel_matrix(&x, 1.3);
-            let v: Vec<f64> = (0..q).map(|i| (i as f64 * 0.53).cos()).collect();
-            let mut z = vec![f64::NAN; q];
-            symmetric_product(&a, &v, &mut z);
-            for i in 0..q {
-                let full: f64 = (0..q).map(|c| a[i * q + c] * v[c]).sum();
-                assert_relative_eq!(z[i], full, epsilon = 1e-13);
             }
         }
     }

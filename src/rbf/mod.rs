@@ -12,6 +12,7 @@ pub mod kernel;
 pub mod min_norm;
 mod model;
 mod params;
+mod product;
 pub mod scaling;
 mod select;
 pub mod train;

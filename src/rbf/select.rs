@@ -9,9 +9,9 @@
 //! from the running residual). So each step costs one product `z = A·q_k`.
 //!
 //! `A` is symmetric (the centres are the training inputs), so a row is a column, and
-//! the product reads only its lower triangle, eight rows at a time
-//! ([`symmetric_product`]: memory bandwidth, not arithmetic, limits this once `A` is
-//! out of cache). The `z` of every step is kept: they are the first Gram–Schmidt
+//! the product reads only its lower triangle, packed without the entries too small to
+//! matter ([`Packed`]: memory bandwidth, not arithmetic, limits this once `A` is out
+//! of cache). The `z` of every step is kept: they are the first Gram–Schmidt
 //! coefficients of a candidate once it is chosen ([`Basis::add`]).
 //!
 //! The running `‖g_j'‖²` is a difference of large numbers. That is harmless while it
@@ -19,19 +19,32 @@
 //! soon lie nearly in the span of the chosen ones, and the difference would be
 //! rounding noise. So each candidate carries an estimate of the rounding error of its
 //! running norm: the root-sum-square of the products' errors, which scale with the
-//! column they are taken from, and of the subtractions'. When the estimate exceeds
-//! [`REFRESH_REL_ERROR`] of the norm, the candidate is refreshed: its orthogonalised
-//! column `g_j'` is formed explicitly (`c − Σ z_jm q_m` over the basis vectors added
-//! since it was last formed) and its norm and numerator recomputed from it. From then
-//! on its products are taken with that column, whose errors scale with `‖g_j'‖`
-//! instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for later `m` is
-//! orthogonal to what was removed. A column counts as dependent only when its
-//! explicitly computed norm has fallen to rounding level ([`DEPENDENT_REL_NORM2`]).
+//! column they are taken from, and of the subtractions'. A score is *trusted* while
+//! that estimate is within [`REFRESH_REL_ERROR`] of the norm.
+//!
+//! A candidate whose score is not trusted is refreshed when, and only when, it could
+//! be the next pick: when its most optimistic score (the norm lowered by three times
+//! its estimated error) reaches the best trusted score ([`Candidates::pick`]). Then its
+//! orthogonalised column `g_j'` is formed explicitly (`c − Σ z_jm q_m` over the basis
+//! vectors added since it was last formed) and its norm and numerator recomputed from
+//! it. The products go on from the kernel row: their errors, `ε·‖g_j‖` each, are
+//! small next to the recomputed norm for a long while, and the row's product comes
+//! with the one pass over `A` that every step makes anyway. Only a candidate refreshed
+//! a second time has its products taken with its column from then on, whose errors
+//! scale with `‖g_j'‖` instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for
+//! later `m` is orthogonal to what was removed. A column counts as dependent only
+//! when its explicitly computed norm has fallen to rounding level
+//! ([`DEPENDENT_REL_NORM2`]).
+//!
+//! Refreshing on demand picks the same centres as refreshing every candidate the
+//! moment its score stops being trusted: a candidate left alone is one whose score,
+//! however uncertain, is below a score known to eight digits.
 //!
 //! [`Basis::add`]: super::basis::Basis::add
 
 use super::basis::{Basis, Column};
-use super::kernel::{dot, symmetric_product};
+use super::kernel::{dot, kernel_matrix};
+use super::product::Packed;
 
 /// A candidate whose remaining squared norm `‖g_j'‖²` (computed explicitly) is at most
 /// this fraction of its original `‖g_j‖²` is numerically in the span of the chosen
@@ -44,10 +57,14 @@ use super::kernel::{dot, symmetric_product};
 /// genuine, if small, new direction, as it is to MATLAB.
 pub const DEPENDENT_REL_NORM2: f64 = 1e-24;
 
-/// A candidate is refreshed (see the module docs) when the estimated rounding error of
-/// its running `‖g_j'‖²` exceeds this fraction of it, so every score is good to about
-/// eight digits.
+/// A candidate's score is trusted (see the module docs) while the estimated rounding
+/// error of its running `‖g_j'‖²` is below this fraction of it, so every score that
+/// decides a pick is good to about eight digits.
 pub const REFRESH_REL_ERROR: f64 = 1e-8;
+
+/// How many estimated errors an untrusted norm is lowered by for its most optimistic
+/// score (the estimate is a root-sum-square, so this is a three-sigma bound).
+const OPTIMISM: f64 = 3.0;
 
 /// Whether a column with remaining squared norm `norm2`, of original `norm2_0`, is
 /// numerically in the span of the chosen columns ([`DEPENDENT_REL_NORM2`]). NaN-safe:
@@ -71,16 +88,21 @@ pub struct Candidates {
     q: usize,
     /// The kernel matrix, row-major `Q×Q`, bitwise symmetric.
     a: Vec<f64>,
+    /// Its lower triangle, packed for the per-step product.
+    packed: Packed,
     /// Live candidates (not chosen, not dependent), ascending.
     live: Vec<usize>,
     /// Remaining candidates found dependent (score 0 for good: their remaining norm
     /// only shrinks), ascending.
     dependent: Vec<usize>,
     /// A refreshed candidate's orthogonalised column, as of its last refresh (empty:
-    /// never refreshed, the kernel row serves).
+    /// never refreshed).
     columns: Vec<Vec<f64>>,
     /// How many basis vectors that column is orthogonal to.
     from: Vec<usize>,
+    /// How many times each candidate has been refreshed; from two on, its products
+    /// are taken with its column.
+    refreshes: Vec<u32>,
     /// `‖·‖` of the column the products are taken with.
     column_norm: Vec<f64>,
     /// Running `g_j'ᵀd`, by training index.
@@ -94,6 +116,8 @@ pub struct Candidates {
     /// `z` of step `m` at `[m·Q + j]`: `q_mᵀg_j` (valid for `j` live at step `m`).
     z_history: Vec<f64>,
     z: Vec<f64>,
+    /// Untrusted candidates that could be the next pick: (optimistic score, index).
+    doubtful: Vec<(f64, usize)>,
     /// `dᵀd`.
     dd: f64,
     /// Typical rounding error of one product, relative to the norms of its operands.
@@ -101,11 +125,12 @@ pub struct Candidates {
 }
 
 impl Candidates {
-    /// All `Q` training inputs as candidates, from the `Q×Q` kernel matrix `a` and the
-    /// target `d`.
-    pub fn new(a: Vec<f64>, d: &[f64]) -> Self {
+    /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`.
+    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64]) -> Self {
         let q = d.len();
-        debug_assert_eq!(a.len(), q * q);
+        debug_assert_eq!(x.len(), q);
+        let a = kernel_matrix(x, b);
+        let packed = Packed::new(&a, x, b);
         let mut num = Vec::with_capacity(q);
         let mut norm2 = Vec::with_capacity(q);
         for row in a.chunks_exact(q.max(1)) {
@@ -118,10 +143,12 @@ impl Candidates {
         Self {
             q,
             a,
+            packed,
             live: (0..q).collect(),
             dependent: Vec::new(),
             columns: vec![Vec::new(); q],
             from: vec![0; q],
+            refreshes: vec![0; q],
             column_norm: norm2.iter().map(|n| n.sqrt()).collect(),
             norm2_err2: norm2.iter().map(|n| (dot_err * n).powi(2)).collect(),
             norm2_0: norm2.clone(),
@@ -129,6 +156,7 @@ impl Candidates {
             norm2,
             z_history: Vec::new(),
             z: vec![0.0; q],
+            doubtful: Vec::new(),
             dd: dot(d, d),
             dot_err,
         }
@@ -172,17 +200,73 @@ impl Candidates {
         if s > 0.0 { s } else { 0.0 }
     }
 
+    /// Whether candidate `j`'s running norm is known well enough for its score to
+    /// decide a pick ([`REFRESH_REL_ERROR`]). NaN-safe: a doubtful estimate is not.
+    fn trusted(&self, j: usize) -> bool {
+        let tolerance = REFRESH_REL_ERROR * self.norm2[j];
+        self.norm2_err2[j].partial_cmp(&(tolerance * tolerance.abs()))
+            == Some(std::cmp::Ordering::Less)
+    }
+
+    /// The highest score candidate `j` could have given its running norm's estimated
+    /// error ([`OPTIMISM`]); infinite when the norm could be 0 (or is NaN).
+    fn optimistic_score(&self, j: usize) -> f64 {
+        let low = self.norm2[j] - OPTIMISM * self.norm2_err2[j].sqrt();
+        if low > 0.0 {
+            self.num[j] * self.num[j] / (self.dd * low)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// The next neuron: the highest score, ties to the lowest training index; when
     /// every score is 0 (or NaN, e.g. an all-zero target), the lowest remaining index,
     /// dependent candidates included. `None` when no candidate remains.
-    pub fn pick(&self) -> Option<Pick> {
+    ///
+    /// Untrusted candidates that could reach the best trusted score are refreshed
+    /// first, most promising first, until none of the rest could (see the module
+    /// docs); those found dependent leave the live pool.
+    pub fn pick(&mut self, basis: &Basis) -> Option<Pick> {
         let mut best: Option<(f64, usize)> = None;
+        let mut doubtful = std::mem::take(&mut self.doubtful);
+        doubtful.clear();
         for &j in &self.live {
-            let s = self.score(j);
-            if best.is_none_or(|(bs, _)| s > bs) {
-                best = Some((s, j));
+            if self.trusted(j) {
+                let s = self.score(j);
+                if best.is_none_or(|(bs, _)| s > bs) {
+                    best = Some((s, j));
+                }
+            } else {
+                doubtful.push((self.optimistic_score(j), j));
             }
         }
+        if !doubtful.is_empty() {
+            let floor = best.map_or(f64::NEG_INFINITY, |(bs, _)| bs);
+            doubtful.retain(|&(s, _)| s >= floor);
+            doubtful.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            let mut newly_dependent = Vec::new();
+            for &(optimistic, j) in &doubtful {
+                if best.is_some_and(|(bs, _)| optimistic < bs) {
+                    break;
+                }
+                if !self.refresh(j, basis) {
+                    newly_dependent.push(j);
+                    continue;
+                }
+                let s = self.score(j);
+                if best.is_none_or(|(bs, bj)| s > bs || (s == bs && j < bj)) {
+                    best = Some((s, j));
+                }
+            }
+            if !newly_dependent.is_empty() {
+                newly_dependent.sort_unstable();
+                self.live
+                    .retain(|j| newly_dependent.binary_search(j).is_err());
+                self.dependent.extend(newly_dependent);
+                self.dependent.sort_unstable();
+            }
+        }
+        self.doubtful = doubtful;
         let lowest_dependent = self.dependent.first().copied();
         match (best, lowest_dependent) {
             (Some((s, i)), Some(j)) if s == 0.0 && j < i => Some(Pick {
@@ -215,56 +299,43 @@ impl Candidates {
     }
 
     /// Project the basis' newest vector `q_k` (with `β_k = q_kᵀd`) out of every live
-    /// candidate: `z = c_jᵀq_k` with `c_j` its kernel row or refreshed column,
-    /// `num −= z·β`, `norm2 −= z²`. Candidates whose running norm has become too
-    /// uncertain are refreshed; those found dependent leave the live pool.
+    /// candidate: `z = c_jᵀq_k` with `c_j` its kernel row (or, from its second refresh
+    /// on, its column), `num −= z·β`, `norm2 −= z²`, and the running norm's error
+    /// estimate grows by the product's and the subtraction's.
     pub fn project_out(&mut self, basis: &Basis) {
         let Some((q_k, beta)) = basis.last() else {
             return;
         };
         // Every row's product at half the reads of the live rows' own products; the
-        // refreshed candidates then take theirs with their own columns.
-        symmetric_product(&self.a, q_k, &mut self.z);
+        // candidates refreshed twice then take theirs with their own columns.
+        self.packed.product(q_k, &mut self.z);
         for &j in &self.live {
-            if !self.columns[j].is_empty() {
+            if self.refreshes[j] >= 2 {
                 self.z[j] = dot(&self.columns[j], q_k);
             }
         }
         let eps = f64::EPSILON;
-        let mut stale = Vec::new();
         for &j in &self.live {
             let z = self.z[j];
             self.num[j] -= z * beta;
             self.norm2[j] -= z * z;
-            let product = 2.0 * z.abs() * self.dot_err * self.column_norm[j];
+            // A kernel row's product also lacks the skipped entries (at most ε/2).
+            let skipped = if self.refreshes[j] >= 2 {
+                0.0
+            } else {
+                0.5 * eps
+            };
+            let product = 2.0 * z.abs() * (self.dot_err * self.column_norm[j] + skipped);
             let subtraction = eps * self.norm2[j].abs();
             self.norm2_err2[j] += product * product + subtraction * subtraction;
-            // NaN-safe: an error estimate not clearly within the tolerance refreshes.
-            let tolerance = REFRESH_REL_ERROR * self.norm2[j];
-            let trusted = self.norm2_err2[j].partial_cmp(&(tolerance * tolerance.abs()));
-            if trusted != Some(std::cmp::Ordering::Less) {
-                stale.push(j);
-            }
         }
         self.z_history.extend_from_slice(&self.z);
-        let mut newly_dependent = Vec::new();
-        for j in stale {
-            if !self.refresh(j, basis) {
-                newly_dependent.push(j);
-            }
-        }
-        if !newly_dependent.is_empty() {
-            self.live
-                .retain(|j| newly_dependent.binary_search(j).is_err());
-            self.dependent.extend(newly_dependent);
-            self.dependent.sort_unstable();
-        }
     }
 
     /// Refresh candidate `j`: bring its column up to date, `c ← c − Σ z_jm q_m` over
     /// the basis vectors added since it was last formed, and recompute its norm and
     /// numerator from it. Returns whether it is still independent (if not, its column
-    /// is dropped). One pass is enough here: what it leaves along the basis is of the
+    /// is dropped). From the second refresh on, the products use the column. One pass is enough here: what it leaves along the basis is of the
     /// order of `ε·‖g_j‖`, far below the dependence threshold, and a second pass
     /// follows when the candidate is chosen ([`Basis::add`]).
     fn refresh(&mut self, j: usize, basis: &Basis) -> bool {
@@ -281,12 +352,16 @@ impl Candidates {
         self.norm2[j] = norm2;
         // g_j' ⟂ Q, so g_j'ᵀd = g_j'ᵀr with r the target's residual.
         self.num[j] = dot(&column, basis.residual());
-        self.column_norm[j] = norm2.sqrt();
-        self.norm2_err2[j] = (self.dot_err * norm2).powi(2);
         self.from[j] = k;
         if numerically_dependent(norm2, self.norm2_0[j]) {
             return false;
         }
+        self.refreshes[j] += 1;
+        if self.refreshes[j] >= 2 {
+            self.column_norm[j] = norm2.sqrt();
+        }
+        // The estimate starts afresh from the recomputed norm's own rounding.
+        self.norm2_err2[j] = (self.dot_err * norm2).powi(2);
         self.columns[j] = column;
         true
     }

@@ -13,9 +13,11 @@
 //!    as soon as the mean squared error is strictly below `goal`, or at `MN` neurons
 //!    (at most `Q`).
 //!
-//! How it is computed: the kernel matrix is built once (`Q×Q`, the only large
-//! allocation); a step costs one product `A·q_k` (a read of `A`'s lower triangle) plus O(Q·k)
-//! to orthogonalise the chosen column (the `basis` module), and the MSE with bias
+//! How it is computed: the kernel matrix is built once (`Q×Q`, with a packed copy of
+//! its lower triangle that leaves out entries too small to matter, the `product`
+//! module; the only large allocations); a step costs one product `A·q_k` (a read of
+//! that packed triangle) plus O(Q·k) to orthogonalise the chosen column (the `basis`
+//! module), and the MSE with bias
 //! is updated in O(Q), so nothing is re-solved from scratch. The final weights come
 //! from the triangular factor by back-substitution, or, when the design is rank
 //! deficient (a dependent pick, or `Q` neurons and a bias for `Q` samples), as the
@@ -26,7 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use super::basis::Basis;
 use super::error::FitError;
-use super::kernel::{bias_from_spread, kernel_matrix};
+use super::kernel::bias_from_spread;
 use super::min_norm::min_norm_weights;
 use super::model::{RbfModel, TrainingRecord};
 use super::params::{CheckedParams, MAX_SAMPLES, TrainProgress};
@@ -96,7 +98,7 @@ pub fn newrb_path(
     let q = t.len();
     let mean = t.iter().sum::<f64>() / q as f64;
     let mut mse_history = vec![t.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / q as f64];
-    let mut candidates = Candidates::new(kernel_matrix(x, b), t);
+    let mut candidates = Candidates::new(x, b, t);
     let mut basis = Basis::new(t);
     let mut picked = Vec::with_capacity(mn);
     let mut any_dependent = false;
@@ -109,7 +111,9 @@ pub fn newrb_path(
             });
         }
         // `mn ≤ Q` and each step removes one of the Q candidates, so one remains.
-        let Some(pick) = candidates.pick() else { break };
+        let Some(pick) = candidates.pick(&basis) else {
+            break;
+        };
         picked.push(pick.index);
         let added = !pick.dependent && {
             candidates.coefficients(pick.index, basis.len(), &mut h);

@@ -1,0 +1,357 @@
+//! The selection's one large product per step, `z = A·q`, with the kernel matrix
+//! stored for it: lower triangle only, training inputs in a spatial order, and the
+//! negligible entries left out.
+//!
+//! A Gaussian kernel entry falls below any fixed level a few spreads away from the
+//! centre, so at the spreads where selections run to hundreds of neurons most of `A`
+//! is numerically zero. Entries below [`Packed::threshold`] `τ = ε/(2·√Q)` are
+//! skipped: whatever they are, the skipped part of any product `g_jᵀq` with a unit
+//! `q` is at most `τ·Σ|q_i| ≤ τ·√Q = ε/2` (Cauchy–Schwarz), a quarter of the rounding
+//! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
+//! `‖g_j‖ ≥ 1`). The skipped entries are symmetric, so this is the product with one
+//! symmetric matrix within `τ` of `A` entrywise.
+//!
+//! For the kept entries to be contiguous the inputs are ordered in strips: by strip
+//! of the first coordinate (width a sixth of the distance beyond which entries are
+//! skipped), then by the second coordinate. Rows go in blocks of [`ROWS`]; for each
+//! block the columns left of it where any of its rows has an entry of at least `τ`
+//! form a few long runs (one per nearby strip), and the block's rows are packed run
+//! by run, so a product streams one compact array. At wide spreads nothing is
+//! skipped and this is the plain lower-triangle product in another order.
+//!
+//! The order of every operation is fixed by the inputs alone, so products, and so
+//! fits, are bitwise reproducible.
+
+use super::kernel::dots_and_axpy;
+
+/// Rows per block.
+pub const ROWS: usize = 8;
+
+/// Gaps of at most this many skippable columns inside a run are kept, so runs stay
+/// long.
+const BRIDGE: usize = 8;
+
+/// Strips per skip distance (see the module docs).
+const STRIPS_PER_REACH: f64 = 6.0;
+
+/// A run of kept columns of one block: `len` columns from `col` (in the packed
+/// order), the block's rows stored one after the other from `offset`.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    col: usize,
+    len: usize,
+    offset: usize,
+}
+
+/// A block of rows `start..start + rows` and its runs `runs[first..last]`; its own
+/// lower triangle (diagonal included) is at `diagonal`, `rows × rows` row-major.
+#[derive(Clone, Copy, Debug)]
+struct Block {
+    start: usize,
+    rows: usize,
+    first: usize,
+    last: usize,
+    diagonal: usize,
+}
+
+/// `A`'s lower triangle, packed for [`Packed::product`].
+pub struct Packed {
+    /// Packed position → training index.
+    order: Vec<usize>,
+    blocks: Vec<Block>,
+    runs: Vec<Run>,
+    values: Vec<f64>,
+    /// Entries below this were skipped.
+    #[cfg(test)]
+    threshold: f64,
+    /// `q` and `z` in the packed order.
+    v: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Packed {
+    /// Pack the symmetric `Q×Q` kernel matrix `a` (row-major) of inputs `x` with
+    /// shared bias `b`.
+    pub fn new(a: &[f64], x: &[[f64; 2]], b: f64) -> Self {
+        let q = x.len();
+        debug_assert_eq!(a.len(), q * q);
+        let threshold = f64::EPSILON / (2.0 * (q.max(1) as f64).sqrt());
+        let order = strip_order(x, b, threshold);
+        let mut blocks = Vec::new();
+        let mut runs = Vec::new();
+        let mut values = Vec::new();
+        let mut needed = Vec::with_capacity(q);
+        let mut start = 0;
+        while start < q {
+            let rows = if q - start >= ROWS { ROWS } else { 1 };
+            let row = |l: usize| &a[order[start + l] * q..(order[start + l] + 1) * q];
+            needed.clear();
+            needed.extend(
+                order[..start]
+                    .iter()
+                    .map(|&c| (0..rows).any(|l| row(l)[c] >= threshold)),
+            );
+            let first = runs.len();
+            for (col, len) in kept_runs(&needed) {
+                runs.push(Run {
+                    col,
+                    len,
+                    offset: values.len(),
+                });
+                for l in 0..rows {
+                    let r = row(l);
+                    values.extend(order[col..col + len].iter().map(|&c| r[c]));
+                }
+            }
+            let diagonal = values.len();
+            for l in 0..rows {
+                let r = row(l);
+                values.extend(order[start..start + rows].iter().map(|&c| r[c]));
+            }
+            blocks.push(Block {
+                start,
+                rows,
+                first,
+                last: runs.len(),
+                diagonal,
+            });
+            start += rows;
+        }
+        Self {
+            order,
+            blocks,
+            runs,
+            values,
+            #[cfg(test)]
+            threshold,
+            v: vec![0.0; q],
+            z: vec![0.0; q],
+        }
+    }
+
+    /// The level below which entries are skipped, `ε/(2·√Q)`.
+    #[cfg(test)]
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// Fraction of the lower triangle left of the diagonal blocks that is stored.
+    #[cfg(test)]
+    pub fn density(&self) -> f64 {
+        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
+        let left: usize = self.blocks.iter().map(|b| b.start * b.rows).sum();
+        if left == 0 {
+            return 1.0;
+        }
+        (self.values.len() - diagonal) as f64 / left as f64
+    }
+
+    /// `z = Ã·v` by training index, `Ã` the kept part of `A` (see the module docs).
+    pub fn product(&mut self, v: &[f64], z: &mut [f64]) {
+        let q = self.order.len();
+        debug_assert!(v.len() == q && z.len() >= q);
+        for (p, &i) in self.v.iter_mut().zip(&self.order) {
+            *p = v[i];
+        }
+        for block in &self.blocks {
+            let (i0, n) = (block.start, block.rows);
+            let mut acc = [0.0; ROWS];
+            for run in &self.runs[block.first..block.last] {
+                let cols = run.col..run.col + run.len;
+                let rows_of = |l: usize| {
+                    let o = run.offset + l * run.len;
+                    &self.values[o..o + run.len]
+                };
+                if n == ROWS {
+                    let s: [f64; ROWS] = std::array::from_fn(|l| self.v[i0 + l]);
+                    let rows: [&[f64]; ROWS] = std::array::from_fn(rows_of);
+                    let d = dots_and_axpy(rows, &self.v[cols.clone()], s, &mut self.z[cols]);
+                    for (a, d) in acc.iter_mut().zip(d) {
+                        *a += d;
+                    }
+                } else {
+                    let [d] = dots_and_axpy(
+                        [rows_of(0)],
+                        &self.v[cols.clone()],
+                        [self.v[i0]],
+                        &mut self.z[cols],
+                    );
+                    acc[0] += d;
+                }
+            }
+            let diag = &self.values[block.diagonal..block.diagonal + n * n];
+            for l in 0..n {
+                let i = i0 + l;
+                for c in 0..l {
+                    let aic = diag[l * n + c];
+                    acc[l] += aic * self.v[i0 + c];
+                    acc[c] += aic * self.v[i];
+                }
+                acc[l] += diag[l * n + l] * self.v[i];
+            }
+            self.z[i0..i0 + n].copy_from_slice(&acc[..n]);
+        }
+        for (&p, &i) in self.z.iter().zip(&self.order) {
+            z[i] = p;
+        }
+    }
+}
+
+/// Training indices in strip order: strips of the first coordinate a sixth of the
+/// distance at which an entry falls below `threshold` wide, then the second
+/// coordinate, then the index (so the order is total and fixed by the inputs).
+fn strip_order(x: &[[f64; 2]], b: f64, threshold: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    let lo = x.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+    let hi = x.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+    // exp(−b²r²) = threshold at r = sqrt(−ln threshold)/b.
+    let reach = (-threshold.ln()).sqrt() / b;
+    let width = reach / STRIPS_PER_REACH;
+    let strips = (hi - lo) / width;
+    // One strip when the inputs fit in one, or the width is not usable.
+    let strip = |p: &[f64; 2]| -> u64 {
+        if strips.is_finite() && strips >= 1.0 && strips < x.len() as f64 {
+            ((p[0] - lo) / width) as u64
+        } else {
+            0
+        }
+    };
+    order.sort_by(|&i, &j| {
+        strip(&x[i])
+            .cmp(&strip(&x[j]))
+            .then(x[i][1].total_cmp(&x[j][1]))
+            .then(i.cmp(&j))
+    });
+    order
+}
+
+/// Runs `(start, len)` of `true` in `needed`, gaps of at most [`BRIDGE`] bridged.
+fn kept_runs(needed: &[bool]) -> Vec<(usize, usize)> {
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for (c, _) in needed.iter().enumerate().filter(|(_, n)| **n) {
+        match runs.last_mut() {
+            Some((s, len)) if c - (*s + *len) <= BRIDGE => *len = c + 1 - *s,
+            _ => runs.push((c, 1)),
+        }
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::kernel::{bias_from_spread, kernel_matrix};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn points(n: usize, seed: u64) -> Vec<[f64; 2]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)])
+            .collect()
+    }
+
+    /// The full product, every entry, summed plainly.
+    fn full_product(a: &[f64], v: &[f64]) -> Vec<f64> {
+        let q = v.len();
+        (0..q)
+            .map(|i| (0..q).map(|c| a[i * q + c] * v[c]).sum())
+            .collect()
+    }
+
+    #[test]
+    fn the_packed_product_is_the_full_product_within_the_skip_bound() {
+        // Narrow spreads skip most of A, wide ones nothing; sizes cover tail rows.
+        for (n, spread) in [
+            (0, 0.1),
+            (1, 0.1),
+            (7, 0.5),
+            (9, 0.05),
+            (300, 0.1),
+            (301, 3.0),
+        ] {
+            let x = points(n, n as u64);
+            let b = bias_from_spread(spread);
+            let a = kernel_matrix(&x, b);
+            let mut packed = Packed::new(&a, &x, b);
+            let mut rng = ChaCha8Rng::seed_from_u64(99);
+            let mut v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let norm = v
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            v.iter_mut().for_each(|x| *x /= norm);
+            let mut z = vec![f64::NAN; n];
+            packed.product(&v, &mut z);
+            let full = full_product(&a, &v);
+            for i in 0..n {
+                let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
+                // Rounding of the two sums plus the skipped part (at most ε/2).
+                let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + f64::EPSILON / 2.0;
+                assert!(
+                    (z[i] - full[i]).abs() <= tolerance,
+                    "n {n}, spread {spread}, row {i}: {} against {}",
+                    z[i],
+                    full[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn narrow_spreads_store_a_fraction_of_the_triangle_and_wide_ones_all_of_it() {
+        let x = points(2_000, 5);
+        let narrow = bias_from_spread(0.1);
+        let packed = Packed::new(&kernel_matrix(&x, narrow), &x, narrow);
+        // Entries above τ lie within about 0.77 of a point in a 2×2 square: about a
+        // third of the pairs, and the runs add their margins.
+        assert!(packed.density() < 0.6, "density {}", packed.density());
+        let wide = bias_from_spread(3.0);
+        let packed = Packed::new(&kernel_matrix(&x, wide), &x, wide);
+        assert_eq!(packed.density(), 1.0);
+    }
+
+    #[test]
+    fn every_entry_left_out_is_below_the_threshold() {
+        let x = points(500, 3);
+        let b = bias_from_spread(0.08);
+        let a = kernel_matrix(&x, b);
+        let packed = Packed::new(&a, &x, b);
+        // Recover the stored entries' positions and check all others.
+        let q = x.len();
+        let mut stored = vec![false; q * q];
+        for block in &packed.blocks {
+            for run in &packed.runs[block.first..block.last] {
+                for l in 0..block.rows {
+                    for c in run.col..run.col + run.len {
+                        let (i, j) = (packed.order[block.start + l], packed.order[c]);
+                        stored[i * q + j] = true;
+                        stored[j * q + i] = true;
+                    }
+                }
+            }
+            for l in 0..block.rows {
+                for c in 0..block.rows {
+                    let (i, j) = (packed.order[block.start + l], packed.order[block.start + c]);
+                    stored[i * q + j] = true;
+                }
+            }
+        }
+        let mut skipped = 0;
+        for i in 0..q {
+            for j in 0..q {
+                if !stored[i * q + j] {
+                    skipped += 1;
+                    assert!(
+                        a[i * q + j] < packed.threshold(),
+                        "({i}, {j}) = {}",
+                        a[i * q + j]
+                    );
+                }
+            }
+        }
+        assert!(skipped > q * q / 4, "only {skipped} entries skipped");
+    }
+}
