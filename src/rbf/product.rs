@@ -4,9 +4,9 @@
 //!
 //! A Gaussian kernel entry falls below any fixed level a few spreads away from the
 //! centre, so at the spreads where selections run to hundreds of neurons most of `A`
-//! is numerically zero. Entries below [`Packed::threshold`] `τ = ε/(2·√Q)` are
-//! skipped: whatever they are, the skipped part of any product `g_jᵀq` with a unit
-//! `q` is at most `τ·Σ|q_i| ≤ τ·√Q = ε/2` (Cauchy–Schwarz), a quarter of the rounding
+//! is numerically zero. Entries below `τ = ε/(2·√Q)` ([`threshold`]) are skipped:
+//! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
+//! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
 //! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
 //! `‖g_j‖ ≥ 1`). The skipped entries are symmetric, so this is the product with one
 //! symmetric matrix within `τ` of `A` entrywise.
@@ -26,6 +26,15 @@ use super::kernel::dots_and_axpy;
 
 /// Rows per block.
 pub const ROWS: usize = 8;
+
+/// The most the skipped entries change a product with a unit vector: `ε/2`.
+pub const SKIPPED_ERROR: f64 = f64::EPSILON / 2.0;
+
+/// The level below which the entries of a `Q×Q` kernel matrix are skipped,
+/// `τ = ε/(2·√Q)`, so that `τ·√Q` is [`SKIPPED_ERROR`].
+pub fn threshold(q: usize) -> f64 {
+    SKIPPED_ERROR / (q.max(1) as f64).sqrt()
+}
 
 /// Gaps of at most this many skippable columns inside a run are kept, so runs stay
 /// long.
@@ -61,9 +70,6 @@ pub struct Packed {
     blocks: Vec<Block>,
     runs: Vec<Run>,
     values: Vec<f64>,
-    /// Entries below this were skipped.
-    #[cfg(test)]
-    threshold: f64,
     /// `q` and `z` in the packed order.
     v: Vec<f64>,
     z: Vec<f64>,
@@ -75,7 +81,7 @@ impl Packed {
     pub fn new(a: &[f64], x: &[[f64; 2]], b: f64) -> Self {
         let q = x.len();
         debug_assert_eq!(a.len(), q * q);
-        let threshold = f64::EPSILON / (2.0 * (q.max(1) as f64).sqrt());
+        let threshold = threshold(q);
         let order = strip_order(x, b, threshold);
         let mut blocks = Vec::new();
         let mut runs = Vec::new();
@@ -122,17 +128,9 @@ impl Packed {
             blocks,
             runs,
             values,
-            #[cfg(test)]
-            threshold,
             v: vec![0.0; q],
             z: vec![0.0; q],
         }
-    }
-
-    /// The level below which entries are skipped, `ε/(2·√Q)`.
-    #[cfg(test)]
-    pub fn threshold(&self) -> f64 {
-        self.threshold
     }
 
     /// Fraction of the lower triangle left of the diagonal blocks that is stored.
@@ -289,7 +287,7 @@ mod tests {
             for i in 0..n {
                 let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
                 // Rounding of the two sums plus the skipped part (at most ε/2).
-                let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + f64::EPSILON / 2.0;
+                let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + SKIPPED_ERROR;
                 assert!(
                     (z[i] - full[i]).abs() <= tolerance,
                     "n {n}, spread {spread}, row {i}: {} against {}",
@@ -344,11 +342,7 @@ mod tests {
             for j in 0..q {
                 if !stored[i * q + j] {
                     skipped += 1;
-                    assert!(
-                        a[i * q + j] < packed.threshold(),
-                        "({i}, {j}) = {}",
-                        a[i * q + j]
-                    );
+                    assert!(a[i * q + j] < threshold(q), "({i}, {j}) = {}", a[i * q + j]);
                 }
             }
         }

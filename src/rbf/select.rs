@@ -44,7 +44,7 @@
 
 use super::basis::{Basis, Column};
 use super::kernel::{dot, kernel_matrix};
-use super::product::Packed;
+use super::product::{Packed, SKIPPED_ERROR};
 
 /// A candidate whose remaining squared norm `‖g_j'‖²` (computed explicitly) is at most
 /// this fraction of its original `‖g_j‖²` is numerically in the span of the chosen
@@ -61,6 +61,10 @@ pub const DEPENDENT_REL_NORM2: f64 = 1e-24;
 /// error of its running `‖g_j'‖²` is below this fraction of it, so every score that
 /// decides a pick is good to about eight digits.
 pub const REFRESH_REL_ERROR: f64 = 1e-8;
+
+/// From this refresh on, a candidate's products are taken with its column rather
+/// than its kernel row (see the module docs).
+const COLUMN_FROM_REFRESH: u32 = 2;
 
 /// How many estimated errors an untrusted norm is lowered by for its most optimistic
 /// score (the estimate is a root-sum-square, so this is a three-sigma bound).
@@ -100,8 +104,7 @@ pub struct Candidates {
     columns: Vec<Vec<f64>>,
     /// How many basis vectors that column is orthogonal to.
     from: Vec<usize>,
-    /// How many times each candidate has been refreshed; from two on, its products
-    /// are taken with its column.
+    /// How many times each candidate has been refreshed ([`COLUMN_FROM_REFRESH`]).
     refreshes: Vec<u32>,
     /// `‖·‖` of the column the products are taken with.
     column_norm: Vec<f64>,
@@ -192,6 +195,12 @@ impl Candidates {
     /// The original squared norm `‖g_j‖²`.
     pub fn norm2_0(&self, j: usize) -> f64 {
         self.norm2_0[j]
+    }
+
+    /// Whether candidate `j`'s products are taken with its refreshed column
+    /// ([`COLUMN_FROM_REFRESH`]); if not, with its kernel row.
+    fn uses_column(&self, j: usize) -> bool {
+        self.refreshes[j] >= COLUMN_FROM_REFRESH
     }
 
     /// The score `(g_j'ᵀd)² / ((dᵀd)(‖g_j'‖²))` of candidate `j`, NaN counted as 0.
@@ -310,7 +319,7 @@ impl Candidates {
         // candidates refreshed twice then take theirs with their own columns.
         self.packed.product(q_k, &mut self.z);
         for &j in &self.live {
-            if self.refreshes[j] >= 2 {
+            if self.uses_column(j) {
                 self.z[j] = dot(&self.columns[j], q_k);
             }
         }
@@ -319,11 +328,11 @@ impl Candidates {
             let z = self.z[j];
             self.num[j] -= z * beta;
             self.norm2[j] -= z * z;
-            // A kernel row's product also lacks the skipped entries (at most ε/2).
-            let skipped = if self.refreshes[j] >= 2 {
+            // A kernel row's product also lacks the skipped entries.
+            let skipped = if self.uses_column(j) {
                 0.0
             } else {
-                0.5 * eps
+                SKIPPED_ERROR
             };
             let product = 2.0 * z.abs() * (self.dot_err * self.column_norm[j] + skipped);
             let subtraction = eps * self.norm2[j].abs();
@@ -335,9 +344,10 @@ impl Candidates {
     /// Refresh candidate `j`: bring its column up to date, `c ← c − Σ z_jm q_m` over
     /// the basis vectors added since it was last formed, and recompute its norm and
     /// numerator from it. Returns whether it is still independent (if not, its column
-    /// is dropped). From the second refresh on, the products use the column. One pass is enough here: what it leaves along the basis is of the
-    /// order of `ε·‖g_j‖`, far below the dependence threshold, and a second pass
-    /// follows when the candidate is chosen ([`Basis::add`]).
+    /// is dropped). From the [`COLUMN_FROM_REFRESH`]th refresh on, the products use the
+    /// column. One pass is enough here: what it leaves along the basis is of the order
+    /// of `ε·‖g_j‖`, far below the dependence threshold, and a second pass follows when
+    /// the candidate is chosen ([`Basis::add`]).
     fn refresh(&mut self, j: usize, basis: &Basis) -> bool {
         let k = basis.len();
         let mut h = Vec::with_capacity(k);
@@ -357,7 +367,7 @@ impl Candidates {
             return false;
         }
         self.refreshes[j] += 1;
-        if self.refreshes[j] >= 2 {
+        if self.uses_column(j) {
             self.column_norm[j] = norm2.sqrt();
         }
         // The estimate starts afresh from the recomputed norm's own rounding.
