@@ -3,7 +3,7 @@
 # fresh machine may lack. Building needs none: X11, Wayland, EGL/GL and Vulkan are
 # loaded at run time. Safe to run repeatedly; does nothing where the packages are there.
 set -euo pipefail
-# The workbench's image snapshot tests (tests/gui.rs) render with wgpu on the CPU:
+# The workbench's image snapshot tests (tests/integration/gui.rs) render with wgpu on the CPU:
 # EGL and Mesa's software OpenGL driver (llvmpipe), or Mesa's Vulkan driver (lavapipe).
 pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libvulkan1 mesa-vulkan-drivers)
 if [ ${#pkgs[@]} -eq 0 ]; then exit 0; fi

@@ -3,7 +3,7 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod model_support;
+use crate::model_support;
 
 use std::fs;
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! Trained calibration models of a simulated open-loop gyro, shared by the model file
 //! tests.
 
-#![allow(dead_code)] // Each test crate uses part of it.
+#![allow(dead_code)] // Each test module uses part of it.
 
 use std::path::Path;
 

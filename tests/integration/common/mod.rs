@@ -1,7 +1,7 @@
 //! A small synthetic rate-table session and writers for it in the ways lab software
 //! writes CSV, shared by the integration tests.
 
-#![allow(dead_code)] // Each test crate uses part of it.
+#![allow(dead_code)] // Each test module uses part of it.
 
 use std::fmt::Write as _;
 use std::path::Path;

@@ -8,7 +8,7 @@
 // Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use fogcal::calib::SplitStrategy;
 use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};

@@ -1,0 +1,20 @@
+//! fogcal's integration tests, one module per capability, linked into one test binary
+//! (the GUI stack is linked once, not once per file).
+
+mod common;
+mod model_support;
+
+mod apply_cli;
+mod bad_input;
+mod export_c;
+mod export_cli;
+mod fit_cli;
+mod gui;
+mod import_dialects;
+mod nominal_cli;
+mod paper_result;
+mod points_recovery;
+mod poly_baseline;
+mod simulate;
+mod simulate_cli;
+mod split_cli;
