@@ -1,9 +1,6 @@
 //! `fogcal apply` on hand-made points files and turntable logs of a simulated gyro:
 //! estimates bit for bit, extrapolation warnings, and what it refuses to do.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::model_support;
 
 use std::fs;

@@ -2,11 +2,6 @@
 //! the line and the column (or header) and what was expected; nothing is written and
 //! the input is left as it was.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
-use crate::common;
-
 use assert_cmd::cargo::cargo_bin_cmd;
 use predicates::str::contains;
 

@@ -1,9 +1,6 @@
 //! The exported C model, compiled with the system C compiler, computes what the Rust
 //! model does.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::model_support;
 
 use std::fmt::Write as _;

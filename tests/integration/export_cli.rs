@@ -1,8 +1,5 @@
 //! `fogcal export`, run as the real binary on model files in a temp dir.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::model_support;
 
 use std::fs;

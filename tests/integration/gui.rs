@@ -1,8 +1,6 @@
 //! The workbench driven headlessly by widget label (egui_kittest), asserting on the
 //! app's state.
 #![cfg(feature = "gui")]
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

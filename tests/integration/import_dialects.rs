@@ -1,8 +1,5 @@
 //! The same session written the way different labs write CSV gives the same points.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::common;
 
 use assert_cmd::cargo::cargo_bin_cmd;

@@ -1,6 +1,9 @@
 //! fogcal's integration tests, one module per capability, linked into one test binary
 //! (the GUI stack is linked once, not once per file).
 
+// A test stops at the first broken setup step; that is what `unwrap` and `expect` do.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 mod model_support;
 

@@ -1,9 +1,6 @@
 //! `fogcal nominal`, run as the real binary on the bundled sample session and on small
 //! hand-made points files.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::common;
 
 use std::fs;

@@ -5,9 +5,6 @@
 //! rate-target one; and what the paper's own settings (spread 0.96, goal 5e-6) give
 //! with raw and with scaled inputs is recorded.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::common;
 
 use fogcal::calib::SplitStrategy;

@@ -2,9 +2,6 @@
 //! the commanded rates exactly, the measured-rate means to 1e-3 deg/s and the mean
 //! voltages within the noise a mean of n samples allows, against the simulator's truth.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use assert_cmd::cargo::cargo_bin_cmd;
 use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};

@@ -2,9 +2,6 @@
 //! modelling run, tested on the separately acquired verification run (paper
 //! section 4.6's comparison, with the classical model).
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use crate::common;
 
 use std::fs;

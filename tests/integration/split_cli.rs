@@ -1,8 +1,5 @@
 //! `fogcal split`, run as the real binary on small hand-made points files.
 
-// Test code: a failed unwrap is a failed test (helpers outside #[test] fns too).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
-
 use std::fs;
 use std::path::{Path, PathBuf};
 
