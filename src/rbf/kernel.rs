@@ -11,6 +11,16 @@
 //! The loops here have a fixed summation order (eight interleaved partial sums, then a
 //! fixed pairwise combination) so results are bitwise reproducible, and they are
 //! written so that the compiler vectorises them.
+//!
+//! The four that the trainer spends its time in ([`dot`], [`dots`], [`dots_and_axpy`],
+//! [`sub_combination`]) are also compiled for AVX2 and for AVX-512, the copy for the
+//! running CPU chosen at run time (`multiversion`). Every copy performs the same IEEE
+//! operations in the same order (Rust never fuses a multiply and an add unless asked),
+//! so a fit gives bitwise the same network on any x86-64 CPU; the wider registers only
+//! do more of them at once. The copies' bodies are the `*_body` functions, which the
+//! tests compare with the dispatched copies bit for bit.
+
+use multiversion::multiversion;
 
 /// `b = sqrt(−ln 0.5)/spread`: the shared neuron bias of MATLAB's `newrb`
 /// (`spread` in the network's input units; output 0.5 at that distance).
@@ -41,20 +51,34 @@ pub fn kernel_matrix(x: &[[f64; 2]], b: f64) -> Vec<f64> {
     let q = x.len();
     let b2 = b * b;
     let mut a = vec![0.0; q * q];
-    for i in 0..q {
-        a[i * q + i] = 1.0;
-        for j in i + 1..q {
-            let v = radbas_sq(b2, dist2(x[i], x[j]));
-            a[i * q + j] = v;
-            a[j * q + i] = v;
+    for (i, row) in a.chunks_exact_mut(q.max(1)).enumerate() {
+        row[i] = 1.0;
+        for (j, v) in row.iter_mut().enumerate().skip(i + 1) {
+            *v = radbas_sq(b2, dist2(x[i], x[j]));
+        }
+    }
+    // Mirror the upper triangle tile by tile, so both sides of a tile stay in cache.
+    const TILE: usize = 64;
+    for i0 in (0..q).step_by(TILE) {
+        for j0 in (0..=i0).step_by(TILE) {
+            for i in i0..(i0 + TILE).min(q) {
+                for j in j0..(j0 + TILE).min(i) {
+                    a[i * q + j] = a[j * q + i];
+                }
+            }
         }
     }
     a
 }
 
 /// `Σ a_i·b_i` over the common length, in a fixed order (see the module docs).
-#[inline]
+#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    dot_body(a, b)
+}
+
+#[inline(always)]
+fn dot_body(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (ca, ra) = a[..n].as_chunks::<8>();
     let (cb, rb) = b[..n].as_chunks::<8>();
@@ -78,10 +102,13 @@ pub const BLOCK: usize = 8;
 
 /// `[r_k·v for each k]` for a block of rows, each at least as long as `v`, with two
 /// partial sums per row in a fixed order.
-// Kept out of line: inlined into its callers the compiler has been seen to emit it
-// unvectorised.
-#[inline(never)]
+#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
 pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
+    dots_body(rows, v)
+}
+
+#[inline(always)]
+fn dots_body<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
     let (vc, vr) = v.as_chunks::<2>();
     let m = vc.len();
     let rc: [&[[f64; 2]]; N] = rows.map(|r| &r.as_chunks::<2>().0[..m]);
@@ -106,8 +133,18 @@ pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
 /// For a block of rows `r_k` (each at least as long as `y`): `[r_k·x]`, two partial
 /// sums per row as in [`dots`], and `y ← y + Σ_k s_k·r_k` (the block's terms summed
 /// first, in order), in one pass over the rows.
-#[inline(never)]
+#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
 pub fn dots_and_axpy<const N: usize>(
+    rows: [&[f64]; N],
+    x: &[f64],
+    s: [f64; N],
+    y: &mut [f64],
+) -> [f64; N] {
+    dots_and_axpy_body(rows, x, s, y)
+}
+
+#[inline(always)]
+fn dots_and_axpy_body<const N: usize>(
     rows: [&[f64]; N],
     x: &[f64],
     s: [f64; N],
@@ -149,8 +186,13 @@ pub fn dots_and_axpy<const N: usize>(
 
 /// `y ← y − Σ_k c_k·x_k` for a block of vectors, each at least as long as `y`; the
 /// block's terms are summed first, in order, then subtracted.
-#[inline(never)]
+#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
 pub fn sub_combination<const N: usize>(y: &mut [f64], c: [f64; N], xs: [&[f64]; N]) {
+    sub_combination_body(y, c, xs)
+}
+
+#[inline(always)]
+fn sub_combination_body<const N: usize>(y: &mut [f64], c: [f64; N], xs: [&[f64]; N]) {
     let n = y.len();
     let xs = xs.map(|x| &x[..n]);
     for (i, yi) in y.iter_mut().enumerate() {
@@ -222,6 +264,49 @@ mod tests {
                 let e = v[i] - 0.5 * rows[0][i] + 2.0 * rows[1][i] - 3.0 * rows[2][i];
                 assert_relative_eq!(y[i], e, epsilon = 1e-13);
             }
+        }
+    }
+
+    #[test]
+    fn the_dispatched_kernels_are_bitwise_their_baseline_bodies() {
+        // On a CPU with AVX2 or AVX-512 the dispatched copies run wider instructions;
+        // they must still round exactly as the baseline x86-64 code does.
+        let value = |i: usize, k: usize| {
+            ((i * 7 + k * 13) as f64 * 0.37).sin() * 1e3f64.powf((i % 5) as f64 - 2.0)
+        };
+        for n in [0, 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 64, 101] {
+            let v: Vec<f64> = (0..n).map(|i| value(i, 0)).collect();
+            let rows: Vec<Vec<f64>> = (1..=8)
+                .map(|k| (0..n).map(|i| value(i, k)).collect())
+                .collect();
+            let r: [&[f64]; 8] = std::array::from_fn(|k| &rows[k][..]);
+            let s: [f64; 8] = std::array::from_fn(|k| value(k, 9));
+            assert_eq!(
+                dot(&v, &rows[0]).to_bits(),
+                dot_body(&v, &rows[0]).to_bits(),
+                "dot, n {n}"
+            );
+            let bits = |a: [f64; 8]| a.map(f64::to_bits);
+            assert_eq!(bits(dots(r, &v)), bits(dots_body(r, &v)), "dots, n {n}");
+            let (mut y, mut y_body) = (v.clone(), v.clone());
+            let d = dots_and_axpy(r, &rows[7], s, &mut y);
+            let d_body = dots_and_axpy_body(r, &rows[7], s, &mut y_body);
+            assert_eq!(bits(d), bits(d_body), "dots_and_axpy, n {n}");
+            assert!(
+                y.iter()
+                    .zip(&y_body)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "axpy, n {n}"
+            );
+            let (mut y, mut y_body) = (v.clone(), v.clone());
+            sub_combination(&mut y, s, r);
+            sub_combination_body(&mut y_body, s, r);
+            assert!(
+                y.iter()
+                    .zip(&y_body)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "sub_combination, n {n}"
+            );
         }
     }
 

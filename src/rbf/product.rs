@@ -85,11 +85,14 @@ impl Packed {
         let order = strip_order(x, b, threshold);
         let mut blocks = Vec::new();
         let mut runs = Vec::new();
-        let mut values = Vec::new();
+        // Room for every entry a block could keep (reserved, not touched), so the
+        // packing never copies what it has packed.
+        let full: usize = block_rows(q)
+            .map(|(start, rows)| rows * (start + rows))
+            .sum();
+        let mut values = Vec::with_capacity(full);
         let mut needed = Vec::with_capacity(q);
-        let mut start = 0;
-        while start < q {
-            let rows = if q - start >= ROWS { ROWS } else { 1 };
+        for (start, rows) in block_rows(q) {
             let row = |l: usize| &a[order[start + l] * q..(order[start + l] + 1) * q];
             needed.clear();
             needed.extend(
@@ -121,8 +124,8 @@ impl Packed {
                 last: runs.len(),
                 diagonal,
             });
-            start += rows;
         }
+        values.shrink_to_fit();
         Self {
             order,
             blocks,
@@ -193,6 +196,16 @@ impl Packed {
             z[i] = p;
         }
     }
+}
+
+/// The blocks of a `q`-row triangle, `(first row, rows)`: [`ROWS`] rows each, then
+/// single rows for the remainder.
+fn block_rows(q: usize) -> impl Iterator<Item = (usize, usize)> {
+    let full = q / ROWS * ROWS;
+    (0..full)
+        .step_by(ROWS)
+        .map(|start| (start, ROWS))
+        .chain((full..q).map(|start| (start, 1)))
 }
 
 /// Training indices in strip order: strips of the first coordinate a sixth of the
