@@ -46,13 +46,12 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// The empty basis for target `t`, with room for `capacity` vectors (reserved, not
-    /// touched: the pages are only mapped as vectors are added, and none are copied).
-    pub fn new(t: &[f64], capacity: usize) -> Self {
+    /// The empty basis for target `t`.
+    pub fn new(t: &[f64]) -> Self {
         let q = t.len();
         Self {
             q,
-            vecs: Vec::with_capacity(capacity.min(q) * q),
+            vecs: Vec::new(),
             r: Vec::new(),
             beta: Vec::new(),
             gamma: Vec::new(),

@@ -128,9 +128,8 @@ pub struct Candidates {
 }
 
 impl Candidates {
-    /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`,
-    /// for a selection of at most `steps` steps (the room reserved for the products).
-    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64], steps: usize) -> Self {
+    /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`.
+    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64]) -> Self {
         let q = d.len();
         debug_assert_eq!(x.len(), q);
         let a = kernel_matrix(x, b);
@@ -158,7 +157,7 @@ impl Candidates {
             norm2_0: norm2.clone(),
             num,
             norm2,
-            z_history: Vec::with_capacity(steps.min(q) * q),
+            z_history: Vec::new(),
             z: vec![0.0; q],
             doubtful: Vec::new(),
             dd: dot(d, d),
