@@ -24,6 +24,17 @@
 
 use multiversion::multiversion;
 
+/// Compiles each kernel wrapper for AVX-512 (the Ice Lake / Zen 4 set) and AVX2 as
+/// well as for baseline x86-64, the copy chosen at run time (see the module docs).
+macro_rules! per_cpu {
+    ($($kernel:item)*) => {
+        $(
+            #[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
+            $kernel
+        )*
+    };
+}
+
 /// `b = sqrt(−ln 0.5)/spread`: the shared neuron bias of MATLAB's `newrb`
 /// (`spread` in the network's input units; output 0.5 at that distance).
 pub fn bias_from_spread(spread: f64) -> f64 {
@@ -73,10 +84,11 @@ pub fn kernel_matrix(x: &[[f64; 2]], b: f64) -> Vec<f64> {
     a
 }
 
-/// `Σ a_i·b_i` over the common length, in a fixed order (see the module docs).
-#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    dot_body(a, b)
+per_cpu! {
+    /// `Σ a_i·b_i` over the common length, in a fixed order (see the module docs).
+    pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+        dot_body(a, b)
+    }
 }
 
 #[inline(always)]
@@ -102,11 +114,12 @@ fn dot_body(a: &[f64], b: &[f64]) -> f64 {
 /// 1.8× the throughput of one stream at a time once the kernel matrix is out of cache).
 pub const BLOCK: usize = 8;
 
-/// `[r_k·v for each k]` for a block of rows, each at least as long as `v`, with two
-/// partial sums per row in a fixed order.
-#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
-pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
-    dots_body(rows, v)
+per_cpu! {
+    /// `[r_k·v for each k]` for a block of rows, each at least as long as `v`, with two
+    /// partial sums per row in a fixed order.
+    pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
+        dots_body(rows, v)
+    }
 }
 
 #[inline(always)]
@@ -132,17 +145,18 @@ fn dots_body<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
     out
 }
 
-/// For a block of rows `r_k` (each at least as long as `y`): `[r_k·x]`, two partial
-/// sums per row as in [`dots`], and `y ← y + Σ_k s_k·r_k` (the block's terms summed
-/// first, in order), in one pass over the rows.
-#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
-pub fn dots_and_axpy<const N: usize>(
-    rows: [&[f64]; N],
-    x: &[f64],
-    s: [f64; N],
-    y: &mut [f64],
-) -> [f64; N] {
-    dots_and_axpy_body(rows, x, s, y)
+per_cpu! {
+    /// For a block of rows `r_k` (each at least as long as `y`): `[r_k·x]`, two partial
+    /// sums per row as in [`dots`], and `y ← y + Σ_k s_k·r_k` (the block's terms summed
+    /// first, in order), in one pass over the rows.
+    pub fn dots_and_axpy<const N: usize>(
+        rows: [&[f64]; N],
+        x: &[f64],
+        s: [f64; N],
+        y: &mut [f64],
+    ) -> [f64; N] {
+        dots_and_axpy_body(rows, x, s, y)
+    }
 }
 
 #[inline(always)]
@@ -186,11 +200,12 @@ fn dots_and_axpy_body<const N: usize>(
     out
 }
 
-/// `y ← y − Σ_k c_k·x_k` for a block of vectors, each at least as long as `y`; the
-/// block's terms are summed first, in order, then subtracted.
-#[multiversion(targets("x86_64+avx2+avx512f+avx512vl+fma", "x86_64+avx2+fma"))]
-pub fn sub_combination<const N: usize>(y: &mut [f64], c: [f64; N], xs: [&[f64]; N]) {
-    sub_combination_body(y, c, xs)
+per_cpu! {
+    /// `y ← y − Σ_k c_k·x_k` for a block of vectors, each at least as long as `y`; the
+    /// block's terms are summed first, in order, then subtracted.
+    pub fn sub_combination<const N: usize>(y: &mut [f64], c: [f64; N], xs: [&[f64]; N]) {
+        sub_combination_body(y, c, xs)
+    }
 }
 
 #[inline(always)]
@@ -289,24 +304,19 @@ mod tests {
                 "dot, n {n}"
             );
             let bits = |a: [f64; 8]| a.map(f64::to_bits);
+            let slice_bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(dots(r, &v)), bits(dots_body(r, &v)), "dots, n {n}");
             let (mut y, mut y_body) = (v.clone(), v.clone());
             let d = dots_and_axpy(r, &rows[7], s, &mut y);
             let d_body = dots_and_axpy_body(r, &rows[7], s, &mut y_body);
             assert_eq!(bits(d), bits(d_body), "dots_and_axpy, n {n}");
-            assert!(
-                y.iter()
-                    .zip(&y_body)
-                    .all(|(a, b)| a.to_bits() == b.to_bits()),
-                "axpy, n {n}"
-            );
+            assert_eq!(slice_bits(&y), slice_bits(&y_body), "axpy, n {n}");
             let (mut y, mut y_body) = (v.clone(), v.clone());
             sub_combination(&mut y, s, r);
             sub_combination_body(&mut y_body, s, r);
-            assert!(
-                y.iter()
-                    .zip(&y_body)
-                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+            assert_eq!(
+                slice_bits(&y),
+                slice_bits(&y_body),
                 "sub_combination, n {n}"
             );
         }
