@@ -71,11 +71,11 @@ pub fn kernel_matrix(x: &[[f64; 2]], b: f64) -> Vec<f64> {
         }
     }
     // Mirror the upper triangle tile by tile, so both sides of a tile stay in cache.
-    const TILE: usize = 64;
-    for i0 in (0..q).step_by(TILE) {
-        for j0 in (0..=i0).step_by(TILE) {
-            for i in i0..(i0 + TILE).min(q) {
-                for j in j0..(j0 + TILE).min(i) {
+    const MIRROR: usize = 64;
+    for i0 in (0..q).step_by(MIRROR) {
+        for j0 in (0..=i0).step_by(MIRROR) {
+            for i in i0..(i0 + MIRROR).min(q) {
+                for j in j0..(j0 + MIRROR).min(i) {
                     a[i * q + j] = a[j * q + i];
                 }
             }
@@ -102,7 +102,7 @@ fn dot_body(a: &[f64], b: &[f64]) -> f64 {
             acc[l] += x[l] * y[l];
         }
     }
-    let mut s = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+    let mut s = sum8(acc);
     for (x, y) in ra.iter().zip(rb) {
         s += x * y;
     }
@@ -115,8 +115,8 @@ fn dot_body(a: &[f64], b: &[f64]) -> f64 {
 pub const BLOCK: usize = 8;
 
 per_cpu! {
-    /// `[r_k·v for each k]` for a block of rows, each at least as long as `v`, with two
-    /// partial sums per row in a fixed order.
+    /// `[r_k·v for each k]` for a block of rows, each at least as long as `v`: each is
+    /// bitwise `dot(r_k, v)`, the block's rows read together.
     pub fn dots<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
         dots_body(rows, v)
     }
@@ -124,74 +124,88 @@ per_cpu! {
 
 #[inline(always)]
 fn dots_body<const N: usize>(rows: [&[f64]; N], v: &[f64]) -> [f64; N] {
-    let (vc, vr) = v.as_chunks::<2>();
+    let (vc, vr) = v.as_chunks::<8>();
     let m = vc.len();
-    let rc: [&[[f64; 2]]; N] = rows.map(|r| &r.as_chunks::<2>().0[..m]);
-    let mut acc = [[0.0f64; 2]; N];
+    let rc: [&[[f64; 8]]; N] = rows.map(|r| &r.as_chunks::<8>().0[..m]);
+    let mut acc = [[0.0f64; 8]; N];
     for (c, x) in vc.iter().enumerate() {
         for k in 0..N {
-            let r = rc[k][c];
-            acc[k][0] += r[0] * x[0];
-            acc[k][1] += r[1] * x[1];
+            let r = &rc[k][c];
+            for l in 0..8 {
+                acc[k][l] += r[l] * x[l];
+            }
         }
     }
-    let mut out = [0.0; N];
-    for k in 0..N {
-        out[k] = acc[k][0] + acc[k][1];
-        if let Some(&x) = vr.first() {
-            out[k] += rows[k][2 * m] * x;
+    let mut out = acc.map(sum8);
+    for (i, x) in vr.iter().enumerate() {
+        for k in 0..N {
+            out[k] += rows[k][8 * m + i] * x;
         }
     }
     out
 }
 
+/// The fixed pairwise sum of eight partial sums that every kernel here ends with.
+#[inline(always)]
+fn sum8(acc: [f64; 8]) -> f64 {
+    ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]))
+}
+
+/// Width of a tile of [`dots_and_axpy`]: eight consecutive entries of one row.
+pub const TILE: usize = 8;
+
 per_cpu! {
-    /// For a block of rows `r_k` (each at least as long as `y`): `[r_k·x]`, two partial
-    /// sums per row as in [`dots`], and `y ← y + Σ_k s_k·r_k` (the block's terms summed
+    /// For a block of `N` rows `r_k` of `y.len()` entries each, stored tiled: `[r_k·x]`,
+    /// each bitwise `dot(r_k, x)`, and `y ← y + Σ_k s_k·r_k` (the block's terms summed
     /// first, in order), in one pass over the rows.
+    ///
+    /// The storage is one contiguous stream, so a short block is read at full speed:
+    /// `tiles` holds, for each full [`TILE`] of columns in turn, the `N` rows' entries of
+    /// that tile one row after the other (`tiles[c·N + k]` is row `k`'s tile `c`), and
+    /// `tail` the rows' last `y.len() mod TILE` entries, row by row.
     pub fn dots_and_axpy<const N: usize>(
-        rows: [&[f64]; N],
+        tiles: &[[f64; TILE]],
+        tail: &[f64],
         x: &[f64],
         s: [f64; N],
         y: &mut [f64],
     ) -> [f64; N] {
-        dots_and_axpy_body(rows, x, s, y)
+        dots_and_axpy_body(tiles, tail, x, s, y)
     }
 }
 
 #[inline(always)]
 fn dots_and_axpy_body<const N: usize>(
-    rows: [&[f64]; N],
+    tiles: &[[f64; TILE]],
+    tail: &[f64],
     x: &[f64],
     s: [f64; N],
     y: &mut [f64],
 ) -> [f64; N] {
     let n = y.len();
-    let (xc, xr) = x[..n].as_chunks::<2>();
-    let m = xc.len();
-    let (yc, yr) = y.as_chunks_mut::<2>();
-    let rc: [&[[f64; 2]]; N] = rows.map(|r| &r[..n].as_chunks::<2>().0[..m]);
-    let mut acc = [[0.0f64; 2]; N];
-    for (c, (xv, yv)) in xc.iter().zip(yc.iter_mut()).enumerate() {
-        let mut t = [0.0f64; 2];
+    let (xc, xr) = x[..n].as_chunks::<TILE>();
+    let (yc, yr) = y.as_chunks_mut::<TILE>();
+    let rem = xr.len();
+    debug_assert!(tiles.len() == xc.len() * N && tail.len() == rem * N);
+    let mut acc = [[0.0f64; TILE]; N];
+    for ((tile, xv), yv) in tiles.chunks_exact(N).zip(xc).zip(yc.iter_mut()) {
+        let mut t = [0.0f64; TILE];
         for k in 0..N {
-            let r = rc[k][c];
-            acc[k][0] += r[0] * xv[0];
-            acc[k][1] += r[1] * xv[1];
-            t[0] += r[0] * s[k];
-            t[1] += r[1] * s[k];
+            let r = &tile[k];
+            for l in 0..TILE {
+                acc[k][l] += r[l] * xv[l];
+                t[l] += r[l] * s[k];
+            }
         }
-        yv[0] += t[0];
-        yv[1] += t[1];
+        for l in 0..TILE {
+            yv[l] += t[l];
+        }
     }
-    let mut out = [0.0; N];
-    for k in 0..N {
-        out[k] = acc[k][0] + acc[k][1];
-    }
-    if let (Some(&xl), Some(yl)) = (xr.first(), yr.first_mut()) {
+    let mut out = acc.map(sum8);
+    for (i, (&xl, yl)) in xr.iter().zip(yr.iter_mut()).enumerate() {
         let mut t = 0.0;
         for k in 0..N {
-            let r = rows[k][2 * m];
+            let r = tail[k * rem + i];
             out[k] += r * xl;
             t += r * s[k];
         }
@@ -284,6 +298,63 @@ mod tests {
         }
     }
 
+    /// Equal-length rows in the tiled storage of [`dots_and_axpy`].
+    fn tiled<const N: usize>(rows: [&[f64]; N]) -> (Vec<[f64; TILE]>, Vec<f64>) {
+        let n = rows.first().map_or(0, |r| r.len());
+        let full = n / TILE * TILE;
+        let mut tiles = Vec::new();
+        for c in (0..full).step_by(TILE) {
+            for row in rows {
+                tiles.push(std::array::from_fn(|l| row[c + l]));
+            }
+        }
+        let tail = rows
+            .iter()
+            .flat_map(|row| row[full..].iter().copied())
+            .collect();
+        (tiles, tail)
+    }
+
+    #[test]
+    fn the_block_kernels_give_bitwise_the_one_row_results() {
+        // Each of a block's products is exactly `dot` of its row; the update adds each
+        // column's terms in row order, from zero.
+        for n in [0, 1, 5, 8, 9, 16, 23, 64, 70] {
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+            let rows: Vec<Vec<f64>> = (0..8)
+                .map(|k| {
+                    (0..n)
+                        .map(|i| ((i * 3 + k) as f64 * 0.7).cos() * 1e-3)
+                        .collect()
+                })
+                .collect();
+            let r: [&[f64]; 8] = std::array::from_fn(|k| &rows[k][..]);
+            let s: [f64; 8] = std::array::from_fn(|k| 0.1 * k as f64 - 0.35);
+            let each_dot = r.map(|row| dot(row, &x).to_bits());
+            assert_eq!(dots(r, &x).map(f64::to_bits), each_dot, "dots, n {n}");
+            let (tiles, tail) = tiled(r);
+            let mut y: Vec<f64> = (0..n).map(|i| i as f64).collect();
+            let d = dots_and_axpy(&tiles, &tail, &x, s, &mut y);
+            assert_eq!(d.map(f64::to_bits), each_dot, "dots_and_axpy, n {n}");
+            for (i, yi) in y.iter().enumerate() {
+                let terms = (0..8).fold(0.0, |t, k| t + rows[k][i] * s[k]);
+                assert_eq!(
+                    yi.to_bits(),
+                    (i as f64 + terms).to_bits(),
+                    "axpy, n {n}, {i}"
+                );
+            }
+            // A block of one row, as the triangle's last rows are.
+            let (tiles, tail) = tiled([r[2]]);
+            let mut y1 = vec![0.5; n];
+            let [d1] = dots_and_axpy(&tiles, &tail, &x, [s[2]], &mut y1);
+            assert_eq!(d1.to_bits(), each_dot[2], "one row, n {n}");
+            for (i, yi) in y1.iter().enumerate() {
+                assert_eq!(yi.to_bits(), (0.5 + (0.0 + rows[2][i] * s[2])).to_bits());
+            }
+        }
+    }
+
     #[test]
     fn the_dispatched_kernels_are_bitwise_their_baseline_bodies() {
         // On a CPU with AVX2 or AVX-512 the dispatched copies run wider instructions;
@@ -306,9 +377,10 @@ mod tests {
             let bits = |a: [f64; 8]| a.map(f64::to_bits);
             let slice_bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(dots(r, &v)), bits(dots_body(r, &v)), "dots, n {n}");
+            let (tiles, tail) = tiled(r);
             let (mut y, mut y_body) = (v.clone(), v.clone());
-            let d = dots_and_axpy(r, &rows[7], s, &mut y);
-            let d_body = dots_and_axpy_body(r, &rows[7], s, &mut y_body);
+            let d = dots_and_axpy(&tiles, &tail, &rows[7], s, &mut y);
+            let d_body = dots_and_axpy_body(&tiles, &tail, &rows[7], s, &mut y_body);
             assert_eq!(bits(d), bits(d_body), "dots_and_axpy, n {n}");
             assert_eq!(slice_bits(&y), slice_bits(&y_body), "axpy, n {n}");
             let (mut y, mut y_body) = (v.clone(), v.clone());

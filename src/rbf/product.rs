@@ -22,7 +22,7 @@
 //! The order of every operation is fixed by the inputs alone, so products, and so
 //! fits, are bitwise reproducible.
 
-use super::kernel::dots_and_axpy;
+use super::kernel::{TILE, dots_and_axpy};
 
 /// Rows per block.
 pub const ROWS: usize = 8;
@@ -107,9 +107,19 @@ impl Packed {
                     len,
                     offset: values.len(),
                 });
+                // Tiled for `dots_and_axpy`: each full tile of columns, row after
+                // row, then the rows' last columns, row after row.
+                let cols = &order[col..col + len];
+                let (tiles, tail) = cols.as_chunks::<TILE>();
+                for tile in tiles {
+                    for l in 0..rows {
+                        let r = row(l);
+                        values.extend(tile.iter().map(|&c| r[c]));
+                    }
+                }
                 for l in 0..rows {
                     let r = row(l);
-                    values.extend(order[col..col + len].iter().map(|&c| r[c]));
+                    values.extend(tail.iter().map(|&c| r[c]));
                 }
             }
             let diagonal = values.len();
@@ -159,20 +169,19 @@ impl Packed {
             let mut acc = [0.0; ROWS];
             for run in &self.runs[block.first..block.last] {
                 let cols = run.col..run.col + run.len;
-                let rows_of = |l: usize| {
-                    let o = run.offset + l * run.len;
-                    &self.values[o..o + run.len]
-                };
+                let stored = &self.values[run.offset..run.offset + n * run.len];
+                let (tiles, tail) = stored.split_at(n * (run.len / TILE * TILE));
+                let (tiles, _) = tiles.as_chunks::<TILE>();
                 if n == ROWS {
                     let s: [f64; ROWS] = std::array::from_fn(|l| self.v[i0 + l]);
-                    let rows: [&[f64]; ROWS] = std::array::from_fn(rows_of);
-                    let d = dots_and_axpy(rows, &self.v[cols.clone()], s, &mut self.z[cols]);
+                    let d = dots_and_axpy(tiles, tail, &self.v[cols.clone()], s, &mut self.z[cols]);
                     for (a, d) in acc.iter_mut().zip(d) {
                         *a += d;
                     }
                 } else {
                     let [d] = dots_and_axpy(
-                        [rows_of(0)],
+                        tiles,
+                        tail,
                         &self.v[cols.clone()],
                         [self.v[i0]],
                         &mut self.z[cols],
