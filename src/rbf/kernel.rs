@@ -12,8 +12,9 @@
 //! fixed pairwise combination) so results are bitwise reproducible, and they are
 //! written so that the compiler vectorises them.
 //!
-//! The four that the trainer spends its time in ([`dot`], [`dots`], [`dots_and_axpy`],
-//! [`sub_combination`]) are also compiled for AVX2 and for AVX-512, the copy for the
+//! The kernels that the trainer spends its time in ([`dot`], [`dots`],
+//! [`sub_combination`], and [`dots_and_axpy`] inside the per-step product) are also
+//! compiled for AVX2 and for AVX-512, the copy for the
 //! running CPU chosen at run time (`multiversion`; its AVX-512 copy asks for the
 //! Ice Lake / Zen 4 feature set, and older AVX-512 CPUs take the AVX2 one). Every
 //! copy performs the same IEEE operations in the same order (Rust never fuses a
@@ -34,6 +35,7 @@ macro_rules! per_cpu {
         )*
     };
 }
+pub(super) use per_cpu;
 
 /// `b = sqrt(−ln 0.5)/spread`: the shared neuron bias of MATLAB's `newrb`
 /// (`spread` in the network's input units; output 0.5 at that distance).
@@ -154,28 +156,19 @@ fn sum8(acc: [f64; 8]) -> f64 {
 /// Width of a tile of [`dots_and_axpy`]: eight consecutive entries of one row.
 pub const TILE: usize = 8;
 
-per_cpu! {
-    /// For a block of `N` rows `r_k` of `y.len()` entries each, stored tiled: `[r_k·x]`,
-    /// each bitwise `dot(r_k, x)`, and `y ← y + Σ_k s_k·r_k` (the block's terms summed
-    /// first, in order), in one pass over the rows.
-    ///
-    /// The storage is one contiguous stream, so a short block is read at full speed:
-    /// `tiles` holds, for each full [`TILE`] of columns in turn, the `N` rows' entries of
-    /// that tile one row after the other (`tiles[c·N + k]` is row `k`'s tile `c`), and
-    /// `tail` the rows' last `y.len() mod TILE` entries, row by row.
-    pub fn dots_and_axpy<const N: usize>(
-        tiles: &[[f64; TILE]],
-        tail: &[f64],
-        x: &[f64],
-        s: [f64; N],
-        y: &mut [f64],
-    ) -> [f64; N] {
-        dots_and_axpy_body(tiles, tail, x, s, y)
-    }
-}
-
+/// For a block of `N` rows `r_k` of `y.len()` entries each, stored tiled: `[r_k·x]`,
+/// each bitwise `dot(r_k, x)`, and `y ← y + Σ_k s_k·r_k` (the block's terms summed
+/// first, in order), in one pass over the rows.
+///
+/// The storage is one contiguous stream, so a short block is read at full speed:
+/// `tiles` holds, for each full [`TILE`] of columns in turn, the `N` rows' entries of
+/// that tile one row after the other (`tiles[c·N + k]` is row `k`'s tile `c`), and
+/// `tail` the rows' last `y.len() mod TILE` entries, row by row.
+///
+/// It has no CPU copies of its own: it is inlined into those of the product that
+/// calls it ([`Packed::product`](super::product::Packed::product)).
 #[inline(always)]
-fn dots_and_axpy_body<const N: usize>(
+pub fn dots_and_axpy<const N: usize>(
     tiles: &[[f64; TILE]],
     tail: &[f64],
     x: &[f64],
@@ -377,12 +370,6 @@ mod tests {
             let bits = |a: [f64; 8]| a.map(f64::to_bits);
             let slice_bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(dots(r, &v)), bits(dots_body(r, &v)), "dots, n {n}");
-            let (tiles, tail) = tiled(r);
-            let (mut y, mut y_body) = (v.clone(), v.clone());
-            let d = dots_and_axpy(&tiles, &tail, &rows[7], s, &mut y);
-            let d_body = dots_and_axpy_body(&tiles, &tail, &rows[7], s, &mut y_body);
-            assert_eq!(bits(d), bits(d_body), "dots_and_axpy, n {n}");
-            assert_eq!(slice_bits(&y), slice_bits(&y_body), "axpy, n {n}");
             let (mut y, mut y_body) = (v.clone(), v.clone());
             sub_combination(&mut y, s, r);
             sub_combination_body(&mut y_body, s, r);

@@ -16,13 +16,17 @@
 //! skipped), then by the second coordinate. Rows go in blocks of [`ROWS`]; for each
 //! block the columns left of it where any of its rows has an entry of at least `τ`
 //! form a few long runs (one per nearby strip), and the block's rows are packed run
-//! by run, so a product streams one compact array. At wide spreads nothing is
-//! skipped and this is the plain lower-triangle product in another order.
+//! by run. Within a run they are tiled ([`dots_and_axpy`]): eight columns of the first
+//! row, the same eight of the second, and so on, so a run is one contiguous stream
+//! rather than eight short ones, and a product streams one compact array at the
+//! memory's full speed. At wide spreads nothing is skipped and this is the plain
+//! lower-triangle product in another order.
 //!
 //! The order of every operation is fixed by the inputs alone, so products, and so
 //! fits, are bitwise reproducible.
 
-use super::kernel::{TILE, dots_and_axpy};
+use super::kernel::{TILE, dots_and_axpy, per_cpu};
+use multiversion::multiversion;
 
 /// Rows per block.
 pub const ROWS: usize = 8;
@@ -93,12 +97,16 @@ impl Packed {
         let mut values = Vec::with_capacity(full);
         let mut needed = Vec::with_capacity(q);
         for (start, rows) in block_rows(q) {
-            let row = |l: usize| &a[order[start + l] * q..(order[start + l] + 1) * q];
+            let block_rows: Vec<&[f64]> = order[start..start + rows]
+                .iter()
+                .map(|&i| &a[i * q..(i + 1) * q])
+                .collect();
+            let row = |l: usize| block_rows[l];
             needed.clear();
             needed.extend(
                 order[..start]
                     .iter()
-                    .map(|&c| (0..rows).any(|l| row(l)[c] >= threshold)),
+                    .map(|&c| block_rows.iter().any(|r| r[c] >= threshold)),
             );
             let first = runs.len();
             for (col, len) in kept_runs(&needed) {
@@ -164,46 +172,54 @@ impl Packed {
         for (p, &i) in self.v.iter_mut().zip(&self.order) {
             *p = v[i];
         }
-        for block in &self.blocks {
-            let (i0, n) = (block.start, block.rows);
-            let mut acc = [0.0; ROWS];
-            for run in &self.runs[block.first..block.last] {
-                let cols = run.col..run.col + run.len;
-                let stored = &self.values[run.offset..run.offset + n * run.len];
-                let (tiles, tail) = stored.split_at(n * (run.len / TILE * TILE));
-                let (tiles, _) = tiles.as_chunks::<TILE>();
-                if n == ROWS {
-                    let s: [f64; ROWS] = std::array::from_fn(|l| self.v[i0 + l]);
-                    let d = dots_and_axpy(tiles, tail, &self.v[cols.clone()], s, &mut self.z[cols]);
-                    for (a, d) in acc.iter_mut().zip(d) {
-                        *a += d;
-                    }
-                } else {
-                    let [d] = dots_and_axpy(
-                        tiles,
-                        tail,
-                        &self.v[cols.clone()],
-                        [self.v[i0]],
-                        &mut self.z[cols],
-                    );
-                    acc[0] += d;
-                }
-            }
-            let diag = &self.values[block.diagonal..block.diagonal + n * n];
-            for l in 0..n {
-                let i = i0 + l;
-                for c in 0..l {
-                    let aic = diag[l * n + c];
-                    acc[l] += aic * self.v[i0 + c];
-                    acc[c] += aic * self.v[i];
-                }
-                acc[l] += diag[l * n + l] * self.v[i];
-            }
-            self.z[i0..i0 + n].copy_from_slice(&acc[..n]);
-        }
+        blocks_product(&self.blocks, &self.runs, &self.values, &self.v, &mut self.z);
         for (&p, &i) in self.z.iter().zip(&self.order) {
             z[i] = p;
         }
+    }
+}
+
+per_cpu! {
+    /// The product over the blocks, in the packed order: `z = Ã·v`, for
+    /// [`Packed::product`]; compiled for each CPU as a whole, so that a run costs no
+    /// dispatch of its own.
+    fn blocks_product(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
+        blocks_product_body(blocks, runs, values, v, z)
+    }
+}
+
+#[inline(always)]
+fn blocks_product_body(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
+    for block in blocks {
+        let (i0, n) = (block.start, block.rows);
+        let mut acc = [0.0; ROWS];
+        for run in &runs[block.first..block.last] {
+            let cols = run.col..run.col + run.len;
+            let stored = &values[run.offset..run.offset + n * run.len];
+            let (tiles, tail) = stored.split_at(n * (run.len / TILE * TILE));
+            let (tiles, _) = tiles.as_chunks::<TILE>();
+            if n == ROWS {
+                let s: [f64; ROWS] = std::array::from_fn(|l| v[i0 + l]);
+                let d = dots_and_axpy(tiles, tail, &v[cols.clone()], s, &mut z[cols]);
+                for (a, d) in acc.iter_mut().zip(d) {
+                    *a += d;
+                }
+            } else {
+                let [d] = dots_and_axpy(tiles, tail, &v[cols.clone()], [v[i0]], &mut z[cols]);
+                acc[0] += d;
+            }
+        }
+        let diag = &values[block.diagonal..block.diagonal + n * n];
+        for l in 0..n {
+            let i = i0 + l;
+            for c in 0..l {
+                let aic = diag[l * n + c];
+                acc[l] += aic * v[i0 + c];
+                acc[c] += aic * v[i];
+            }
+            acc[l] += diag[l * n + l] * v[i];
+        }
+        z[i0..i0 + n].copy_from_slice(&acc[..n]);
     }
 }
 
@@ -317,6 +333,26 @@ mod tests {
                     full[i]
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_dispatched_product_is_bitwise_its_baseline_body() {
+        // On a CPU with AVX2 or AVX-512 the product runs wider instructions; it must
+        // still round exactly as the baseline x86-64 code does. Narrow and wide
+        // spreads give short and long runs; 203 rows end in single-row blocks.
+        for (n, spread) in [(203, 0.1), (203, 2.0), (64, 0.3)] {
+            let x = points(n, 11);
+            let b = bias_from_spread(spread);
+            let packed = Packed::new(&kernel_matrix(&x, b), &x, b);
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let (mut z, mut z_body) = (vec![0.0; n], vec![0.0; n]);
+            let p = &packed;
+            blocks_product(&p.blocks, &p.runs, &p.values, &v, &mut z);
+            blocks_product_body(&p.blocks, &p.runs, &p.values, &v, &mut z_body);
+            let bits = |z: &[f64]| z.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&z), bits(&z_body), "n {n}, spread {spread}");
         }
     }
 
