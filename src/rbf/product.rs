@@ -57,7 +57,8 @@ struct Run {
 }
 
 /// A block of rows `start..start + rows` and its runs `runs[first..last]`; its own
-/// lower triangle (diagonal included) is at `diagonal`, `rows × rows` row-major.
+/// square of `A` is at `diagonal`, `rows × rows` row-major, of which the product reads
+/// the lower triangle (diagonal included).
 #[derive(Clone, Copy, Debug)]
 struct Block {
     start: usize,
