@@ -14,14 +14,13 @@
 //!
 //! The kernels that the trainer spends its time in ([`dot`], [`dots`],
 //! [`sub_combination`], and [`dots_and_axpy`] inside the per-step product) are also
-//! compiled for AVX2 and for AVX-512, the copy for the
-//! running CPU chosen at run time (`multiversion`; its AVX-512 copy asks for the
-//! Ice Lake / Zen 4 feature set, and older AVX-512 CPUs take the AVX2 one). Every
-//! copy performs the same IEEE operations in the same order (Rust never fuses a
-//! multiply and an add unless asked), so a fit gives bitwise the same network on any
-//! x86-64 CPU; the wider registers only do more of them at once. The copies' bodies
-//! are the `*_body` functions, which the tests compare with the dispatched copies bit
-//! for bit.
+//! compiled for AVX2 and for AVX-512, the copy for the running CPU chosen at run time
+//! (`multiversion`; its AVX-512 copy asks for the Ice Lake / Zen 4 feature set, and
+//! older AVX-512 CPUs take the AVX2 one). Every copy performs the same IEEE operations
+//! in the same order (Rust never fuses a multiply and an add unless asked), so a fit
+//! gives bitwise the same network on any x86-64 CPU; the wider registers only do more
+//! of them at once. The copies' bodies are the `*_body` functions, which the tests
+//! compare with the dispatched copies bit for bit.
 
 use multiversion::multiversion;
 
