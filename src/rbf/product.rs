@@ -98,16 +98,16 @@ impl Packed {
         let mut values = Vec::with_capacity(full);
         let mut needed = Vec::with_capacity(q);
         for (start, rows) in block_rows(q) {
-            let block_rows: Vec<&[f64]> = order[start..start + rows]
+            // The block's rows of `A`, by training index.
+            let row: Vec<&[f64]> = order[start..start + rows]
                 .iter()
                 .map(|&i| &a[i * q..(i + 1) * q])
                 .collect();
-            let row = |l: usize| block_rows[l];
             needed.clear();
             needed.extend(
                 order[..start]
                     .iter()
-                    .map(|&c| block_rows.iter().any(|r| r[c] >= threshold)),
+                    .map(|&c| row.iter().any(|r| r[c] >= threshold)),
             );
             let first = runs.len();
             for (col, len) in kept_runs(&needed) {
@@ -121,19 +121,16 @@ impl Packed {
                 let cols = &order[col..col + len];
                 let (tiles, tail) = cols.as_chunks::<TILE>();
                 for tile in tiles {
-                    for l in 0..rows {
-                        let r = row(l);
+                    for r in &row {
                         values.extend(tile.iter().map(|&c| r[c]));
                     }
                 }
-                for l in 0..rows {
-                    let r = row(l);
+                for r in &row {
                     values.extend(tail.iter().map(|&c| r[c]));
                 }
             }
             let diagonal = values.len();
-            for l in 0..rows {
-                let r = row(l);
+            for r in &row {
                 values.extend(order[start..start + rows].iter().map(|&c| r[c]));
             }
             blocks.push(Block {
