@@ -24,8 +24,9 @@
 
 use multiversion::multiversion;
 
-/// Compiles each kernel wrapper for AVX-512 (the Ice Lake / Zen 4 set) and AVX2 as
-/// well as for baseline x86-64, the copy chosen at run time (see the module docs).
+/// Compiles each wrapped function for AVX-512 (the Ice Lake / Zen 4 set) and AVX2 as
+/// well as for baseline x86-64, the copy chosen at run time (see the module docs): the
+/// kernels here, and the per-step product that inlines [`dots_and_axpy`].
 macro_rules! per_cpu {
     ($($kernel:item)*) => {
         $(
@@ -281,7 +282,11 @@ mod tests {
                 [&rows[0][..], &rows[1][..], &rows[2][..]],
             );
             for k in 0..3 {
-                assert_relative_eq!(d[k], dot(&rows[k], &v), epsilon = 1e-13);
+                assert_eq!(
+                    d[k].to_bits(),
+                    dot(&rows[k], &v).to_bits(),
+                    "n {n}, row {k}"
+                );
             }
             for i in 0..n {
                 let e = v[i] - 0.5 * rows[0][i] + 2.0 * rows[1][i] - 3.0 * rows[2][i];
