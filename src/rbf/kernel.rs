@@ -163,14 +163,16 @@ pub const TILE: usize = 8;
 /// The storage is one contiguous stream, so a short block is read at full speed:
 /// `tiles` holds, for each full [`TILE`] of columns in turn, the `N` rows' entries of
 /// that tile one row after the other (`tiles[c·N + k]` is row `k`'s tile `c`), and
-/// `tail` the rows' last `y.len() mod TILE` entries, row by row.
+/// `tail` the rows' last `y.len() mod TILE` entries, row by row. The entries are
+/// `f64`, or `f32` for half the bytes; either way each is widened to `f64` exactly and
+/// the arithmetic is in `f64`, so the results are those of the widened rows.
 ///
 /// It has no CPU copies of its own: it is inlined into those of the product that
 /// calls it ([`Packed::product`](super::product::Packed::product)).
 #[inline(always)]
-pub fn dots_and_axpy<const N: usize>(
-    tiles: &[[f64; TILE]],
-    tail: &[f64],
+pub fn dots_and_axpy<T: Copy + Into<f64>, const N: usize>(
+    tiles: &[[T; TILE]],
+    tail: &[T],
     x: &[f64],
     s: [f64; N],
     y: &mut [f64],
@@ -184,7 +186,7 @@ pub fn dots_and_axpy<const N: usize>(
     for ((tile, xv), yv) in tiles.chunks_exact(N).zip(xc).zip(yc.iter_mut()) {
         let mut t = [0.0f64; TILE];
         for k in 0..N {
-            let r = &tile[k];
+            let r = tile[k].map(Into::into);
             for l in 0..TILE {
                 acc[k][l] += r[l] * xv[l];
                 t[l] += r[l] * s[k];
@@ -198,7 +200,7 @@ pub fn dots_and_axpy<const N: usize>(
     for (i, (&xl, yl)) in xr.iter().zip(yr.iter_mut()).enumerate() {
         let mut t = 0.0;
         for k in 0..N {
-            let r = tail[k * rem + i];
+            let r: f64 = tail[k * rem + i].into();
             out[k] += r * xl;
             t += r * s[k];
         }
@@ -296,7 +298,7 @@ mod tests {
     }
 
     /// Equal-length rows in the tiled storage of [`dots_and_axpy`].
-    fn tiled<const N: usize>(rows: [&[f64]; N]) -> (Vec<[f64; TILE]>, Vec<f64>) {
+    fn tiled<T: Copy, const N: usize>(rows: [&[T]; N]) -> (Vec<[T; TILE]>, Vec<T>) {
         let n = rows.first().map_or(0, |r| r.len());
         let full = n / TILE * TILE;
         let mut tiles = Vec::new();
@@ -339,6 +341,33 @@ mod tests {
                     yi.to_bits(),
                     (i as f64 + terms).to_bits(),
                     "axpy, n {n}, {i}"
+                );
+            }
+            // Single-precision storage gives the results of the widened rows.
+            let narrow: Vec<Vec<f32>> = rows
+                .iter()
+                .map(|row| row.iter().map(|&v| v as f32).collect())
+                .collect();
+            let widened: Vec<Vec<f64>> = narrow
+                .iter()
+                .map(|row| row.iter().map(|&v| f64::from(v)).collect())
+                .collect();
+            let (tiles32, tail32) = tiled(std::array::from_fn::<&[f32], 8, _>(|k| &narrow[k]));
+            let mut y32: Vec<f64> = (0..n).map(|i| i as f64).collect();
+            let d32 = dots_and_axpy(&tiles32, &tail32, &x, s, &mut y32);
+            for k in 0..8 {
+                assert_eq!(
+                    d32[k].to_bits(),
+                    dot(&widened[k], &x).to_bits(),
+                    "f32, n {n}"
+                );
+            }
+            for (i, yi) in y32.iter().enumerate() {
+                let terms = (0..8).fold(0.0, |t, k| t + widened[k][i] * s[k]);
+                assert_eq!(
+                    yi.to_bits(),
+                    (i as f64 + terms).to_bits(),
+                    "f32 axpy, n {n}"
                 );
             }
             // A block of one row, as the triangle's last rows are.

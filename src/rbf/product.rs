@@ -8,8 +8,11 @@
 //! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
 //! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
 //! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
-//! `‖g_j‖ ≥ 1`). The skipped entries are symmetric, so this is the product with one
-//! symmetric matrix within `τ` of `A` entrywise.
+//! `‖g_j‖ ≥ 1`). The kept entries of at most `2²⁴·τ` are stored in single precision
+//! ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and it halves
+//! their bytes. Each entry of the triangle is stored once and serves both of its
+//! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
+//! entrywise, and the bound above holds as it is.
 //!
 //! For the kept entries to be contiguous the inputs are ordered in strips: by strip
 //! of the first coordinate (width a sixth of the distance beyond which entries are
@@ -19,8 +22,15 @@
 //! by run. Within a run they are tiled ([`dots_and_axpy`]): eight columns of the first
 //! row, the same eight of the second, and so on, so a run is one contiguous stream
 //! rather than eight short ones, and a product streams one compact array at the
-//! memory's full speed. At wide spreads nothing is skipped and this is the plain
-//! lower-triangle product in another order.
+//! memory's full speed. A run's stretches whose every column may be single precision
+//! (its two ends, mostly) are runs of their own in the single-precision array. At
+//! wide spreads nothing is skipped or narrowed and this is the plain lower-triangle
+//! product in another order.
+//!
+//! The bytes matter more than their count suggests: the product shares the cache
+//! with the basis vectors that each step reads twice, and at 3,000 points neither
+//! fits next to the other. Narrowing the small entries takes the triangle of the
+//! 3,000-point benchmark from 13.6 to 11.5 MB.
 //!
 //! The order of every operation is fixed by the inputs alone, so products, and so
 //! fits, are bitwise reproducible.
@@ -40,6 +50,16 @@ pub fn threshold(q: usize) -> f64 {
     SKIPPED_ERROR / (q.max(1) as f64).sqrt()
 }
 
+/// Entries of at most `τ` times this, `2²⁴`, are stored in single precision: rounding
+/// one to `f32` (relative error at most `2⁻²⁴`) moves it by at most `τ`, no more than
+/// skipping an entry below `τ` does.
+pub const SINGLE_RANGE: f64 = 16_777_216.0;
+
+/// A stretch of a run whose every column is within [`SINGLE_RANGE`] is stored in single
+/// precision only when it is at least this many columns long, so runs are not cut
+/// into slivers.
+const SINGLE_MIN: usize = TILE;
+
 /// Gaps of at most this many skippable columns inside a run are kept, so runs stay
 /// long.
 const BRIDGE: usize = 8;
@@ -48,12 +68,14 @@ const BRIDGE: usize = 8;
 const STRIPS_PER_REACH: f64 = 6.0;
 
 /// A run of kept columns of one block: `len` columns from `col` (in the packed
-/// order), the block's rows stored one after the other from `offset`.
+/// order), the block's rows stored tiled from `offset` in [`Packed`]'s `values`, or
+/// in its `singles` when `single`.
 #[derive(Clone, Copy, Debug)]
 struct Run {
     col: usize,
     len: usize,
     offset: usize,
+    single: bool,
 }
 
 /// A block of rows `start..start + rows` and its runs `runs[first..last]`; its own
@@ -74,7 +96,10 @@ pub struct Packed {
     order: Vec<usize>,
     blocks: Vec<Block>,
     runs: Vec<Run>,
+    /// The double-precision runs and the diagonal squares.
     values: Vec<f64>,
+    /// The single-precision runs.
+    singles: Vec<f32>,
     /// `q` and `z` in the packed order.
     v: Vec<f64>,
     z: Vec<f64>,
@@ -87,6 +112,7 @@ impl Packed {
         let q = x.len();
         debug_assert_eq!(a.len(), q * q);
         let threshold = threshold(q);
+        let single_level = threshold * SINGLE_RANGE;
         let order = strip_order(x, b, threshold);
         let mut blocks = Vec::new();
         let mut runs = Vec::new();
@@ -96,7 +122,9 @@ impl Packed {
             .map(|(start, rows)| rows * (start + rows))
             .sum();
         let mut values = Vec::with_capacity(full);
+        let mut singles = Vec::new();
         let mut needed = Vec::with_capacity(q);
+        let mut small = Vec::with_capacity(q);
         for (start, rows) in block_rows(q) {
             // The block's rows of `A`, by training index.
             let row: Vec<&[f64]> = order[start..start + rows]
@@ -111,22 +139,26 @@ impl Packed {
             );
             let first = runs.len();
             for (col, len) in kept_runs(&needed) {
-                runs.push(Run {
-                    col,
-                    len,
-                    offset: values.len(),
-                });
-                // Tiled for `dots_and_axpy`: each full tile of columns, row after
-                // row, then the rows' last columns, row after row.
-                let cols = &order[col..col + len];
-                let (tiles, tail) = cols.as_chunks::<TILE>();
-                for tile in tiles {
-                    for r in &row {
-                        values.extend(tile.iter().map(|&c| r[c]));
-                    }
-                }
-                for r in &row {
-                    values.extend(tail.iter().map(|&c| r[c]));
+                small.clear();
+                small.extend(
+                    order[col..col + len]
+                        .iter()
+                        .map(|&c| row.iter().all(|r| r[c] <= single_level)),
+                );
+                for (start, len, single) in precision_runs(&small) {
+                    let col = col + start;
+                    let cols = &order[col..col + len];
+                    let offset = if single {
+                        pack_tiled(&mut singles, cols, &row, |a| a as f32)
+                    } else {
+                        pack_tiled(&mut values, cols, &row, |a| a)
+                    };
+                    runs.push(Run {
+                        col,
+                        len,
+                        offset,
+                        single,
+                    });
                 }
             }
             let diagonal = values.len();
@@ -142,11 +174,13 @@ impl Packed {
             });
         }
         values.shrink_to_fit();
+        singles.shrink_to_fit();
         Self {
             order,
             blocks,
             runs,
             values,
+            singles,
             v: vec![0.0; q],
             z: vec![0.0; q],
         }
@@ -160,7 +194,19 @@ impl Packed {
         if left == 0 {
             return 1.0;
         }
-        (self.values.len() - diagonal) as f64 / left as f64
+        (self.values.len() + self.singles.len() - diagonal) as f64 / left as f64
+    }
+
+    /// Fraction of the stored entries left of the diagonal blocks that are single
+    /// precision.
+    #[cfg(test)]
+    pub fn single_fraction(&self) -> f64 {
+        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
+        let stored = self.values.len() + self.singles.len() - diagonal;
+        if stored == 0 {
+            return 0.0;
+        }
+        self.singles.len() as f64 / stored as f64
     }
 
     /// `z = Ã·v` by training index, `Ã` the kept part of `A` (see the module docs).
@@ -170,44 +216,68 @@ impl Packed {
         for (p, &i) in self.v.iter_mut().zip(&self.order) {
             *p = v[i];
         }
-        blocks_product(&self.blocks, &self.runs, &self.values, &self.v, &mut self.z);
+        let stored = Stored {
+            values: &self.values,
+            singles: &self.singles,
+        };
+        blocks_product(&self.blocks, &self.runs, stored, &self.v, &mut self.z);
         for (&p, &i) in self.z.iter().zip(&self.order) {
             z[i] = p;
         }
     }
 }
 
+/// The stored entries, for the per-CPU product.
+#[derive(Clone, Copy)]
+struct Stored<'a> {
+    values: &'a [f64],
+    singles: &'a [f32],
+}
+
 per_cpu! {
     /// The product over the blocks, in the packed order: `z = Ã·v`, for
     /// [`Packed::product`]; compiled for each CPU as a whole, so that a run costs no
     /// dispatch of its own.
-    fn blocks_product(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
-        blocks_product_body(blocks, runs, values, v, z)
+    fn blocks_product(blocks: &[Block], runs: &[Run], stored: Stored<'_>, v: &[f64], z: &mut [f64]) {
+        blocks_product_body(blocks, runs, stored, v, z)
     }
 }
 
 #[inline(always)]
-fn blocks_product_body(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
+fn blocks_product_body(
+    blocks: &[Block],
+    runs: &[Run],
+    stored: Stored<'_>,
+    v: &[f64],
+    z: &mut [f64],
+) {
     for block in blocks {
         let (i0, n) = (block.start, block.rows);
         let mut acc = [0.0; ROWS];
         for run in &runs[block.first..block.last] {
             let cols = run.col..run.col + run.len;
-            let stored = &values[run.offset..run.offset + n * run.len];
-            let (tiles, tail) = stored.split_at(n * (run.len / TILE * TILE));
-            let (tiles, _) = tiles.as_chunks::<TILE>();
-            if n == ROWS {
-                let s: [f64; ROWS] = std::array::from_fn(|l| v[i0 + l]);
-                let d = dots_and_axpy(tiles, tail, &v[cols.clone()], s, &mut z[cols]);
-                for (a, d) in acc.iter_mut().zip(d) {
-                    *a += d;
-                }
+            let d = if run.single {
+                run_product(
+                    &stored.singles[run.offset..],
+                    n,
+                    &v[i0..i0 + n],
+                    &v[cols.clone()],
+                    &mut z[cols],
+                )
             } else {
-                let [d] = dots_and_axpy(tiles, tail, &v[cols.clone()], [v[i0]], &mut z[cols]);
-                acc[0] += d;
+                run_product(
+                    &stored.values[run.offset..],
+                    n,
+                    &v[i0..i0 + n],
+                    &v[cols.clone()],
+                    &mut z[cols],
+                )
+            };
+            for (a, d) in acc.iter_mut().zip(d) {
+                *a += d;
             }
         }
-        let diag = &values[block.diagonal..block.diagonal + n * n];
+        let diag = &stored.values[block.diagonal..block.diagonal + n * n];
         for l in 0..n {
             let i = i0 + l;
             for c in 0..l {
@@ -219,6 +289,76 @@ fn blocks_product_body(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64]
         }
         z[i0..i0 + n].copy_from_slice(&acc[..n]);
     }
+}
+
+/// One run of a block of `n` rows ([`ROWS`] or 1) stored tiled from the start of
+/// `stored`: the rows' products with `x` (the first `n` of the result), and
+/// `y ← y + Σ_k s_k·r_k`.
+#[inline(always)]
+fn run_product<T: Copy + Into<f64>>(
+    stored: &[T],
+    n: usize,
+    s: &[f64],
+    x: &[f64],
+    y: &mut [f64],
+) -> [f64; ROWS] {
+    let len = x.len();
+    let stored = &stored[..n * len];
+    let (tiles, tail) = stored.split_at(n * (len / TILE * TILE));
+    let (tiles, _) = tiles.as_chunks::<TILE>();
+    if n == ROWS {
+        let s: [f64; ROWS] = std::array::from_fn(|l| s[l]);
+        dots_and_axpy(tiles, tail, x, s, y)
+    } else {
+        let [d] = dots_and_axpy(tiles, tail, x, [s[0]], y);
+        let mut out = [0.0; ROWS];
+        out[0] = d;
+        out
+    }
+}
+
+/// Append the entries of `rows` at columns `cols` tiled for [`dots_and_axpy`] (each
+/// full tile of columns, row after row, then the rows' last columns, row after row),
+/// converted by `convert`; returns where they start.
+fn pack_tiled<T>(
+    out: &mut Vec<T>,
+    cols: &[usize],
+    rows: &[&[f64]],
+    convert: impl Fn(f64) -> T,
+) -> usize {
+    let offset = out.len();
+    let (tiles, tail) = cols.as_chunks::<TILE>();
+    for tile in tiles {
+        for r in rows {
+            out.extend(tile.iter().map(|&c| convert(r[c])));
+        }
+    }
+    for r in rows {
+        out.extend(tail.iter().map(|&c| convert(r[c])));
+    }
+    offset
+}
+
+/// A run's columns split by precision, `(start, len, single)` in order: stretches of
+/// at least [`SINGLE_MIN`] columns that may be single precision (`small`) are, the
+/// rest is double precision.
+fn precision_runs(small: &[bool]) -> Vec<(usize, usize, bool)> {
+    let mut out: Vec<(usize, usize, bool)> = Vec::new();
+    let mut push = |start: usize, len: usize, single: bool| match out.last_mut() {
+        Some((_, l, s)) if *s == single => *l += len,
+        _ if len > 0 => out.push((start, len, single)),
+        _ => {}
+    };
+    let mut c = 0;
+    while c < small.len() {
+        let end = small[c..]
+            .iter()
+            .position(|&s| s != small[c])
+            .map_or(small.len(), |p| c + p);
+        push(c, end - c, small[c] && end - c >= SINGLE_MIN);
+        c = end;
+    }
+    out
 }
 
 /// The blocks of a `q`-row triangle, `(first row, rows)`: [`ROWS`] rows each, then
@@ -347,8 +487,12 @@ mod tests {
             let v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
             let (mut z, mut z_body) = (vec![0.0; n], vec![0.0; n]);
             let p = &packed;
-            blocks_product(&p.blocks, &p.runs, &p.values, &v, &mut z);
-            blocks_product_body(&p.blocks, &p.runs, &p.values, &v, &mut z_body);
+            let stored = Stored {
+                values: &p.values,
+                singles: &p.singles,
+            };
+            blocks_product(&p.blocks, &p.runs, stored, &v, &mut z);
+            blocks_product_body(&p.blocks, &p.runs, stored, &v, &mut z_body);
             let bits = |z: &[f64]| z.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&z), bits(&z_body), "n {n}, spread {spread}");
         }
@@ -362,9 +506,76 @@ mod tests {
         // Entries above τ lie within about 0.77 of a point in a 2×2 square: about a
         // third of the pairs, and the runs add their margins.
         assert!(packed.density() < 0.6, "density {}", packed.density());
+        // Entries down to τ·2²⁴ (3.4e-11 here) lie beyond about 0.59 of a point, so
+        // a good part of what is kept is single precision.
+        assert!(
+            packed.single_fraction() > 0.25,
+            "single precision {}",
+            packed.single_fraction()
+        );
         let wide = bias_from_spread(3.0);
         let packed = Packed::new(&kernel_matrix(&x, wide), &x, wide);
         assert_eq!(packed.density(), 1.0);
+        assert_eq!(packed.single_fraction(), 0.0);
+    }
+
+    #[test]
+    fn stored_entries_are_exact_or_single_precision_within_the_threshold() {
+        let x = points(600, 8);
+        let b = bias_from_spread(0.1);
+        let a = kernel_matrix(&x, b);
+        let packed = Packed::new(&a, &x, b);
+        let (q, tau) = (x.len(), threshold(x.len()));
+        let mut singles = 0;
+        for block in &packed.blocks {
+            let n = block.rows;
+            for run in &packed.runs[block.first..block.last] {
+                let full = run.len / TILE * TILE;
+                let rem = run.len - full;
+                for k in 0..n {
+                    for c in 0..run.len {
+                        // Where `pack_tiled` put row k's column c.
+                        let at = if c < full {
+                            run.offset + ((c / TILE) * n + k) * TILE + c % TILE
+                        } else {
+                            run.offset + n * full + k * rem + (c - full)
+                        };
+                        let (i, j) = (packed.order[block.start + k], packed.order[run.col + c]);
+                        let exact = a[i * q + j];
+                        if run.single {
+                            singles += 1;
+                            let stored = f64::from(packed.singles[at]);
+                            assert!(exact <= tau * SINGLE_RANGE, "({i}, {j}) = {exact}");
+                            assert!(
+                                (stored - exact).abs() <= tau,
+                                "({i}, {j}): {stored} for {exact}"
+                            );
+                        } else {
+                            assert_eq!(packed.values[at].to_bits(), exact.to_bits(), "({i}, {j})");
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(singles, packed.singles.len());
+        assert!(singles > 0);
+    }
+
+    #[test]
+    fn only_long_stretches_of_small_columns_become_single_precision() {
+        let pattern = |spec: &[(bool, usize)]| -> Vec<bool> {
+            spec.iter()
+                .flat_map(|&(s, n)| std::iter::repeat_n(s, n))
+                .collect()
+        };
+        let small = pattern(&[(true, 20), (false, 3), (true, 5), (false, 2), (true, 16)]);
+        assert_eq!(
+            precision_runs(&small),
+            vec![(0, 20, true), (20, 10, false), (30, 16, true)]
+        );
+        let short = pattern(&[(false, 4), (true, SINGLE_MIN - 1), (false, 1)]);
+        assert_eq!(precision_runs(&short), vec![(0, SINGLE_MIN + 4, false)]);
+        assert_eq!(precision_runs(&[]), vec![]);
     }
 
     #[test]
