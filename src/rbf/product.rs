@@ -8,9 +8,10 @@
 //! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
 //! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
 //! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
-//! `‖g_j‖ ≥ 1`). The kept entries of at most `2²⁴·τ` are stored in single precision
-//! ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and it halves
-//! their bytes. Each entry of the triangle is stored once and serves both of its
+//! `‖g_j‖ ≥ 1`). When the triangle is too large for a core's cache
+//! ([`NARROW_FROM_ENTRIES`]), the kept entries of at most `2²⁴·τ` are stored in single
+//! precision ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and
+//! it halves their bytes. Each entry of the triangle is stored once and serves both of its
 //! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
 //! entrywise, and the bound above holds as it is.
 //!
@@ -54,6 +55,14 @@ pub fn threshold(q: usize) -> f64 {
 /// one to `f32` (relative error at most `2⁻²⁴`) moves it by at most `τ`, no more than
 /// skipping an entry below `τ` does.
 pub const SINGLE_RANGE: f64 = 16_777_216.0;
+
+/// Entries are narrowed only when the lower triangle has more than this many (8 MiB
+/// of `f64`, from 1,449 training points on). A smaller triangle shares the cache with
+/// the basis without crowding it out; the product is then not limited by its bytes,
+/// and the extra runs cost more than the narrowing saves. At spread 0.1, narrowed fits
+/// of 135 and 1,000 points took about 12 % and 3–13 % longer; of 3,000 points, 2–27 %
+/// less (the benchmarks, measured in alternation with the unnarrowed build).
+pub const NARROW_FROM_ENTRIES: usize = 1 << 20;
 
 /// A stretch of a run whose every column is within [`SINGLE_RANGE`] is stored in single
 /// precision only when it is at least this many columns long, so runs are not cut
@@ -110,9 +119,20 @@ impl Packed {
     /// shared bias `b`.
     pub fn new(a: &[f64], x: &[[f64; 2]], b: f64) -> Self {
         let q = x.len();
+        Self::with_narrowing(a, x, b, q * (q + 1) / 2 > NARROW_FROM_ENTRIES)
+    }
+
+    /// [`Packed::new`], with the small entries stored in single precision or not.
+    fn with_narrowing(a: &[f64], x: &[[f64; 2]], b: f64, narrow: bool) -> Self {
+        let q = x.len();
         debug_assert_eq!(a.len(), q * q);
         let threshold = threshold(q);
-        let single_level = threshold * SINGLE_RANGE;
+        // Not narrowed: no entry is below a negative level.
+        let single_level = if narrow {
+            threshold * SINGLE_RANGE
+        } else {
+            -1.0
+        };
         let order = strip_order(x, b, threshold);
         let mut blocks = Vec::new();
         let mut runs = Vec::new();
@@ -447,29 +467,31 @@ mod tests {
             let x = points(n, n as u64);
             let b = bias_from_spread(spread);
             let a = kernel_matrix(&x, b);
-            let mut packed = Packed::new(&a, &x, b);
-            let mut rng = ChaCha8Rng::seed_from_u64(99);
-            let mut v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let norm = v
-                .iter()
-                .map(|x| x * x)
-                .sum::<f64>()
-                .sqrt()
-                .max(f64::MIN_POSITIVE);
-            v.iter_mut().for_each(|x| *x /= norm);
-            let mut z = vec![f64::NAN; n];
-            packed.product(&v, &mut z);
-            let full = full_product(&a, &v);
-            for i in 0..n {
-                let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
-                // Rounding of the two sums plus the skipped part (at most ε/2).
-                let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + SKIPPED_ERROR;
-                assert!(
-                    (z[i] - full[i]).abs() <= tolerance,
-                    "n {n}, spread {spread}, row {i}: {} against {}",
-                    z[i],
-                    full[i]
-                );
+            for narrow in [false, true] {
+                let mut packed = Packed::with_narrowing(&a, &x, b, narrow);
+                let mut rng = ChaCha8Rng::seed_from_u64(99);
+                let mut v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+                let norm = v
+                    .iter()
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt()
+                    .max(f64::MIN_POSITIVE);
+                v.iter_mut().for_each(|x| *x /= norm);
+                let mut z = vec![f64::NAN; n];
+                packed.product(&v, &mut z);
+                let full = full_product(&a, &v);
+                for i in 0..n {
+                    let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
+                    // Rounding of the two sums plus the skipped part (at most ε/2).
+                    let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + SKIPPED_ERROR;
+                    assert!(
+                        (z[i] - full[i]).abs() <= tolerance,
+                        "n {n}, spread {spread}, narrow {narrow}, row {i}: {} against {}",
+                        z[i],
+                        full[i]
+                    );
+                }
             }
         }
     }
@@ -479,10 +501,17 @@ mod tests {
         // On a CPU with AVX2 or AVX-512 the product runs wider instructions; it must
         // still round exactly as the baseline x86-64 code does. Narrow and wide
         // spreads give short and long runs; 203 rows end in single-row blocks.
-        for (n, spread) in [(203, 0.1), (203, 2.0), (64, 0.3)] {
+        // Narrowed at spread 0.1, the product also reads single-precision runs.
+        for (n, spread, narrow) in [
+            (203, 0.1, false),
+            (203, 2.0, false),
+            (64, 0.3, false),
+            (203, 0.1, true),
+        ] {
             let x = points(n, 11);
             let b = bias_from_spread(spread);
-            let packed = Packed::new(&kernel_matrix(&x, b), &x, b);
+            let packed = Packed::with_narrowing(&kernel_matrix(&x, b), &x, b, narrow);
+            assert_eq!(packed.singles.is_empty(), !narrow);
             let mut rng = ChaCha8Rng::seed_from_u64(5);
             let v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
             let (mut z, mut z_body) = (vec![0.0; n], vec![0.0; n]);
@@ -517,6 +546,11 @@ mod tests {
         let packed = Packed::new(&kernel_matrix(&x, wide), &x, wide);
         assert_eq!(packed.density(), 1.0);
         assert_eq!(packed.single_fraction(), 0.0);
+        // A triangle that fits in cache next to the basis is all double precision.
+        let few = points(1_000, 5);
+        let packed = Packed::new(&kernel_matrix(&few, narrow), &few, narrow);
+        assert!(packed.density() < 0.8, "density {}", packed.density());
+        assert_eq!(packed.single_fraction(), 0.0);
     }
 
     #[test]
@@ -524,7 +558,7 @@ mod tests {
         let x = points(600, 8);
         let b = bias_from_spread(0.1);
         let a = kernel_matrix(&x, b);
-        let packed = Packed::new(&a, &x, b);
+        let packed = Packed::with_narrowing(&a, &x, b, true);
         let (q, tau) = (x.len(), threshold(x.len()));
         let mut singles = 0;
         for block in &packed.blocks {
