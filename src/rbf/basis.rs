@@ -13,6 +13,7 @@
 //! hold to rounding.
 
 use super::kernel::{BLOCK, dot, dots, sub_combination, sub_scaled};
+use super::pages::PagedVec;
 use super::select::numerically_dependent;
 
 /// A candidate column as the selection holds it: `values` is the kernel column `g`
@@ -30,7 +31,7 @@ pub struct Column<'a> {
 pub struct Basis {
     q: usize,
     /// Orthonormal vectors `q_1…q_k`, `k × q`.
-    vecs: Vec<f64>,
+    vecs: PagedVec<f64>,
     /// `R` packed by columns: column `l` holds `R[0..=l][l]` from offset `l(l+1)/2`.
     r: Vec<f64>,
     /// `β_m = q_mᵀt`.
@@ -46,12 +47,12 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// The empty basis for target `t`.
-    pub fn new(t: &[f64]) -> Self {
+    /// The empty basis for target `t`, with room for `max_vectors` vectors.
+    pub fn new(t: &[f64], max_vectors: usize) -> Self {
         let q = t.len();
         Self {
             q,
-            vecs: Vec::new(),
+            vecs: PagedVec::with_capacity(max_vectors.saturating_mul(q)),
             r: Vec::new(),
             beta: Vec::new(),
             gamma: Vec::new(),

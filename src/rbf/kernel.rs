@@ -24,6 +24,8 @@
 
 use multiversion::multiversion;
 
+use super::pages::PagedVec;
+
 /// Compiles each wrapped function for AVX-512 (the Ice Lake / Zen 4 set) and AVX2 as
 /// well as for baseline x86-64, the copy chosen at run time (see the module docs): the
 /// kernels here, and the per-step product that inlines [`dots_and_axpy`].
@@ -57,15 +59,16 @@ pub fn dist2(x: [f64; 2], c: [f64; 2]) -> f64 {
     d0 * d0 + d1 * d1
 }
 
-/// The symmetric kernel matrix `A[i][j] = exp(−b²‖x_i − x_j‖²)`, row-major `Q×Q`.
+/// The symmetric kernel matrix `A[i][j] = exp(−b²‖x_i − x_j‖²)`, row-major `Q×Q`
+/// (in huge pages when large: the [`pages`](super::pages) module).
 ///
 /// Column `j` is candidate neuron `j`'s output over the training inputs; since the
 /// candidates are the training inputs themselves the matrix is symmetric, and the
 /// upper triangle is mirrored so that it is so bitwise.
-pub fn kernel_matrix(x: &[[f64; 2]], b: f64) -> Vec<f64> {
+pub fn kernel_matrix(x: &[[f64; 2]], b: f64) -> PagedVec<f64> {
     let q = x.len();
     let b2 = b * b;
-    let mut a = vec![0.0; q * q];
+    let mut a = PagedVec::zeroed(q * q);
     for (i, row) in a.chunks_exact_mut(q.max(1)).enumerate() {
         row[i] = 1.0;
         for (j, v) in row.iter_mut().enumerate().skip(i + 1) {

@@ -11,6 +11,7 @@ mod error;
 pub mod kernel;
 pub mod min_norm;
 mod model;
+mod pages;
 mod params;
 mod product;
 pub mod scaling;

@@ -37,6 +37,7 @@
 //! fits, are bitwise reproducible.
 
 use super::kernel::{TILE, dots_and_axpy, per_cpu};
+use super::pages::PagedVec;
 use multiversion::multiversion;
 
 /// Rows per block.
@@ -106,9 +107,9 @@ pub struct Packed {
     blocks: Vec<Block>,
     runs: Vec<Run>,
     /// The double-precision runs and the diagonal squares.
-    values: Vec<f64>,
+    values: PagedVec<f64>,
     /// The single-precision runs.
-    singles: Vec<f32>,
+    singles: PagedVec<f32>,
     /// `q` and `z` in the packed order.
     v: Vec<f64>,
     z: Vec<f64>,
@@ -141,8 +142,8 @@ impl Packed {
         let full: usize = block_rows(q)
             .map(|(start, rows)| rows * (start + rows))
             .sum();
-        let mut values = Vec::with_capacity(full);
-        let mut singles = Vec::new();
+        let mut values = PagedVec::with_capacity(full);
+        let mut singles = PagedVec::with_capacity(if narrow { full } else { 0 });
         let mut needed = Vec::with_capacity(q);
         let mut small = Vec::with_capacity(q);
         for (start, rows) in block_rows(q) {
@@ -193,8 +194,6 @@ impl Packed {
                 diagonal,
             });
         }
-        values.shrink_to_fit();
-        singles.shrink_to_fit();
         Self {
             order,
             blocks,
@@ -340,8 +339,8 @@ fn run_product<T: Copy + Into<f64>>(
 /// Append the entries of `rows` at columns `cols` tiled for [`dots_and_axpy`] (each
 /// full tile of columns, row after row, then the rows' last columns, row after row),
 /// converted by `convert`; returns where they start.
-fn pack_tiled<T>(
-    out: &mut Vec<T>,
+fn pack_tiled<T: bytemuck::Pod>(
+    out: &mut PagedVec<T>,
     cols: &[usize],
     rows: &[&[f64]],
     convert: impl Fn(f64) -> T,

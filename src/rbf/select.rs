@@ -44,6 +44,7 @@
 
 use super::basis::{Basis, Column};
 use super::kernel::{dot, kernel_matrix};
+use super::pages::PagedVec;
 use super::product::{Packed, SKIPPED_ERROR};
 
 /// A candidate whose remaining squared norm `‖g_j'‖²` (computed explicitly) is at most
@@ -91,7 +92,7 @@ pub struct Pick {
 pub struct Candidates {
     q: usize,
     /// The kernel matrix, row-major `Q×Q`, bitwise symmetric.
-    a: Vec<f64>,
+    a: PagedVec<f64>,
     /// Its lower triangle, packed for the per-step product.
     packed: Packed,
     /// Live candidates (not chosen, not dependent), ascending.
@@ -117,7 +118,7 @@ pub struct Candidates {
     /// Original `‖g_j‖²`, by training index.
     norm2_0: Vec<f64>,
     /// `z` of step `m` at `[m·Q + j]`: `q_mᵀg_j` (valid for `j` live at step `m`).
-    z_history: Vec<f64>,
+    z_history: PagedVec<f64>,
     z: Vec<f64>,
     /// Untrusted candidates that could be the next pick: (optimistic score, index).
     doubtful: Vec<(f64, usize)>,
@@ -128,8 +129,9 @@ pub struct Candidates {
 }
 
 impl Candidates {
-    /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`.
-    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64]) -> Self {
+    /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`,
+    /// for a selection of at most `max_neurons`.
+    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64], max_neurons: usize) -> Self {
         let q = d.len();
         debug_assert_eq!(x.len(), q);
         let a = kernel_matrix(x, b);
@@ -157,7 +159,7 @@ impl Candidates {
             norm2_0: norm2.clone(),
             num,
             norm2,
-            z_history: Vec::new(),
+            z_history: PagedVec::with_capacity(max_neurons.saturating_mul(q)),
             z: vec![0.0; q],
             doubtful: Vec::new(),
             dd: dot(d, d),
@@ -189,7 +191,8 @@ impl Candidates {
     /// `q_mᵀg_j` for `m = 0..k`, from the stored products (`j` was live throughout).
     pub fn coefficients(&self, j: usize, k: usize, out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..k).map(|m| self.z_history[m * self.q + j]));
+        let history = &self.z_history[..];
+        out.extend((0..k).map(|m| history[m * self.q + j]));
     }
 
     /// The original squared norm `‖g_j‖²`.

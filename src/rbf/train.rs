@@ -98,8 +98,8 @@ pub fn newrb_path(
     let q = t.len();
     let mean = t.iter().sum::<f64>() / q as f64;
     let mut mse_history = vec![t.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / q as f64];
-    let mut candidates = Candidates::new(x, b, t);
-    let mut basis = Basis::new(t);
+    let mut candidates = Candidates::new(x, b, t, mn);
+    let mut basis = Basis::new(t, mn);
     let mut picked = Vec::with_capacity(mn);
     let mut any_dependent = false;
     let mut h = Vec::new();
