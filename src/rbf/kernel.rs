@@ -317,6 +317,15 @@ mod tests {
         (tiles, tail)
     }
 
+    /// `y`, which started as `y_i = i`, is bitwise `i + Σ_k rows[k][i]·s[k]` (the
+    /// terms summed from zero, in row order).
+    fn assert_update(y: &[f64], rows: &[Vec<f64>], s: [f64; 8], what: &str) {
+        for (i, yi) in y.iter().enumerate() {
+            let terms = (0..8).fold(0.0, |t, k| t + rows[k][i] * s[k]);
+            assert_eq!(yi.to_bits(), (i as f64 + terms).to_bits(), "{what}, {i}");
+        }
+    }
+
     #[test]
     fn the_block_kernels_give_bitwise_the_one_row_results() {
         // Each of a block's products is exactly `dot` of its row; the update adds each
@@ -338,14 +347,7 @@ mod tests {
             let mut y: Vec<f64> = (0..n).map(|i| i as f64).collect();
             let d = dots_and_axpy(&tiles, &tail, &x, s, &mut y);
             assert_eq!(d.map(f64::to_bits), each_dot, "dots_and_axpy, n {n}");
-            for (i, yi) in y.iter().enumerate() {
-                let terms = (0..8).fold(0.0, |t, k| t + rows[k][i] * s[k]);
-                assert_eq!(
-                    yi.to_bits(),
-                    (i as f64 + terms).to_bits(),
-                    "axpy, n {n}, {i}"
-                );
-            }
+            assert_update(&y, &rows, s, &format!("axpy, n {n}"));
             // Single-precision storage gives the results of the widened rows.
             let narrow: Vec<Vec<f32>> = rows
                 .iter()
@@ -365,14 +367,7 @@ mod tests {
                     "f32, n {n}"
                 );
             }
-            for (i, yi) in y32.iter().enumerate() {
-                let terms = (0..8).fold(0.0, |t, k| t + widened[k][i] * s[k]);
-                assert_eq!(
-                    yi.to_bits(),
-                    (i as f64 + terms).to_bits(),
-                    "f32 axpy, n {n}"
-                );
-            }
+            assert_update(&y32, &widened, s, &format!("f32 axpy, n {n}"));
             // A block of one row, as the triangle's last rows are.
             let (tiles, tail) = tiled([r[2]]);
             let mut y1 = vec![0.5; n];

@@ -8,10 +8,9 @@
 //! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
 //! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
 //! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
-//! `‖g_j‖ ≥ 1`). When the triangle is too large for a core's cache
-//! ([`NARROW_FROM_ENTRIES`]), the kept entries of at most `2²⁴·τ` are stored in single
-//! precision ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and
-//! it halves their bytes. Each entry of the triangle is stored once and serves both of its
+//! `‖g_j‖ ≥ 1`). When the triangle is large ([`NARROW_FROM_ENTRIES`]), the kept
+//! entries of at most `2²⁴·τ` are stored in single precision ([`SINGLE_RANGE`]):
+//! rounding one to `f32` moves it by at most `τ` too, and it halves their bytes. Each entry of the triangle is stored once and serves both of its
 //! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
 //! entrywise, and the bound above holds as it is.
 //!
