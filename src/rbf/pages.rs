@@ -39,15 +39,20 @@ impl<T: Pod> PagedVec<T> {
     /// An empty array with room for `capacity` elements. Growing past that is allowed
     /// (the elements then move to an ordinary vector), but the capacity should be
     /// an upper bound.
+    ///
+    /// A map only reserves address space; its pages are committed as they are
+    /// written. If a large map cannot be made, the ordinary vector that takes its
+    /// place grows as needed rather than reserving the whole capacity.
     pub fn with_capacity(capacity: usize) -> Self {
-        match map::<T>(capacity) {
-            Some(map) => Self {
-                storage: Storage::Map { map, len: 0 },
-            },
-            None => Self {
-                storage: Storage::Heap(Vec::with_capacity(capacity)),
-            },
-        }
+        let storage = if is_large::<T>(capacity) {
+            match map::<T>(capacity) {
+                Some(map) => Storage::Map { map, len: 0 },
+                None => Storage::Heap(Vec::new()),
+            }
+        } else {
+            Storage::Heap(Vec::with_capacity(capacity))
+        };
+        Self { storage }
     }
 
     /// `len` zeroed elements (an anonymous map is zero-filled).
@@ -103,13 +108,19 @@ impl<T: Pod> PagedVec<T> {
     }
 }
 
+/// Whether `len` elements of `T` are worth a map ([`MAP_FROM_BYTES`]).
+fn is_large<T>(len: usize) -> bool {
+    len.checked_mul(std::mem::size_of::<T>())
+        .is_none_or(|bytes| bytes >= MAP_FROM_BYTES)
+}
+
 /// A zero-filled map for `len` elements of `T`, advised for huge pages; `None` when it
 /// is too small to be worth one, or cannot be made.
 fn map<T: Pod>(len: usize) -> Option<MmapMut> {
-    let bytes = len.checked_mul(std::mem::size_of::<T>())?;
-    if bytes < MAP_FROM_BYTES {
+    if !is_large::<T>(len) {
         return None;
     }
+    let bytes = len.checked_mul(std::mem::size_of::<T>())?;
     let map = MmapOptions::new().len(bytes).map_anon().ok()?;
     // The elements are read as `T`: the map must be aligned for them (it is page
     // aligned) and hold a whole number of them.
@@ -192,6 +203,16 @@ mod tests {
         assert_eq!(v.len(), BIG + 5);
         assert!(v[..BIG].iter().enumerate().all(|(i, &x)| x == i as f64));
         assert_eq!(&v[BIG..], &[0.0, -1.0, -2.0, -3.0, -4.0]);
+    }
+
+    #[test]
+    fn a_capacity_that_cannot_be_mapped_gives_a_vector_that_grows() {
+        // Far more address space than any machine has: the map fails, and nothing
+        // of that size is reserved instead.
+        let mut v = PagedVec::<f64>::with_capacity(usize::MAX / 16);
+        assert!(!v.is_mapped());
+        v.extend_from_slice(&[1.0, 2.0, 3.0]);
+        assert_eq!(&v[..], &[1.0, 2.0, 3.0]);
     }
 
     #[test]
