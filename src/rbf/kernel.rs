@@ -60,7 +60,7 @@ pub fn dist2(x: [f64; 2], c: [f64; 2]) -> f64 {
 }
 
 /// The symmetric kernel matrix `A[i][j] = exp(−b²‖x_i − x_j‖²)`, row-major `Q×Q`
-/// (in huge pages when large: the [`pages`](super::pages) module).
+/// (in huge pages when large: the `pages` module).
 ///
 /// Column `j` is candidate neuron `j`'s output over the training inputs; since the
 /// candidates are the training inputs themselves the matrix is symmetric, and the

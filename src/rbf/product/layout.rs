@@ -1,0 +1,135 @@
+//! Where the packed triangle's entries go: the strip order of the inputs, the blocks
+//! of rows, the runs of kept columns, their split by precision, and the tiled layout
+//! within a run (see the [`product`](super) module docs).
+
+use super::ROWS;
+use crate::rbf::kernel::TILE;
+use crate::rbf::pages::PagedVec;
+
+/// A stretch of a run whose every column is within [`SINGLE_RANGE`](super::SINGLE_RANGE) is stored in single
+/// precision only when it is at least this many columns long, so runs are not cut
+/// into slivers.
+pub(super) const SINGLE_MIN: usize = TILE;
+
+/// Gaps of at most this many skippable columns inside a run are kept, so runs stay
+/// long.
+pub(super) const BRIDGE: usize = 8;
+
+/// Strips per skip distance (see the module docs).
+pub(super) const STRIPS_PER_REACH: f64 = 6.0;
+
+/// Append the entries of `rows` at columns `cols` tiled for [`dots_and_axpy`](crate::rbf::kernel::dots_and_axpy) (each
+/// full tile of columns, row after row, then the rows' last columns, row after row),
+/// converted by `convert`; returns where they start.
+pub(super) fn pack_tiled<T: bytemuck::Pod>(
+    out: &mut PagedVec<T>,
+    cols: &[usize],
+    rows: &[&[f64]],
+    convert: impl Fn(f64) -> T,
+) -> usize {
+    let offset = out.len();
+    let (tiles, tail) = cols.as_chunks::<TILE>();
+    for tile in tiles {
+        for r in rows {
+            out.extend(tile.iter().map(|&c| convert(r[c])));
+        }
+    }
+    for r in rows {
+        out.extend(tail.iter().map(|&c| convert(r[c])));
+    }
+    offset
+}
+
+/// A run's columns split by precision, `(start, len, single)` in order: stretches of
+/// at least [`SINGLE_MIN`] columns that may be single precision (`small`) are, the
+/// rest is double precision.
+pub(super) fn precision_runs(small: &[bool]) -> Vec<(usize, usize, bool)> {
+    let mut out: Vec<(usize, usize, bool)> = Vec::new();
+    let mut push = |start: usize, len: usize, single: bool| match out.last_mut() {
+        Some((_, l, s)) if *s == single => *l += len,
+        _ if len > 0 => out.push((start, len, single)),
+        _ => {}
+    };
+    let mut c = 0;
+    while c < small.len() {
+        let end = small[c..]
+            .iter()
+            .position(|&s| s != small[c])
+            .map_or(small.len(), |p| c + p);
+        push(c, end - c, small[c] && end - c >= SINGLE_MIN);
+        c = end;
+    }
+    out
+}
+
+/// The blocks of a `q`-row triangle, `(first row, rows)`: [`ROWS`] rows each, then
+/// single rows for the remainder.
+pub(super) fn block_rows(q: usize) -> impl Iterator<Item = (usize, usize)> {
+    let full = q / ROWS * ROWS;
+    (0..full)
+        .step_by(ROWS)
+        .map(|start| (start, ROWS))
+        .chain((full..q).map(|start| (start, 1)))
+}
+
+/// Training indices in strip order: strips of the first coordinate a sixth of the
+/// distance at which an entry falls below `threshold` wide, then the second
+/// coordinate, then the index (so the order is total and fixed by the inputs).
+pub(super) fn strip_order(x: &[[f64; 2]], b: f64, threshold: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    let lo = x.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+    let hi = x.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+    // exp(−b²r²) = threshold at r = sqrt(−ln threshold)/b.
+    let reach = (-threshold.ln()).sqrt() / b;
+    let width = reach / STRIPS_PER_REACH;
+    let strips = (hi - lo) / width;
+    // One strip when the inputs fit in one, or the width is not usable.
+    let strip = |p: &[f64; 2]| -> u64 {
+        if strips.is_finite() && strips >= 1.0 && strips < x.len() as f64 {
+            ((p[0] - lo) / width) as u64
+        } else {
+            0
+        }
+    };
+    order.sort_by(|&i, &j| {
+        strip(&x[i])
+            .cmp(&strip(&x[j]))
+            .then(x[i][1].total_cmp(&x[j][1]))
+            .then(i.cmp(&j))
+    });
+    order
+}
+
+/// Runs `(start, len)` of `true` in `needed`, gaps of at most [`BRIDGE`] bridged.
+pub(super) fn kept_runs(needed: &[bool]) -> Vec<(usize, usize)> {
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for (c, _) in needed.iter().enumerate().filter(|(_, n)| **n) {
+        match runs.last_mut() {
+            Some((s, len)) if c - (*s + *len) <= BRIDGE => *len = c + 1 - *s,
+            _ => runs.push((c, 1)),
+        }
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_long_stretches_of_small_columns_become_single_precision() {
+        let pattern = |spec: &[(bool, usize)]| -> Vec<bool> {
+            spec.iter()
+                .flat_map(|&(s, n)| std::iter::repeat_n(s, n))
+                .collect()
+        };
+        let small = pattern(&[(true, 20), (false, 3), (true, 5), (false, 2), (true, 16)]);
+        assert_eq!(
+            precision_runs(&small),
+            vec![(0, 20, true), (20, 10, false), (30, 16, true)]
+        );
+        let short = pattern(&[(false, 4), (true, SINGLE_MIN - 1), (false, 1)]);
+        assert_eq!(precision_runs(&short), vec![(0, SINGLE_MIN + 4, false)]);
+        assert_eq!(precision_runs(&[]), vec![]);
+    }
+}

@@ -1,0 +1,330 @@
+//! The selection's one large product per step, `z = A·q`, with the kernel matrix
+//! stored for it: lower triangle only, training inputs in a spatial order, and the
+//! negligible entries left out.
+//!
+//! A Gaussian kernel entry falls below any fixed level a few spreads away from the
+//! centre, so at the spreads where selections run to hundreds of neurons most of `A`
+//! is numerically zero. Entries below `τ = ε/(2·√Q)` ([`threshold`]) are skipped:
+//! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
+//! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
+//! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
+//! `‖g_j‖ ≥ 1`). When the triangle is large ([`NARROW_FROM_ENTRIES`]), the kept
+//! entries of at most `2²⁴·τ` are stored in single precision ([`SINGLE_RANGE`]):
+//! rounding one to `f32` moves it by at most `τ` too, and it halves their bytes. Each entry of the triangle is stored once and serves both of its
+//! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
+//! entrywise, and the bound above holds as it is.
+//!
+//! For the kept entries to be contiguous the inputs are ordered in strips: by strip
+//! of the first coordinate (width a sixth of the distance beyond which entries are
+//! skipped), then by the second coordinate. Rows go in blocks of [`ROWS`]; for each
+//! block the columns left of it where any of its rows has an entry of at least `τ`
+//! form a few long runs (one per nearby strip), and the block's rows are packed run
+//! by run. Within a run they are tiled ([`dots_and_axpy`]): eight columns of the first
+//! row, the same eight of the second, and so on, so a run is one contiguous stream
+//! rather than eight short ones, and a product streams one compact array at the
+//! memory's full speed. A run's stretches whose every column may be single precision
+//! (its two ends, mostly) are runs of their own in the single-precision array. At
+//! wide spreads nothing is skipped or narrowed and this is the plain lower-triangle
+//! product in another order.
+//!
+//! The bytes matter more than their count suggests: the product shares the cache
+//! with the basis vectors that each step reads twice, and at 3,000 points neither
+//! fits next to the other. Narrowing the small entries takes the triangle of the
+//! 3,000-point benchmark from 13.6 to 11.5 MB.
+//!
+//! The order of every operation is fixed by the inputs alone, so products, and so
+//! fits, are bitwise reproducible.
+
+use super::kernel::{TILE, dots_and_axpy, per_cpu};
+use super::pages::PagedVec;
+use layout::{block_rows, kept_runs, pack_tiled, precision_runs, strip_order};
+use multiversion::multiversion;
+
+mod layout;
+
+/// Rows per block.
+pub const ROWS: usize = 8;
+
+/// The most the skipped entries change a product with a unit vector: `ε/2`.
+pub const SKIPPED_ERROR: f64 = f64::EPSILON / 2.0;
+
+/// The level below which the entries of a `Q×Q` kernel matrix are skipped,
+/// `τ = ε/(2·√Q)`, so that `τ·√Q` is [`SKIPPED_ERROR`].
+pub fn threshold(q: usize) -> f64 {
+    SKIPPED_ERROR / (q.max(1) as f64).sqrt()
+}
+
+/// Entries of at most `τ` times this, `2²⁴`, are stored in single precision: rounding
+/// one to `f32` (relative error at most `2⁻²⁴`) moves it by at most `τ`, no more than
+/// skipping an entry below `τ` does.
+pub const SINGLE_RANGE: f64 = 16_777_216.0;
+
+/// Entries are narrowed only when the lower triangle has more than this many (8 MiB
+/// of `f64`, from 1,449 training points on). A smaller triangle shares the cache with
+/// the basis without crowding it out; the product is then not limited by its bytes,
+/// and the extra runs cost more than the narrowing saves. At spread 0.1, narrowed fits
+/// of 135 and 1,000 points took about 12 % and 3–13 % longer; of 3,000 points, 2–27 %
+/// less (the benchmarks, measured in alternation with the unnarrowed build).
+pub const NARROW_FROM_ENTRIES: usize = 1 << 20;
+
+/// A run of kept columns of one block: `len` columns from `col` (in the packed
+/// order), the block's rows stored tiled from `offset` in [`Packed`]'s `values`, or
+/// in its `singles` when `single`.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    col: usize,
+    len: usize,
+    offset: usize,
+    single: bool,
+}
+
+/// A block of rows `start..start + rows` and its runs `runs[first..last]`; its own
+/// square of `A` is at `diagonal`, `rows × rows` row-major, of which the product reads
+/// the lower triangle (diagonal included).
+#[derive(Clone, Copy, Debug)]
+struct Block {
+    start: usize,
+    rows: usize,
+    first: usize,
+    last: usize,
+    diagonal: usize,
+}
+
+/// `A`'s lower triangle, packed for [`Packed::product`].
+pub struct Packed {
+    /// Packed position → training index.
+    order: Vec<usize>,
+    blocks: Vec<Block>,
+    runs: Vec<Run>,
+    /// The double-precision runs and the diagonal squares.
+    values: PagedVec<f64>,
+    /// The single-precision runs.
+    singles: PagedVec<f32>,
+    /// `q` and `z` in the packed order.
+    v: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Packed {
+    /// Pack the symmetric `Q×Q` kernel matrix `a` (row-major) of inputs `x` with
+    /// shared bias `b`.
+    pub fn new(a: &[f64], x: &[[f64; 2]], b: f64) -> Self {
+        let q = x.len();
+        Self::with_narrowing(a, x, b, q * (q + 1) / 2 > NARROW_FROM_ENTRIES)
+    }
+
+    /// [`Packed::new`], with the small entries stored in single precision or not.
+    fn with_narrowing(a: &[f64], x: &[[f64; 2]], b: f64, narrow: bool) -> Self {
+        let q = x.len();
+        debug_assert_eq!(a.len(), q * q);
+        let threshold = threshold(q);
+        // Not narrowed: no entry is below a negative level.
+        let single_level = if narrow {
+            threshold * SINGLE_RANGE
+        } else {
+            -1.0
+        };
+        let order = strip_order(x, b, threshold);
+        let mut blocks = Vec::new();
+        let mut runs = Vec::new();
+        // Room for every entry a block could keep (reserved, not touched), so the
+        // packing never copies what it has packed.
+        let full: usize = block_rows(q)
+            .map(|(start, rows)| rows * (start + rows))
+            .sum();
+        let mut values = PagedVec::with_capacity(full);
+        let mut singles = PagedVec::with_capacity(if narrow { full } else { 0 });
+        let mut needed = Vec::with_capacity(q);
+        let mut small = Vec::with_capacity(q);
+        for (start, rows) in block_rows(q) {
+            // The block's rows of `A`, by training index.
+            let row: Vec<&[f64]> = order[start..start + rows]
+                .iter()
+                .map(|&i| &a[i * q..(i + 1) * q])
+                .collect();
+            needed.clear();
+            needed.extend(
+                order[..start]
+                    .iter()
+                    .map(|&c| row.iter().any(|r| r[c] >= threshold)),
+            );
+            let first = runs.len();
+            for (col, len) in kept_runs(&needed) {
+                small.clear();
+                small.extend(
+                    order[col..col + len]
+                        .iter()
+                        .map(|&c| row.iter().all(|r| r[c] <= single_level)),
+                );
+                for (start, len, single) in precision_runs(&small) {
+                    let col = col + start;
+                    let cols = &order[col..col + len];
+                    let offset = if single {
+                        pack_tiled(&mut singles, cols, &row, |a| a as f32)
+                    } else {
+                        pack_tiled(&mut values, cols, &row, |a| a)
+                    };
+                    runs.push(Run {
+                        col,
+                        len,
+                        offset,
+                        single,
+                    });
+                }
+            }
+            let diagonal = values.len();
+            for r in &row {
+                values.extend(order[start..start + rows].iter().map(|&c| r[c]));
+            }
+            blocks.push(Block {
+                start,
+                rows,
+                first,
+                last: runs.len(),
+                diagonal,
+            });
+        }
+        Self {
+            order,
+            blocks,
+            runs,
+            values,
+            singles,
+            v: vec![0.0; q],
+            z: vec![0.0; q],
+        }
+    }
+
+    /// Fraction of the lower triangle left of the diagonal blocks that is stored.
+    #[cfg(test)]
+    pub fn density(&self) -> f64 {
+        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
+        let left: usize = self.blocks.iter().map(|b| b.start * b.rows).sum();
+        if left == 0 {
+            return 1.0;
+        }
+        (self.values.len() + self.singles.len() - diagonal) as f64 / left as f64
+    }
+
+    /// Fraction of the stored entries left of the diagonal blocks that are single
+    /// precision.
+    #[cfg(test)]
+    pub fn single_fraction(&self) -> f64 {
+        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
+        let stored = self.values.len() + self.singles.len() - diagonal;
+        if stored == 0 {
+            return 0.0;
+        }
+        self.singles.len() as f64 / stored as f64
+    }
+
+    /// `z = Ã·v` by training index, `Ã` the kept part of `A` (see the module docs).
+    pub fn product(&mut self, v: &[f64], z: &mut [f64]) {
+        let q = self.order.len();
+        debug_assert!(v.len() == q && z.len() >= q);
+        for (p, &i) in self.v.iter_mut().zip(&self.order) {
+            *p = v[i];
+        }
+        let stored = Stored {
+            values: &self.values,
+            singles: &self.singles,
+        };
+        blocks_product(&self.blocks, &self.runs, stored, &self.v, &mut self.z);
+        for (&p, &i) in self.z.iter().zip(&self.order) {
+            z[i] = p;
+        }
+    }
+}
+
+/// The stored entries, for the per-CPU product.
+#[derive(Clone, Copy)]
+struct Stored<'a> {
+    values: &'a [f64],
+    singles: &'a [f32],
+}
+
+per_cpu! {
+    /// The product over the blocks, in the packed order: `z = Ã·v`, for
+    /// [`Packed::product`]; compiled for each CPU as a whole, so that a run costs no
+    /// dispatch of its own.
+    fn blocks_product(blocks: &[Block], runs: &[Run], stored: Stored<'_>, v: &[f64], z: &mut [f64]) {
+        blocks_product_body(blocks, runs, stored, v, z)
+    }
+}
+
+#[inline(always)]
+fn blocks_product_body(
+    blocks: &[Block],
+    runs: &[Run],
+    stored: Stored<'_>,
+    v: &[f64],
+    z: &mut [f64],
+) {
+    for block in blocks {
+        let (i0, n) = (block.start, block.rows);
+        let mut acc = [0.0; ROWS];
+        for run in &runs[block.first..block.last] {
+            let cols = run.col..run.col + run.len;
+            let d = if run.single {
+                run_product(
+                    &stored.singles[run.offset..],
+                    n,
+                    &v[i0..i0 + n],
+                    &v[cols.clone()],
+                    &mut z[cols],
+                )
+            } else {
+                run_product(
+                    &stored.values[run.offset..],
+                    n,
+                    &v[i0..i0 + n],
+                    &v[cols.clone()],
+                    &mut z[cols],
+                )
+            };
+            for (a, d) in acc.iter_mut().zip(d) {
+                *a += d;
+            }
+        }
+        let diag = &stored.values[block.diagonal..block.diagonal + n * n];
+        for l in 0..n {
+            let i = i0 + l;
+            for c in 0..l {
+                let aic = diag[l * n + c];
+                acc[l] += aic * v[i0 + c];
+                acc[c] += aic * v[i];
+            }
+            acc[l] += diag[l * n + l] * v[i];
+        }
+        z[i0..i0 + n].copy_from_slice(&acc[..n]);
+    }
+}
+
+/// One run of a block of `n` rows ([`ROWS`] or 1) stored tiled from the start of
+/// `stored`: the rows' products with `x` (the first `n` of the result), and
+/// `y ← y + Σ_k s_k·r_k`.
+#[inline(always)]
+fn run_product<T: Copy + Into<f64>>(
+    stored: &[T],
+    n: usize,
+    s: &[f64],
+    x: &[f64],
+    y: &mut [f64],
+) -> [f64; ROWS] {
+    let len = x.len();
+    let stored = &stored[..n * len];
+    let (tiles, tail) = stored.split_at(n * (len / TILE * TILE));
+    let (tiles, _) = tiles.as_chunks::<TILE>();
+    if n == ROWS {
+        let s: [f64; ROWS] = std::array::from_fn(|l| s[l]);
+        dots_and_axpy(tiles, tail, x, s, y)
+    } else {
+        let [d] = dots_and_axpy(tiles, tail, x, [s[0]], y);
+        let mut out = [0.0; ROWS];
+        out[0] = d;
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests;
