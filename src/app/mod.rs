@@ -2,7 +2,8 @@
 //!
 //! It holds no calibration logic: every number it shows comes from the library
 //! (import, points, calib, rbf). Work that can take longer than a frame runs on a
-//! background [`worker`] thread; panels push [`command`]s that are applied after layout.
+//! background [`worker`] thread; panels push commands (the `command` module), which are
+//! applied after layout.
 
 mod command;
 mod flow;

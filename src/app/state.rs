@@ -123,7 +123,7 @@ pub struct PersistedState {
 }
 
 impl PersistedState {
-    /// Put `path` at the top of the recent files (once), keeping at most [`MAX_RECENT`].
+    /// Put `path` at the top of the recent files (once), keeping at most `MAX_RECENT`.
     pub fn remember(&mut self, path: &Path) {
         self.recent_files.retain(|p| p != path);
         self.recent_files.insert(0, path.to_path_buf());

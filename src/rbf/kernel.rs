@@ -171,7 +171,7 @@ pub const TILE: usize = 8;
 /// the arithmetic is in `f64`, so the results are those of the widened rows.
 ///
 /// It has no CPU copies of its own: it is inlined into those of the product that
-/// calls it ([`Packed::product`](super::product::Packed::product)).
+/// calls it (`Packed::product`, in the `product` module).
 #[inline(always)]
 pub fn dots_and_axpy<T: Copy + Into<f64>, const N: usize>(
     tiles: &[[T; TILE]],
