@@ -6,9 +6,9 @@ use super::ROWS;
 use crate::rbf::kernel::TILE;
 use crate::rbf::pages::PagedVec;
 
-/// A stretch of a run whose every column is within [`SINGLE_RANGE`](super::SINGLE_RANGE) is stored in single
-/// precision only when it is at least this many columns long, so runs are not cut
-/// into slivers.
+/// A stretch of a run whose every column is within
+/// [`SINGLE_RANGE`](super::SINGLE_RANGE) is stored in single precision only when it is
+/// at least this many columns long, so runs are not cut into slivers.
 pub(super) const SINGLE_MIN: usize = TILE;
 
 /// Gaps of at most this many skippable columns inside a run are kept, so runs stay
@@ -18,9 +18,10 @@ pub(super) const BRIDGE: usize = 8;
 /// Strips per skip distance (see the module docs).
 pub(super) const STRIPS_PER_REACH: f64 = 6.0;
 
-/// Append the entries of `rows` at columns `cols` tiled for [`dots_and_axpy`](crate::rbf::kernel::dots_and_axpy) (each
-/// full tile of columns, row after row, then the rows' last columns, row after row),
-/// converted by `convert`; returns where they start.
+/// Append the entries of `rows` at columns `cols` tiled for
+/// [`dots_and_axpy`](crate::rbf::kernel::dots_and_axpy) (each full tile of columns, row
+/// after row, then the rows' last columns, row after row), converted by `convert`;
+/// returns where they start.
 pub(super) fn pack_tiled<T: bytemuck::Pod>(
     out: &mut PagedVec<T>,
     cols: &[usize],

@@ -6,11 +6,12 @@
 //! centre, so at the spreads where selections run to hundreds of neurons most of `A`
 //! is numerically zero. Entries below `τ = ε/(2·√Q)` ([`threshold`]) are skipped:
 //! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
-//! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of the rounding
-//! error the selection already allows a product of a kernel row (`2ε·‖g_j‖`,
-//! `‖g_j‖ ≥ 1`). When the triangle is large ([`NARROW_FROM_ENTRIES`]), the kept
-//! entries of at most `2²⁴·τ` are stored in single precision ([`SINGLE_RANGE`]):
-//! rounding one to `f32` moves it by at most `τ` too, and it halves their bytes. Each entry of the triangle is stored once and serves both of its
+//! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of
+//! the rounding error the selection already allows a product of a kernel row
+//! (`2ε·‖g_j‖`, `‖g_j‖ ≥ 1`). When the triangle is large ([`NARROW_FROM_ENTRIES`]),
+//! the kept entries of at most `2²⁴·τ` are stored in single precision
+//! ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and it halves
+//! their bytes. Each entry of the triangle is stored once and serves both of its
 //! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
 //! entrywise, and the bound above holds as it is.
 //!
@@ -60,7 +61,7 @@ pub fn threshold(q: usize) -> f64 {
 pub const SINGLE_RANGE: f64 = 16_777_216.0;
 
 /// Entries are narrowed only when the lower triangle has more than this many (8 MiB
-/// of `f64`, from 1,449 training points on). A smaller triangle shares the cache with
+/// of `f64`, from 1,448 training points on). A smaller triangle shares the cache with
 /// the basis without crowding it out; the product is then not limited by its bytes,
 /// and the extra runs cost more than the narrowing saves. At spread 0.1, narrowed fits
 /// of 135 and 1,000 points took about 12 % and 3–13 % longer; of 3,000 points, 2–27 %
@@ -195,27 +196,31 @@ impl Packed {
         }
     }
 
+    /// Entries stored left of the diagonal blocks (both precisions).
+    #[cfg(test)]
+    fn stored_left(&self) -> usize {
+        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
+        self.values.len() + self.singles.len() - diagonal
+    }
+
     /// Fraction of the lower triangle left of the diagonal blocks that is stored.
     #[cfg(test)]
     pub fn density(&self) -> f64 {
-        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
         let left: usize = self.blocks.iter().map(|b| b.start * b.rows).sum();
         if left == 0 {
             return 1.0;
         }
-        (self.values.len() + self.singles.len() - diagonal) as f64 / left as f64
+        self.stored_left() as f64 / left as f64
     }
 
     /// Fraction of the stored entries left of the diagonal blocks that are single
     /// precision.
     #[cfg(test)]
     pub fn single_fraction(&self) -> f64 {
-        let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
-        let stored = self.values.len() + self.singles.len() - diagonal;
-        if stored == 0 {
-            return 0.0;
+        match self.stored_left() {
+            0 => 0.0,
+            stored => self.singles.len() as f64 / stored as f64,
         }
-        self.singles.len() as f64 / stored as f64
     }
 
     /// `z = Ã·v` by training index, `Ã` the kept part of `A` (see the module docs).
