@@ -94,7 +94,8 @@ impl Basis {
             self.r.extend_from_slice(&coef);
             self.r.push(rkk);
             let start = self.vecs.len();
-            self.vecs.extend(work.iter().map(|w| w / rkk));
+            work.iter_mut().for_each(|w| *w /= rkk);
+            self.vecs.extend_from_slice(&work);
             let v = &self.vecs[start..];
             let beta = dot(v, &self.resid);
             sub_scaled(&mut self.resid, beta, v);

@@ -102,8 +102,16 @@ impl<T: Pod> PagedVec<T> {
         }
     }
 
-    /// Append a copy of `items`.
+    /// Append a copy of `items` (one block copy while the map has room).
     pub fn extend_from_slice(&mut self, items: &[T]) {
+        if let Storage::Map { map, len } = &mut self.storage {
+            let all: &mut [T] = bytemuck::cast_slice_mut(&mut map[..]);
+            if let Some(free) = all.get_mut(*len..*len + items.len()) {
+                free.copy_from_slice(items);
+                *len += items.len();
+                return;
+            }
+        }
         self.extend(items.iter().copied());
     }
 }
@@ -203,6 +211,15 @@ mod tests {
         assert_eq!(v.len(), BIG + 5);
         assert!(v[..BIG].iter().enumerate().all(|(i, &x)| x == i as f64));
         assert_eq!(&v[BIG..], &[0.0, -1.0, -2.0, -3.0, -4.0]);
+        // A slice that does not fit is appended whole, on the heap.
+        let mut w = PagedVec::<f64>::with_capacity(BIG);
+        w.extend_from_slice(&vec![2.5; BIG - 1]);
+        assert!(w.is_mapped());
+        w.extend_from_slice(&[1.0, 2.0, 3.0]);
+        assert!(!w.is_mapped());
+        assert_eq!(w.len(), BIG + 2);
+        assert!(w[..BIG - 1].iter().all(|&x| x == 2.5));
+        assert_eq!(&w[BIG - 1..], &[1.0, 2.0, 3.0]);
     }
 
     #[test]
