@@ -1,19 +1,14 @@
 //! Where the packed triangle's entries go: the strip order of the inputs, the blocks
-//! of rows, the runs of kept columns, their split by precision, and the tiled layout
-//! within a run (see the [`product`](super) module docs).
+//! of rows, the runs of kept tiles of columns, their split by precision, and the tiled
+//! layout within a run (see the [`product`](super) module docs).
 
 use super::ROWS;
 use crate::rbf::kernel::TILE;
 use crate::rbf::pages::PagedVec;
 
-/// A stretch of a run whose every column is within
-/// [`SINGLE_RANGE`](super::SINGLE_RANGE) is stored in single precision only when it is
-/// at least this many columns long, so runs are not cut into slivers.
-pub(super) const SINGLE_MIN: usize = TILE;
-
-/// Gaps of at most this many skippable columns inside a run are kept, so runs stay
-/// long.
-pub(super) const BRIDGE: usize = 8;
+/// Gaps of at most this many skippable tiles (of [`TILE`] columns) inside a run are
+/// kept, so runs stay long.
+pub(super) const BRIDGE: usize = 1;
 
 /// Strips per skip distance (see the module docs).
 pub(super) const STRIPS_PER_REACH: f64 = 6.0;
@@ -41,24 +36,15 @@ pub(super) fn pack_tiled<T: bytemuck::Pod>(
     offset
 }
 
-/// A run's columns split by precision, `(start, len, single)` in order: stretches of
-/// at least [`SINGLE_MIN`] columns that may be single precision (`small`) are, the
-/// rest is double precision.
+/// A run's tiles split by precision, `(start, len, single)` in order: each stretch of
+/// tiles that may all be single precision (`small`), and each stretch between them.
 pub(super) fn precision_runs(small: &[bool]) -> Vec<(usize, usize, bool)> {
     let mut out: Vec<(usize, usize, bool)> = Vec::new();
-    let mut push = |start: usize, len: usize, single: bool| match out.last_mut() {
-        Some((_, l, s)) if *s == single => *l += len,
-        _ if len > 0 => out.push((start, len, single)),
-        _ => {}
-    };
-    let mut c = 0;
-    while c < small.len() {
-        let end = small[c..]
-            .iter()
-            .position(|&s| s != small[c])
-            .map_or(small.len(), |p| c + p);
-        push(c, end - c, small[c] && end - c >= SINGLE_MIN);
-        c = end;
+    for (t, &single) in small.iter().enumerate() {
+        match out.last_mut() {
+            Some((_, len, s)) if *s == single => *len += 1,
+            _ => out.push((t, 1, single)),
+        }
     }
     out
 }
@@ -101,7 +87,8 @@ pub(super) fn strip_order(x: &[[f64; 2]], b: f64, threshold: f64) -> Vec<usize> 
     order
 }
 
-/// Runs `(start, len)` of `true` in `needed`, gaps of at most [`BRIDGE`] bridged.
+/// Runs `(start, len)` of kept tiles, `true` in `needed`, gaps of at most [`BRIDGE`]
+/// tiles bridged.
 pub(super) fn kept_runs(needed: &[bool]) -> Vec<(usize, usize)> {
     let mut runs: Vec<(usize, usize)> = Vec::new();
     for (c, _) in needed.iter().enumerate().filter(|(_, n)| **n) {
@@ -117,20 +104,35 @@ pub(super) fn kept_runs(needed: &[bool]) -> Vec<(usize, usize)> {
 mod tests {
     use super::*;
 
+    fn pattern(spec: &[(bool, usize)]) -> Vec<bool> {
+        spec.iter()
+            .flat_map(|&(s, n)| std::iter::repeat_n(s, n))
+            .collect()
+    }
+
     #[test]
-    fn only_long_stretches_of_small_columns_become_single_precision() {
-        let pattern = |spec: &[(bool, usize)]| -> Vec<bool> {
-            spec.iter()
-                .flat_map(|&(s, n)| std::iter::repeat_n(s, n))
-                .collect()
-        };
-        let small = pattern(&[(true, 20), (false, 3), (true, 5), (false, 2), (true, 16)]);
+    fn a_run_splits_into_its_stretches_of_single_and_double_precision_tiles() {
+        let small = pattern(&[(true, 3), (false, 2), (true, 1), (false, 4)]);
         assert_eq!(
             precision_runs(&small),
-            vec![(0, 20, true), (20, 10, false), (30, 16, true)]
+            vec![(0, 3, true), (3, 2, false), (5, 1, true), (6, 4, false)]
         );
-        let short = pattern(&[(false, 4), (true, SINGLE_MIN - 1), (false, 1)]);
-        assert_eq!(precision_runs(&short), vec![(0, SINGLE_MIN + 4, false)]);
+        assert_eq!(precision_runs(&[false; 5]), vec![(0, 5, false)]);
         assert_eq!(precision_runs(&[]), vec![]);
+    }
+
+    #[test]
+    fn kept_tiles_form_runs_across_gaps_of_one_tile() {
+        let needed = pattern(&[
+            (false, 2),
+            (true, 3),
+            (false, BRIDGE),
+            (true, 2),
+            (false, BRIDGE + 1),
+            (true, 1),
+        ]);
+        let second = 2 + 3 + BRIDGE + 2 + BRIDGE + 1;
+        assert_eq!(kept_runs(&needed), vec![(2, 3 + BRIDGE + 2), (second, 1)]);
+        assert_eq!(kept_runs(&[false; 4]), vec![]);
     }
 }

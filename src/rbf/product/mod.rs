@@ -17,21 +17,28 @@
 //!
 //! For the kept entries to be contiguous the inputs are ordered in strips: by strip
 //! of the first coordinate (width a sixth of the distance beyond which entries are
-//! skipped), then by the second coordinate. Rows go in blocks of [`ROWS`]; for each
-//! block the columns left of it where any of its rows has an entry of at least `τ`
-//! form a few long runs (one per nearby strip), and the block's rows are packed run
-//! by run. Within a run they are tiled ([`dots_and_axpy`]): eight columns of the first
-//! row, the same eight of the second, and so on, so a run is one contiguous stream
-//! rather than eight short ones, and a product streams one compact array at the
-//! memory's full speed. A run's stretches whose every column may be single precision
-//! (its two ends, mostly) are runs of their own in the single-precision array. At
-//! wide spreads nothing is skipped or narrowed and this is the plain lower-triangle
-//! product in another order.
+//! skipped), then by the second coordinate. Rows go in blocks of [`ROWS`], and the
+//! columns left of a block in tiles of [`TILE`], counted from the first column. A tile
+//! is kept when any of the block's entries in it is at least `τ`; the kept tiles form
+//! a few long runs (one per nearby strip), and the block's rows are packed run by run.
+//! Within a run they are tiled ([`dots_and_axpy`]): the eight columns of a tile in the
+//! first row, the same eight in the second, and so on, so a run is one contiguous
+//! stream rather than eight short ones, and a product streams one compact array at
+//! the memory's full speed. A run's stretches of tiles whose every entry may be single
+//! precision (its two ends, mostly) are runs of their own in the single-precision
+//! array. Whole tiles cost some entries that columns would not keep, but a block of
+//! [`ROWS`] rows then has no run with a remainder of columns, which the product would
+//! take one column at a time. In criterion rounds in alternation with the column
+//! layout, the 135-point fit was faster in 6 of 6 rounds, the 1,000-point fit in 9 of
+//! 10 (median 32.7 → 30.3 ms) and the 3,000-point fit in 10 of 15 (median 897 →
+//! 875 ms). At wide spreads nothing is skipped or narrowed and this is the plain
+//! lower-triangle product in another order.
 //!
 //! The bytes matter more than their count suggests: the product shares the cache
 //! with the basis vectors that each step reads twice, and at 3,000 points neither
 //! fits next to the other. Narrowing the small entries takes the triangle of the
-//! 3,000-point benchmark from 13.6 to 11.5 MB.
+//! 3,000-point benchmark from 14.5 to 12.3 MB (kept by columns rather than whole
+//! tiles, it was 13.6 and 11.5 MB).
 //!
 //! The order of every operation is fixed by the inputs alone, so products, and so
 //! fits, are bitwise reproducible.
@@ -143,23 +150,25 @@ impl Packed {
                 .iter()
                 .map(|&i| &a[i * q..(i + 1) * q])
                 .collect();
+            // Per tile of columns left of the block (the last one cut short at the
+            // block): whether any of its entries is kept, and whether all of them may
+            // be single precision.
             needed.clear();
-            needed.extend(
-                order[..start]
-                    .iter()
-                    .map(|&c| row.iter().any(|r| r[c] >= threshold)),
-            );
-            let first = runs.len();
-            for (col, len) in kept_runs(&needed) {
-                small.clear();
-                small.extend(
-                    order[col..col + len]
-                        .iter()
-                        .map(|&c| row.iter().all(|r| r[c] <= single_level)),
+            small.clear();
+            for c0 in (0..start).step_by(TILE) {
+                let cols = &order[c0..(c0 + TILE).min(start)];
+                needed.push(cols.iter().any(|&c| row.iter().any(|r| r[c] >= threshold)));
+                small.push(
+                    cols.iter()
+                        .all(|&c| row.iter().all(|r| r[c] <= single_level)),
                 );
-                for (start, len, single) in precision_runs(&small) {
-                    let col = col + start;
-                    let cols = &order[col..col + len];
+            }
+            let first = runs.len();
+            for (tile, tiles) in kept_runs(&needed) {
+                for (from, len, single) in precision_runs(&small[tile..tile + tiles]) {
+                    let col = (tile + from) * TILE;
+                    let end = ((tile + from + len) * TILE).min(start);
+                    let cols = &order[col..end];
                     let offset = if single {
                         pack_tiled(&mut singles, cols, &row, |a| a as f32)
                     } else {
@@ -167,7 +176,7 @@ impl Packed {
                     };
                     runs.push(Run {
                         col,
-                        len,
+                        len: end - col,
                         offset,
                         single,
                     });

@@ -197,3 +197,26 @@ fn every_entry_left_out_is_below_the_threshold() {
     }
     assert!(skipped > q * q / 4, "only {skipped} entries skipped");
 }
+
+#[test]
+fn the_runs_of_a_full_block_are_whole_tiles() {
+    // 203 rows: 25 blocks of eight, then three single rows, whose last tile is cut
+    // short at the row itself.
+    for (spread, narrow) in [(0.1, false), (0.1, true), (0.05, true), (2.0, false)] {
+        let x = points(203, 4);
+        let b = bias_from_spread(spread);
+        let packed = Packed::with_narrowing(&kernel_matrix(&x, b), &x, b, narrow);
+        for block in &packed.blocks {
+            for run in &packed.runs[block.first..block.last] {
+                let end = run.col + run.len;
+                assert_eq!(run.col % TILE, 0, "spread {spread}, block {}", block.start);
+                assert!(end <= block.start);
+                if block.rows == ROWS {
+                    assert_eq!(run.len % TILE, 0, "spread {spread}, block {}", block.start);
+                } else {
+                    assert!(end % TILE == 0 || end == block.start);
+                }
+            }
+        }
+    }
+}
