@@ -39,14 +39,14 @@ pub(super) fn pack_tiled<T: bytemuck::Pod>(
 /// A run's tiles split by precision, `(start, len, single)` in order: each stretch of
 /// tiles that may all be single precision (`small`), and each stretch between them.
 pub(super) fn precision_runs(small: &[bool]) -> Vec<(usize, usize, bool)> {
-    let mut out: Vec<(usize, usize, bool)> = Vec::new();
-    for (t, &single) in small.iter().enumerate() {
-        match out.last_mut() {
-            Some((_, len, s)) if *s == single => *len += 1,
-            _ => out.push((t, 1, single)),
-        }
-    }
-    out
+    let mut start = 0;
+    small
+        .chunk_by(|a, b| a == b)
+        .map(|stretch| {
+            start += stretch.len();
+            (start - stretch.len(), stretch.len(), stretch[0])
+        })
+        .collect()
 }
 
 /// The blocks of a `q`-row triangle, `(first row, rows)`: [`ROWS`] rows each, then

@@ -142,8 +142,9 @@ impl Packed {
             .sum();
         let mut values = PagedVec::with_capacity(full);
         let mut singles = PagedVec::with_capacity(if narrow { full } else { 0 });
-        let mut needed = Vec::with_capacity(q);
-        let mut small = Vec::with_capacity(q);
+        // Per tile of columns.
+        let mut needed = Vec::with_capacity(q.div_ceil(TILE));
+        let mut small = Vec::with_capacity(q.div_ceil(TILE));
         for (start, rows) in block_rows(q) {
             // The block's rows of `A`, by training index.
             let row: Vec<&[f64]> = order[start..start + rows]
