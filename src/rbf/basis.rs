@@ -142,22 +142,25 @@ impl Basis {
 
     /// One more projection pass: `c_m = q_mᵀy`, `y ← y − c_m q_m` for every basis vector
     /// (blocks of eight as in [`Basis::subtract`]), adding `c_m` to `coef[m]`.
+    ///
+    /// It runs from the newest vectors back to the first: the pass before went
+    /// forward, so the newest are the ones still in cache.
     pub fn reorthogonalise(&self, y: &mut [f64], coef: &mut [f64]) {
         let k = self.len();
         debug_assert!(coef.len() >= k);
         let full = k / BLOCK * BLOCK;
-        for m0 in (0..full).step_by(BLOCK) {
+        for (m, sum) in coef.iter_mut().enumerate().take(k).skip(full).rev() {
+            let c = dot(self.vector(m), y);
+            sub_scaled(y, c, self.vector(m));
+            *sum += c;
+        }
+        for m0 in (0..full).step_by(BLOCK).rev() {
             let xs: [&[f64]; BLOCK] = std::array::from_fn(|l| self.vector(m0 + l));
             let c = dots(xs, y);
             sub_combination(y, c, xs);
             for (sum, cl) in coef[m0..m0 + BLOCK].iter_mut().zip(c) {
                 *sum += cl;
             }
-        }
-        for (m, sum) in coef.iter_mut().enumerate().take(k).skip(full) {
-            let c = dot(self.vector(m), y);
-            sub_scaled(y, c, self.vector(m));
-            *sum += c;
         }
     }
 
