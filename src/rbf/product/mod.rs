@@ -152,17 +152,18 @@ impl Packed {
                 .map(|&i| &a[i * q..(i + 1) * q])
                 .collect();
             // Per tile of columns left of the block (the last one cut short at the
-            // block): whether any of its entries is kept, and whether all of them may
-            // be single precision.
+            // block), its largest entry says both whether any of its entries is kept
+            // and whether all of them may be single precision (entries are at least 0).
             needed.clear();
             small.clear();
             for c0 in (0..start).step_by(TILE) {
                 let cols = &order[c0..(c0 + TILE).min(start)];
-                needed.push(cols.iter().any(|&c| row.iter().any(|r| r[c] >= threshold)));
-                small.push(
-                    cols.iter()
-                        .all(|&c| row.iter().all(|r| r[c] <= single_level)),
-                );
+                let largest = cols
+                    .iter()
+                    .flat_map(|&c| row.iter().map(move |r| r[c]))
+                    .fold(0.0, f64::max);
+                needed.push(largest >= threshold);
+                small.push(largest <= single_level);
             }
             let first = runs.len();
             for (tile, tiles) in kept_runs(&needed) {
