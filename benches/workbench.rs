@@ -15,6 +15,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use fogcal::report::Setting;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fogcal::app::{PersistedState, Step, WorkbenchApp};
 
@@ -106,13 +107,18 @@ fn frames_while_tuning(c: &mut Criterion) {
 fn retrain(c: &mut Criterion) {
     let mut w = Window::new();
     w.app.show_step(Step::Results);
-    let base = w.app.model_settings();
+    let (spread, goal) = w.app.shown_spread_goal();
+    let base = fogcal::session::ModelSettings {
+        spread: Setting::Given(spread),
+        goal: Setting::Given(goal),
+        ..w.app.model_settings()
+    };
     let mut flip = false;
     c.bench_function("retrain_after_release", |b| {
         b.iter(|| {
             flip = !flip;
             let mut s = base;
-            s.spread = if flip { base.spread * 2.0 } else { base.spread };
+            s.spread = Setting::Given(if flip { spread * 2.0 } else { spread });
             w.app.set_model_settings(s, true);
             w.frame();
             while w.app.trained().is_none_or(|t| t.settings != s) {

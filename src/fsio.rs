@@ -7,7 +7,6 @@
 //! destination is an error unless the caller passes [`Overwrite::Allow`] (the CLI's
 //! `--force`).
 
-use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
@@ -55,6 +54,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8], overwrite: Overwrite) -> Result<(
 
 /// Like [`write_atomic`], but the content is produced by `fill`, which writes into a
 /// buffered writer on the temporary file (for large outputs such as simulated logs).
+///
+/// The temporary file has a unique name in the destination's folder (so that
+/// concurrent writers, threads or processes, never share one), and with
+/// [`Overwrite::Refuse`] it is moved into place by `tempfile`'s `persist_noclobber`
+/// (`renameat2(RENAME_NOREPLACE)` or a hard link where the system has them): a file
+/// that appears at the destination meanwhile is never replaced.
 pub fn write_atomic_with(
     path: &Path,
     overwrite: Overwrite,
@@ -73,29 +78,28 @@ pub fn write_atomic_with(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".to_owned());
-    let tmp = dir.join(format!(".{name}.fogcal-tmp-{}", std::process::id()));
-    let result = (|| {
-        let file = fs::File::create(&tmp)?;
-        let mut w = io::BufWriter::new(file);
-        fill(&mut w)?;
-        let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        Ok(())
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(io_err(e));
-    }
-    // Check again just before the rename: the destination may have appeared meanwhile.
-    if overwrite == Overwrite::Refuse && path.exists() {
-        let _ = fs::remove_file(&tmp);
-        return Err(WriteError::Exists {
-            path: path.to_path_buf(),
-        });
-    }
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        io_err(e)
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".fogcal-tmp")
+        .tempfile_in(&dir)
+        .map_err(io_err)?;
+    // On any error below, dropping `tmp` (or the error's file) removes the temporary.
+    let mut w = io::BufWriter::new(tmp);
+    fill(&mut w).map_err(io_err)?;
+    let tmp = w.into_inner().map_err(|e| io_err(e.into_error()))?;
+    tmp.as_file().sync_all().map_err(io_err)?;
+    let persisted = match overwrite {
+        Overwrite::Refuse => tmp.persist_noclobber(path),
+        Overwrite::Allow => tmp.persist(path),
+    };
+    persisted.map(drop).map_err(|e| {
+        if overwrite == Overwrite::Refuse && e.error.kind() == io::ErrorKind::AlreadyExists {
+            WriteError::Exists {
+                path: path.to_path_buf(),
+            }
+        } else {
+            io_err(e.error)
+        }
     })
 }
 
@@ -111,6 +115,8 @@ pub fn ensure_writable(path: &Path, overwrite: Overwrite) -> Result<(), WriteErr
 
 #[cfg(test)]
 mod tests {
+    use std::fs;
+
     use super::*;
 
     #[test]
@@ -133,6 +139,30 @@ mod tests {
         assert_eq!(fs::read(&p).unwrap(), b"new");
         let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_file_never_overwrite_each_other() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("model.json");
+        let results: Vec<Result<(), WriteError>> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..8u8)
+                .map(|i| {
+                    let p = &p;
+                    s.spawn(move || write_atomic(p, &[b'0' + i; 4096], Overwrite::Refuse))
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        let won = results.iter().filter(|r| r.is_ok()).count();
+        assert_eq!(won, 1, "exactly one writer may create the file");
+        assert!(results
+            .iter()
+            .filter_map(|r| r.as_ref().err())
+            .all(|e| matches!(e, WriteError::Exists { .. })));
+        let bytes = fs::read(&p).unwrap();
+        assert!(bytes.iter().all(|b| *b == bytes[0]), "one writer's bytes, whole");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary left");
     }
 
     #[test]

@@ -15,6 +15,8 @@
 //! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
 //! - [`report`]: fit, evaluate and compare (the paper's table), for CLI and workbench;
+//! - [`session`]: the session core — one calibration job's inputs, settings and
+//!   stages, the job file and batch runs, shared by the CLI and the workbench;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`model_file`]: the JSON model file (save, validated load, predictions);
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
@@ -31,6 +33,7 @@ pub mod poly;
 pub mod progress;
 pub mod rbf;
 pub mod report;
+pub mod session;
 pub mod sim;
 
 #[cfg(feature = "gui")]

@@ -7,7 +7,8 @@ use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
 use super::session::SourceSpec;
-use super::session::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
+use crate::points::PlateauOptions;
+use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::Role;
@@ -34,9 +35,9 @@ pub enum Command {
     /// Reload the bundled sample session.
     LoadSample,
     /// New plateau-detection settings: re-segment both runs.
-    SetPlateau(PlateauSettings),
+    SetPlateau(PlateauOptions),
     /// New source of K0/u0.
-    SetNominal(NominalChoice),
+    SetNominal(NominalSettings),
     /// New split settings.
     SetSplit(SplitSettings),
     /// Reopen a saved session file.

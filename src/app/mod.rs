@@ -25,7 +25,7 @@ pub use theme::ThemeChoice;
 pub use workbench::WorkbenchApp;
 
 /// Open the workbench window (blocks until it is closed).
-pub fn run() -> anyhow::Result<()> {
+pub fn run(job: Option<std::path::PathBuf>) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("fogcal workbench")
@@ -37,7 +37,13 @@ pub fn run() -> anyhow::Result<()> {
     eframe::run_native(
         "fogcal",
         options,
-        Box::new(|cc| Ok(Box::new(WorkbenchApp::new(cc)))),
+        Box::new(move |cc| {
+            let mut app = WorkbenchApp::new(cc);
+            if let Some(path) = &job {
+                app.open_job(path);
+            }
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("cannot open the workbench window: {e}"))
 }

@@ -10,7 +10,6 @@ use super::flow::data::DataState;
 use super::flow::dialog::{DialogJob, Purpose};
 use super::flow::export::{Artifact, ExportState};
 use super::flow::model::ModelState;
-use super::flow::points::PointsState;
 use super::frame_time::FrameTimes;
 use super::notice::Notices;
 use super::plots::figure::PlotRegistry;
@@ -41,8 +40,12 @@ pub struct WorkbenchApp {
     pub(crate) ctx: egui::Context,
     /// The Data step: chosen logs, previews, imports.
     pub(crate) data: DataState,
-    /// The Points and Split steps: settings and results.
-    pub(crate) points: PointsState,
+    /// The calibration job: settings and every stage's results (the library's
+    /// session core; the workbench is a view over it).
+    pub(crate) session: crate::session::Session,
+    /// The job file's record fields (gyro, lab, acceptance, outputs), when a job was
+    /// opened; kept when the session is saved again.
+    pub(crate) record: Option<crate::session::JobFile>,
     /// The Model step: settings, training job, trained model.
     pub(crate) model: ModelState,
     /// Choices that only affect what is shown (which run, which temperature).
@@ -76,7 +79,8 @@ impl WorkbenchApp {
             frame_times: FrameTimes::default(),
             ctx: ctx.clone(),
             data: DataState::default(),
-            points: PointsState::default(),
+            session: crate::session::Session::new(crate::session::Settings::default()),
+            record: None,
             model: ModelState::default(),
             view: ViewState::default(),
             plots: PlotRegistry::default(),
@@ -108,11 +112,6 @@ impl WorkbenchApp {
     /// Neurons of the trained model, if one is trained.
     pub fn neurons(&self) -> Option<usize> {
         self.model.trained.as_ref().map(|t| t.network().neurons())
-    }
-
-    /// The RBF settings in use.
-    pub fn model_settings(&self) -> crate::app::session::settings::ModelSettings {
-        self.model.settings
     }
 
     /// Change the RBF settings as the Model step's controls do; `immediate` as on a
@@ -188,17 +187,20 @@ impl WorkbenchApp {
             Command::SetRole(slot, role, header) => self.set_role(slot, role, header),
             Command::DropFiles(paths) => self.drop_files(paths),
             Command::LoadSample => self.load_sample(),
-            Command::SetPlateau(s) => {
-                self.points.plateau = s;
-                self.recompute_points();
+            Command::SetPlateau(p) => {
+                let mut s = self.session.settings().clone();
+                s.plateau = p;
+                self.set_settings(s, true);
             }
             Command::SetNominal(n) => {
-                self.points.nominal_choice = Some(n);
-                self.recompute_nominal();
+                let mut s = self.session.settings().clone();
+                s.nominal = n;
+                self.set_settings(s, true);
             }
-            Command::SetSplit(s) => {
-                self.points.split_settings = s;
-                self.recompute_split();
+            Command::SetSplit(split) => {
+                let mut s = self.session.settings().clone();
+                s.split = split;
+                self.set_settings(s, true);
             }
             Command::SetModel(s, immediate) => self.set_model(s, immediate),
             Command::AutoTune => self.auto_tune(),

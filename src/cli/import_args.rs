@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::import::{ImportSettings, LogSource, ThermostatMapping, TurntableMapping};
 use fogcal::points::{
     ExtractInput, Extraction, PlateauOptions, PlateauOptionsError, PlateauParams, extract_points,
 };
@@ -49,6 +49,14 @@ impl MappingArgs {
         }
     }
 
+    /// The import settings these flags give.
+    pub fn import_settings(&self) -> ImportSettings {
+        ImportSettings {
+            turntable: self.turntable(),
+            thermostat: self.thermostat(),
+        }
+    }
+
     /// The thermostat log's mapping.
     pub fn thermostat(&self) -> ThermostatMapping {
         ThermostatMapping {
@@ -80,15 +88,19 @@ pub struct PlateauArgs {
 }
 
 impl PlateauArgs {
-    /// The checked settings.
-    pub fn params(&self) -> Result<PlateauParams, PlateauOptionsError> {
+    /// The plateau settings these flags give.
+    pub fn plateau_settings(&self) -> PlateauOptions {
         PlateauOptions::new()
             .settle_s(self.settle_s)
             .min_dwell_s(self.min_dwell_s)
             .rate_tol_dps(self.rate_tol_dps)
             .temp_tol_c(self.temp_tol_c)
             .max_gap_s(self.max_gap_s)
-            .check()
+    }
+
+    /// The checked settings.
+    pub fn params(&self) -> Result<PlateauParams, PlateauOptionsError> {
+        self.plateau_settings().check()
     }
 }
 

@@ -7,6 +7,8 @@ mod apply;
 mod export;
 mod fit;
 mod import_args;
+mod job;
+mod job_args;
 mod nominal;
 mod points;
 mod simulate;
@@ -41,8 +43,20 @@ enum Command {
     Apply(Box<apply::ApplyArgs>),
     /// Write a model file as C99 source for firmware.
     Export(export::ExportArgs),
+    /// Write a job file (how one gyro is calibrated) without running it.
+    Job(job::JobCommand),
+    /// Run job files into their output folders, in parallel, with a summary.
+    Run(job::RunArgs),
     /// Open the desktop workbench (the default with no subcommand).
-    Gui,
+    Gui(GuiArgs),
+}
+
+/// Arguments of `fogcal gui`.
+#[derive(Debug, Default, clap::Args)]
+pub struct GuiArgs {
+    /// A job file to open (from `fogcal job new`, or saved by the workbench).
+    #[arg(value_name = "job.toml")]
+    pub job: Option<std::path::PathBuf>,
 }
 
 /// Run the parsed command line.
@@ -56,17 +70,20 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Tune(args)) => tune::run(*args),
         Some(Command::Apply(args)) => apply::run(*args),
         Some(Command::Export(args)) => export::run(args),
-        Some(Command::Gui) | None => gui(),
+        Some(Command::Job(cmd)) => job::run_job_command(cmd),
+        Some(Command::Run(args)) => job::run(args),
+        Some(Command::Gui(args)) => gui(args),
+        None => gui(GuiArgs::default()),
     }
 }
 
 #[cfg(feature = "gui")]
-fn gui() -> anyhow::Result<()> {
-    fogcal::app::run()
+fn gui(args: GuiArgs) -> anyhow::Result<()> {
+    fogcal::app::run(args.job)
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui() -> anyhow::Result<()> {
+fn gui(_args: GuiArgs) -> anyhow::Result<()> {
     anyhow::bail!(
         "this fogcal was built without the workbench (--no-default-features); \
          use a subcommand (see `fogcal --help`) or rebuild with the default features"

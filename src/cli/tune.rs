@@ -6,23 +6,28 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::Context;
-use fogcal::calib::NominalFitParams;
+use std::sync::Arc;
+
+use anyhow::anyhow;
 use fogcal::fsio::{self, Overwrite};
 use fogcal::model_file::Target;
-use fogcal::points::CalibrationPoint;
 use fogcal::progress::CancelToken;
-use fogcal::rbf::Input;
 use fogcal::rbf::tune::{Samples, TuneParams, TuneResult, tune};
-use fogcal::report::target_value_dps;
+use fogcal::report::training_samples;
+use fogcal::session::{RunKind, Session, import_run};
 
-use super::fit::{TrainingArgs, nominal, read_sets};
+use super::import_args::PlateauArgs;
+use super::job_args::{ModelArgs, RunArgs};
 
 /// Arguments of `fogcal tune`.
 #[derive(Debug, clap::Args)]
 pub struct TuneArgs {
     #[command(flatten)]
-    pub data: TrainingArgs,
+    pub runs: RunArgs,
+    #[command(flatten)]
+    pub plateau: PlateauArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Spreads to try, comma-separated [default: 16 on a log grid from 2 % to 200 %
     /// of the modelling inputs' diagonal].
     #[arg(long, value_name = "S,S,…", value_delimiter = ',')]
@@ -38,47 +43,34 @@ pub struct TuneArgs {
     pub force: bool,
 }
 
-fn samples(
-    points: &[CalibrationPoint],
-    target: Target,
-    nominal: &fogcal::calib::Nominal,
-) -> (Vec<Input>, Vec<f64>) {
-    (
-        points
-            .iter()
-            .map(|p| Input::new(p.voltage_v, p.temperature_c))
-            .collect(),
-        points
-            .iter()
-            .map(|p| target_value_dps(target, nominal, p))
-            .collect(),
-    )
-}
-
 pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let overwrite = Overwrite::from_force(args.force);
     if let Some(json) = &args.json {
         fsio::ensure_writable(json, overwrite)?;
     }
-    let (modelling, verification, _) = read_sets(&args.data)?;
-    let nominal = match nominal(&args.data)? {
-        Some(n) => n,
-        None => {
-            NominalFitParams::new()
-                .fit(&modelling)
-                .context("nominal calibration on the modelling points")?
-                .nominal
-        }
+    let settings = fogcal::session::Settings {
+        plateau: args.plateau.plateau_settings(),
+        nominal: args.model.nominal_settings(),
+        model: args.model.model_settings(),
+        ..Default::default()
     };
-    let target: Target = args.data.target.into();
-    let (xm, tm) = samples(&modelling, target, &nominal);
-    let (xv, tv) = samples(&verification, target, &nominal);
+    let mut session = Session::new(settings.clone());
+    let cancel = CancelToken::new();
+    for (run, inputs) in RunKind::ALL.into_iter().zip(args.runs.inputs()) {
+        let imported = import_run(run, &inputs, &mut |_| {}, &cancel)?;
+        session.set_run(run, Some(Arc::new(imported)));
+    }
+    session.refresh();
+    let job = session.model_job().map_err(|e| anyhow!(e))?;
+    let target: Target = settings.model.target;
+    let (xm, tm) = training_samples(&job.modelling, target, &job.nominal);
+    let (xv, tv) = training_samples(&job.verification, target, &job.nominal);
     let params = TuneParams {
         spreads: args.spreads.clone(),
         goals: args.goals.clone(),
-        folds: Some(args.data.folds),
-        max_neurons: args.data.max_neurons,
-        inputs: args.data.inputs.into(),
+        folds: Some(settings.model.folds),
+        max_neurons: settings.model.max_neurons,
+        inputs: settings.model.inputs,
     };
     let result = tune(
         &params,
@@ -91,7 +83,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
             targets: &tv,
         }),
         &mut |_| {},
-        &CancelToken::new(),
+        &cancel,
     )?;
     print!("{}", render(&result, target));
     if let Some(json) = &args.json {

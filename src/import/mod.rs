@@ -17,6 +17,7 @@ mod header;
 mod number;
 mod records;
 mod roles;
+mod settings;
 mod source;
 mod thermostat;
 mod turntable;
@@ -24,6 +25,7 @@ mod turntable;
 pub use dialect::{Dialect, sniff};
 pub use error::{ImportError, Role, Span, SpanMismatch};
 pub use header::{Conversion, Header, Unit, UnitKind};
+pub use settings::ImportSettings;
 pub use source::LogSource;
 pub use thermostat::{ThermostatLog, ThermostatMapping, read_thermostat, read_thermostat_from};
 pub use turntable::{

@@ -10,7 +10,8 @@ use super::source::{LogSource, OpenLog};
 
 /// Which columns of a thermostat log to use; `None` guesses from the header (the
 /// set-point column is recognised and ignored).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ThermostatMapping {
     /// Header of the time column, s.
     pub time: Option<String>,

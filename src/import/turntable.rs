@@ -16,7 +16,8 @@ use super::thermostat::{Cursor, ThermostatLog};
 const REPORT_EVERY_ROWS: u64 = 1 << 16;
 
 /// Which columns of a turntable log to use; `None` guesses from the header.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TurntableMapping {
     /// Header of the time column, s.
     pub time: Option<String>,

@@ -19,13 +19,19 @@ use super::accumulator::{PlateauStats, Welford};
 ///
 /// Defaults: `settle_s` 1 s, `min_dwell_s` 2 s, `rate_tol_dps` 0.5 deg/s,
 /// `temp_tol_c` 0.5 °C, `max_gap_s` 1 s.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlateauOptions {
-    settle_s: f64,
-    min_dwell_s: f64,
-    rate_tol_dps: f64,
-    temp_tol_c: f64,
-    max_gap_s: f64,
+    /// Time dropped at the start of each plateau while the table settles, s.
+    pub settle_s: f64,
+    /// Shortest averaged dwell (after settling) that makes a point, s.
+    pub min_dwell_s: f64,
+    /// How far the measured rate may be from the commanded rate, deg/s.
+    pub rate_tol_dps: f64,
+    /// Largest temperature span of a plateau still flagged stable, °C.
+    pub temp_tol_c: f64,
+    /// Longest step between time stamps inside one plateau, s.
+    pub max_gap_s: f64,
 }
 
 impl Default for PlateauOptions {

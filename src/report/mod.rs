@@ -17,8 +17,11 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-pub use pipeline::{FitOutcome, fit_and_report};
-pub use spec::{FitSpec, FitStage, POLY_MAX_DEGREE, ReportError, Sources};
+pub use pipeline::{FitOutcome, fit_and_report, training_samples};
+pub use spec::{
+    FitStage, ModelSettings, NominalSource, PAPER_GOAL, PAPER_SPREAD, POLY_MAX_DEGREE, ReportError,
+    Sources,
+};
 pub use table::render_table;
 
 use crate::calib::{ErrorStats, Nominal, Reduction, SplitStrategy};
@@ -36,14 +39,41 @@ pub fn target_value_dps(target: Target, nominal: &Nominal, point: &CalibrationPo
     }
 }
 
-/// A training setting that is either given or searched for.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// A training setting that is either given or searched for. Stored as a number or
+/// the string `"auto"` (job files, session files).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Setting {
     /// This value.
     Given(f64),
     /// Chosen by cross-validation on the modelling set ([`tune`](crate::rbf::tune)).
     Auto,
+}
+
+impl Serialize for Setting {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Given(x) => s.serialize_f64(*x),
+            Self::Auto => s.serialize_str("auto"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Setting {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Number(f64),
+            Text(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::Number(x) if x.is_finite() => Ok(Self::Given(x)),
+            Raw::Number(x) => Err(serde::de::Error::custom(format!(
+                "{x}: expected a finite number or \"auto\""
+            ))),
+            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
 }
 
 impl Setting {
@@ -209,7 +239,8 @@ pub struct Report {
     pub verification: SetReport,
     /// Verification reductions of the saved model, % (the paper's 97.0 / 97.1 / 96.5).
     pub reduction_pct: Reduction,
-    /// Error-target RBF, rate-target RBF and polynomial on the same split.
+    /// Error-target RBF, rate-target RBF and polynomial on the same split; empty unless
+    /// the comparison was asked for ([`ModelSettings::compare`], `fogcal fit --compare`).
     pub comparison: Vec<MethodReport>,
     /// The searches run for `auto` settings.
     pub tuning: Vec<TuningReport>,

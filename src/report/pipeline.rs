@@ -1,12 +1,12 @@
 //! Fit, evaluate and compare: the one pipeline the CLI and the workbench share.
 
-use super::spec::{FitSpec, FitStage, POLY_MAX_DEGREE, ReportError, Sources};
+use super::spec::{FitStage, ModelSettings, NominalSource, POLY_MAX_DEGREE, ReportError, Sources};
 use super::target_value_dps;
 use super::{
     Method, MethodReport, ModelSummary, NominalSummary, Report, ReportProvenance, SetReport,
     Setting, TuningReport,
 };
-use crate::calib::{ErrorStats, Nominal, NominalFitParams, Reduction};
+use crate::calib::{ErrorStats, Nominal, Reduction};
 use crate::model_file::{CalibrationModel, Provenance, Target};
 use crate::points::CalibrationPoint;
 use crate::poly::{PolyModel, PolyParams, choose_degree};
@@ -14,18 +14,19 @@ use crate::progress::CancelToken;
 use crate::rbf::tune::{Samples, TuneParams, TuneResult, tune};
 use crate::rbf::{Input, RbfModel, RbfParams};
 
-/// The pipeline's results: the model to save, the other target's model and the
-/// polynomial baseline (for plots), and the report.
+/// The pipeline's results: the model to save, and, when the comparison was asked for,
+/// the other target's model and the polynomial baseline; and the report.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitOutcome {
-    /// The model of `FitSpec::target`, with provenance, ready to save.
+    /// The model of `ModelSettings::target`, with provenance, ready to save.
     pub model: CalibrationModel,
     /// The trained network of that model, with its training record.
     pub network: RbfModel,
-    /// The model of the other target, trained the same way, for the comparison.
-    pub other: CalibrationModel,
-    /// The polynomial baseline on Δω.
-    pub baseline: PolyModel,
+    /// The model of the other target, trained the same way (with
+    /// [`ModelSettings::compare`]).
+    pub other: Option<CalibrationModel>,
+    /// The polynomial baseline on Δω (with [`ModelSettings::compare`]).
+    pub baseline: Option<PolyModel>,
     /// Residuals ω − ω̂ of the saved model at the verification points, deg/s.
     pub verification_residuals_dps: Vec<f64>,
     /// The report.
@@ -37,6 +38,20 @@ fn inputs_of(points: &[CalibrationPoint]) -> Vec<Input> {
         .iter()
         .map(|p| Input::new(p.voltage_v, p.temperature_c))
         .collect()
+}
+
+/// The network inputs (u, T) and targets (deg/s) of `target` at `points`: what the
+/// networks train and are scored on.
+pub fn training_samples(
+    points: &[CalibrationPoint],
+    target: Target,
+    nominal: &Nominal,
+) -> (Vec<Input>, Vec<f64>) {
+    let t = points
+        .iter()
+        .map(|p| target_value_dps(target, nominal, p))
+        .collect();
+    (inputs_of(points), t)
 }
 
 /// Residuals ω − ω̂ of `model` at `points`, deg/s.
@@ -62,7 +77,7 @@ struct Data<'a> {
 }
 
 fn train_target(
-    spec: &FitSpec,
+    spec: &ModelSettings,
     target: Target,
     nominal: Nominal,
     data: &Data<'_>,
@@ -74,19 +89,11 @@ fn train_target(
         verification,
         sources,
     } = *data;
-    let x = inputs_of(modelling);
-    let t: Vec<f64> = modelling
-        .iter()
-        .map(|p| target_value_dps(target, &nominal, p))
-        .collect();
+    let (x, t) = training_samples(modelling, target, &nominal);
     let (spread, goal, tuning) = match (spec.spread, spec.goal) {
         (Setting::Given(spread), Setting::Given(goal)) => (spread, goal, None),
         (spread, goal) => {
-            let xv = inputs_of(verification);
-            let tv: Vec<f64> = verification
-                .iter()
-                .map(|p| target_value_dps(target, &nominal, p))
-                .collect();
+            let (xv, tv) = training_samples(verification, target, &nominal);
             let only = |s: Setting| match s {
                 Setting::Given(v) => Some(vec![v]),
                 Setting::Auto => None,
@@ -139,10 +146,15 @@ fn train_target(
     Ok(Trained { fit, model, tuning })
 }
 
-/// Fit K0/u0 (unless given), train the `spec.target` network and the other target's,
-/// fit the polynomial baseline, and evaluate all three on both sets.
+/// Train the `settings.target` network on `modelling` (after a settings search where a
+/// setting is `auto`), and with [`ModelSettings::compare`] the other target's network
+/// and the polynomial baseline too; evaluate them on both sets against the nominal
+/// calibration `nominal` (from `nominal_source`).
+#[allow(clippy::too_many_arguments)]
 pub fn fit_and_report(
-    spec: &FitSpec,
+    spec: &ModelSettings,
+    nominal: Nominal,
+    nominal_source: NominalSource,
     modelling: &[CalibrationPoint],
     verification: &[CalibrationPoint],
     sources: &Sources,
@@ -155,38 +167,31 @@ pub fn fit_and_report(
     if verification.is_empty() {
         return Err(ReportError::EmptySet("verification"));
     }
-    progress(FitStage::Nominal);
-    let (nominal, nominal_source) = match spec.nominal {
-        Some(n) => (n, "given"),
-        None => (NominalFitParams::new().fit(modelling)?.nominal, "fitted"),
-    };
     let before_m = ErrorStats::of_delta_omega(&nominal, modelling)?;
     let before_v = ErrorStats::of_delta_omega(&nominal, verification)?;
-    let other_target = match spec.target {
-        Target::Error => Target::Rate,
-        Target::Rate => Target::Error,
-    };
     let data = Data {
         modelling,
         verification,
         sources,
     };
     let main = train_target(spec, spec.target, nominal, &data, progress, cancel)?;
-    let other = train_target(spec, other_target, nominal, &data, progress, cancel)?;
-
-    progress(FitStage::Baseline);
-    let xm: Vec<[f64; 2]> = modelling
-        .iter()
-        .map(|p| [p.voltage_v, p.temperature_c])
-        .collect();
-    let dm = nominal.delta_omegas_dps(modelling);
-    let choice = choose_degree(&xm, &dm, POLY_MAX_DEGREE, spec.folds.min(modelling.len()))?;
-    let baseline = PolyParams::new(choice.degree).fit(&xm, &dm)?;
-    let poly_residuals = |points: &[CalibrationPoint]| -> Vec<f64> {
-        points
+    let compared = if spec.compare {
+        let other_target = match spec.target {
+            Target::Error => Target::Rate,
+            Target::Rate => Target::Error,
+        };
+        let other = train_target(spec, other_target, nominal, &data, progress, cancel)?;
+        progress(FitStage::Baseline);
+        let xm: Vec<[f64; 2]> = modelling
             .iter()
-            .map(|p| nominal.delta_omega_dps(p) - baseline.predict(p.voltage_v, p.temperature_c))
-            .collect()
+            .map(|p| [p.voltage_v, p.temperature_c])
+            .collect();
+        let dm = nominal.delta_omegas_dps(modelling);
+        let choice = choose_degree(&xm, &dm, POLY_MAX_DEGREE, spec.folds.min(modelling.len()))?;
+        let baseline = PolyParams::new(choice.degree).fit(&xm, &dm)?;
+        Some((other, baseline, choice))
+    } else {
+        None
     };
 
     let row = |method: Method, res_m: &[f64], res_v: &[f64]| -> Result<MethodReport, ReportError> {
@@ -221,20 +226,32 @@ pub fn fit_and_report(
             )?
         })
     };
-    let (error_side, rate_side) = match spec.target {
-        Target::Error => (&main, &other),
-        Target::Rate => (&other, &main),
-    };
-    let mut comparison = vec![rbf_row(error_side)?, rbf_row(rate_side)?];
-    comparison.push(MethodReport {
-        degree: Some(choice.degree),
-        cv_rms_dps: choice.cv_rms.get(choice.degree).copied().flatten(),
-        ..row(
-            Method::Polynomial,
-            &poly_residuals(modelling),
-            &poly_residuals(verification),
-        )?
-    });
+    let mut comparison = Vec::new();
+    if let Some((other, baseline, choice)) = &compared {
+        let (error_side, rate_side) = match spec.target {
+            Target::Error => (&main, other),
+            Target::Rate => (other, &main),
+        };
+        comparison.push(rbf_row(error_side)?);
+        comparison.push(rbf_row(rate_side)?);
+        let poly_residuals = |points: &[CalibrationPoint]| -> Vec<f64> {
+            points
+                .iter()
+                .map(|p| {
+                    nominal.delta_omega_dps(p) - baseline.predict(p.voltage_v, p.temperature_c)
+                })
+                .collect()
+        };
+        comparison.push(MethodReport {
+            degree: Some(choice.degree),
+            cv_rms_dps: choice.cv_rms.get(choice.degree).copied().flatten(),
+            ..row(
+                Method::Polynomial,
+                &poly_residuals(modelling),
+                &poly_residuals(verification),
+            )?
+        });
+    }
 
     let res_m = residuals(&main.model, modelling);
     let res_v = residuals(&main.model, verification);
@@ -259,7 +276,7 @@ pub fn fit_and_report(
         nominal: NominalSummary {
             k0_v_per_dps: nominal.k0_v_per_dps,
             u0_v: nominal.u0_v,
-            source: nominal_source.into(),
+            source: nominal_source.as_str().into(),
         },
         modelling: SetReport {
             points: modelling.len(),
@@ -273,12 +290,13 @@ pub fn fit_and_report(
         },
         reduction_pct: reduction,
         comparison,
-        tuning: [(&main, spec.target), (&other, other_target)]
-            .into_iter()
-            .filter_map(|(t, target)| {
-                t.tuning
-                    .clone()
-                    .map(|result| TuningReport { target, result })
+        tuning: std::iter::once(&main)
+            .chain(compared.as_ref().map(|(other, _, _)| other))
+            .filter_map(|t| {
+                t.tuning.clone().map(|result| TuningReport {
+                    target: t.model.target(),
+                    result,
+                })
             })
             .collect(),
         provenance: ReportProvenance {
@@ -300,8 +318,8 @@ pub fn fit_and_report(
     Ok(FitOutcome {
         model,
         network: main.fit,
-        other: other.model,
-        baseline,
+        other: compared.as_ref().map(|(other, _, _)| other.model.clone()),
+        baseline: compared.map(|(_, baseline, _)| baseline),
         verification_residuals_dps: res_v,
         report,
     })

@@ -1,7 +1,9 @@
 //! What the pipeline is asked to do, what it reports while it works, and how it fails.
 
+use serde::{Deserialize, Serialize};
+
 use super::Setting;
-use crate::calib::{Nominal, NominalError, SplitStrategy, StatsError};
+use crate::calib::{NominalError, SplitStrategy, StatsError};
 use crate::model_file::{InputFile, ModelError, Target};
 use crate::poly::PolyError;
 use crate::progress::Progress;
@@ -11,38 +13,66 @@ use crate::rbf::{FitError, InputMode, ParamError, TrainProgress};
 /// Highest polynomial degree the baseline may choose.
 pub const POLY_MAX_DEGREE: usize = 8;
 
-/// What to fit.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FitSpec {
-    /// Spread, or `auto`.
+/// The paper's spread (section 4.4).
+pub const PAPER_SPREAD: f64 = 0.96;
+/// The paper's MSE goal, (deg/s)² (section 4.4).
+pub const PAPER_GOAL: f64 = 5e-6;
+
+/// The model stage's settings: what to train and how. The one settings type of the
+/// stage: `fogcal fit`'s flags, the workbench's Model step and the job file's `[model]`
+/// table all read and write these fields.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelSettings {
+    /// Spread, network input units, or `auto` (cross-validation on the modelling set).
     pub spread: Setting,
     /// MSE goal, (deg/s)², or `auto`.
     pub goal: Setting,
-    /// Neuron limit (default: one per modelling point).
+    /// Neuron limit (`None`: one per modelling point).
     pub max_neurons: Option<usize>,
     /// Input scaling.
     pub inputs: InputMode,
     /// What the saved network learns.
     pub target: Target,
-    /// K0 and u0 from the data sheet; `None` fits them on the modelling points
-    /// (|rate| ≤ 10 deg/s at the temperature nearest 20 °C).
-    pub nominal: Option<Nominal>,
     /// Folds of every cross-validation (settings search, polynomial degree).
     pub folds: usize,
+    /// Also train the other target's network and the polynomial baseline, and report
+    /// them under the report's `comparison` key.
+    pub compare: bool,
 }
 
-impl Default for FitSpec {
-    /// The paper's settings (spread 0.96, goal 5e-6) with scaled inputs, error target,
-    /// K0/u0 fitted, 5 folds.
+impl Default for ModelSettings {
+    /// The paper's settings (spread 0.96, goal 5e-6) with scaled inputs, the error
+    /// target, 5 folds, no comparison models.
     fn default() -> Self {
         Self {
-            spread: Setting::Given(0.96),
-            goal: Setting::Given(5e-6),
+            spread: Setting::Given(PAPER_SPREAD),
+            goal: Setting::Given(PAPER_GOAL),
             max_neurons: None,
             inputs: InputMode::Scaled,
             target: Target::Error,
-            nominal: None,
             folds: crate::rbf::tune::DEFAULT_FOLDS,
+            compare: false,
+        }
+    }
+}
+
+/// Where the K0/u0 a fit corrects came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NominalSource {
+    /// The data sheet's values, given by the user.
+    Given,
+    /// Fitted on the modelling run (paper Eq. 2).
+    Fitted,
+}
+
+impl NominalSource {
+    /// `given` or `fitted`, as the report records it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Given => "given",
+            Self::Fitted => "fitted",
         }
     }
 }
@@ -59,8 +89,6 @@ pub struct Sources {
 /// What the pipeline is doing, for a progress display.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FitStage {
-    /// Fitting K0 and u0.
-    Nominal,
     /// Searching spread and goal for a target: trainings done of the total.
     Tuning(Target, Progress),
     /// Training the network for a target.

@@ -142,7 +142,7 @@ fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
     );
     assert_eq!(t.settings, h.state().model_settings());
     let tuning = h.state().tuning().expect("the search is kept for its plot");
-    assert_eq!(tuning.best_cell().spread, t.settings.spread);
+    assert_eq!(tuning.best_cell().spread, t.outcome.report.model.spread);
     assert_eq!(t.table.modelling.before.count, 135);
     assert_eq!(t.table.verification.before.count, 162);
     h.get_by_label("Verification set (162 points)");
@@ -182,11 +182,11 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
         .unwrap();
     h.get_by_label("Model").click();
     h.run();
-    let new_spread = h.state().model_settings().spread * 4.0;
+    let new_spread = h.state().shown_spread_goal().0 * 4.0;
     h.get_by_role_and_label(Role::Slider, "spread")
         .set_value_accesskit(new_spread);
     settle(&mut h);
-    assert!((h.state().model_settings().spread - new_spread).abs() < 1e-9 * new_spread);
+    assert!((h.state().shown_spread_goal().0 - new_spread).abs() < 1e-9 * new_spread);
     let t = h.state().trained().unwrap();
     assert_eq!(
         t.settings.spread,
@@ -301,11 +301,11 @@ fn a_saved_session_reopens_with_its_settings() {
     h.run();
     h.get_by_label_contains("Save session").click();
     h.run();
-    let file = dir.path().join("fogcal_session.json");
+    let file = dir.path().join("fogcal_job.toml");
     assert!(file.exists(), "{:?}", h.state().errors());
     let saved = h.state().model_settings();
     let mut other = saved;
-    other.spread *= 3.0;
+    other.spread = fogcal::report::Setting::Given(h.state().shown_spread_goal().0 * 3.0);
     h.state_mut().set_model_settings(other, true);
     settle(&mut h);
     assert_eq!(h.state().model_settings().spread, other.spread);

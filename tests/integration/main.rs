@@ -14,6 +14,7 @@ mod export_cli;
 mod fit_cli;
 mod gui;
 mod import_dialects;
+mod job_cli;
 mod nominal_cli;
 mod paper_result;
 mod points_recovery;

@@ -14,7 +14,10 @@ use fogcal::points::table::read_points_file;
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};
 use fogcal::progress::CancelToken;
 use fogcal::rbf::InputMode;
-use fogcal::report::{FitSpec, Method, Report, Setting, Sources, fit_and_report};
+use fogcal::calib::NominalFitParams;
+use fogcal::report::{
+    Method, ModelSettings, NominalSource, Report, Setting, Sources, fit_and_report,
+};
 use fogcal::sim::{ExperimentPlan, GyroModel, simulate, write_thermostat_log, write_turntable_log};
 
 /// The paper's verification reductions, % (max, min, RMS).
@@ -48,30 +51,44 @@ fn simulated_points(gyro: &GyroModel, seed: u64) -> [Vec<CalibrationPoint>; 2] {
     })
 }
 
-fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &FitSpec) -> Report {
+fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &ModelSettings) -> Report {
     let sources = Sources {
         input_files: Vec::new(),
         split: Some(SplitStrategy::SeparateRuns),
     };
-    fit_and_report(spec, m, v, &sources, &mut |_| {}, &CancelToken::new())
+    let nominal = NominalFitParams::new().fit(m).unwrap().nominal;
+    let spec = ModelSettings {
+        compare: true,
+        ..*spec
+    };
+    fit_and_report(
+        &spec,
+        nominal,
+        NominalSource::Fitted,
+        m,
+        v,
+        &sources,
+        &mut |_| {},
+        &CancelToken::new(),
+    )
         .unwrap()
         .report
 }
 
-fn paper_settings(inputs: InputMode) -> FitSpec {
-    FitSpec {
+fn paper_settings(inputs: InputMode) -> ModelSettings {
+    ModelSettings {
         spread: Setting::Given(0.96),
         goal: Setting::Given(5e-6),
         inputs,
-        ..FitSpec::default()
+        ..ModelSettings::default()
     }
 }
 
-fn auto() -> FitSpec {
-    FitSpec {
+fn auto() -> ModelSettings {
+    ModelSettings {
         spread: Setting::Auto,
         goal: Setting::Auto,
-        ..FitSpec::default()
+        ..ModelSettings::default()
     }
 }
 

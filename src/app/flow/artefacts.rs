@@ -1,6 +1,6 @@
-//! The files made from the current model: the model file (JSON, with provenance:
-//! the logs' SHA-256, the split, the statistics), its C99 source, and the per-point
-//! residuals (CSV).
+//! The files made from the current model, through the library's writers (the same
+//! formats as `fogcal fit` and `fogcal run`): the model file, its C99 source, the JSON
+//! report and the per-point residual table.
 
 use std::path::Path;
 
@@ -8,9 +8,11 @@ use crate::app::results::train::Trained;
 use crate::app::session::RunKind;
 use crate::app::session::spec::LogKind;
 use crate::app::workbench::WorkbenchApp;
-use crate::fsio::{Overwrite, write_atomic_with};
+use crate::fsio::Overwrite;
 use crate::model_file::export_c::write_c;
 use crate::model_file::{CalibrationModel, InputFile};
+use crate::session::artefacts::{write_report_json, write_residuals};
+use crate::session::{FileKind, input_role};
 
 impl WorkbenchApp {
     /// The current model, or an error saying why there is none.
@@ -27,43 +29,30 @@ impl WorkbenchApp {
         Ok(self.trained_or_err()?.outcome.model.clone())
     }
 
-    /// The logs the model was made from, with their SHA-256.
-    pub(crate) fn input_files(&self) -> Vec<InputFile> {
-        let mut files = Vec::new();
-        for run in RunKind::ALL {
-            let Some(r) = self.data.run(run) else {
-                continue;
-            };
-            let role = match run {
-                RunKind::Modelling => "modelling",
-                RunKind::Verification => "verification",
-            };
-            let logs = [
-                (LogKind::Turntable, Some(r.turntable_sha256.clone())),
-                (LogKind::Thermostat, r.thermostat_sha256.clone()),
-            ];
-            for (log, sha) in logs {
-                if let (Some(source), Some(sha256)) = (r.spec.source(log), sha) {
-                    let kind = match log {
-                        LogKind::Turntable => "turntable",
-                        LogKind::Thermostat => "thermostat",
-                    };
-                    files.push(InputFile {
-                        role: format!("{role} {kind}"),
-                        name: source.display(),
-                        sha256,
-                    });
-                }
-            }
-        }
-        files
+    /// The logs a run was imported from, with their roles and SHA-256.
+    pub(crate) fn input_files_of(&self, run: RunKind) -> Vec<InputFile> {
+        let Some(r) = self.data.run(run) else {
+            return Vec::new();
+        };
+        let logs = [
+            (LogKind::Turntable, FileKind::Turntable, Some(r.turntable_sha256.clone())),
+            (LogKind::Thermostat, FileKind::Thermostat, r.thermostat_sha256.clone()),
+        ];
+        logs.into_iter()
+            .filter_map(|(log, kind, sha)| {
+                let (source, sha256) = (r.spec.source(log)?, sha?);
+                Some(InputFile {
+                    role: input_role(run, kind),
+                    name: source.display(),
+                    sha256,
+                })
+            })
+            .collect()
     }
 
     /// Write the library's report (the keys of `fogcal fit --report`) as pretty JSON.
     pub(crate) fn write_report(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
-        let mut bytes = serde_json::to_vec_pretty(&self.trained_or_err()?.outcome.report)?;
-        bytes.push(b'\n');
-        Ok(crate::fsio::write_atomic(path, &bytes, overwrite)?)
+        Ok(write_report_json(path, &self.trained_or_err()?.outcome.report, overwrite)?)
     }
 
     /// Write the model file.
@@ -77,49 +66,10 @@ impl WorkbenchApp {
         Ok(())
     }
 
-    /// Write every point of the split with its set, nominal rate, estimate and residual.
+    /// Write every point of the split with the model's estimates: the table of
+    /// `fogcal apply` on a points file.
     pub(crate) fn write_residuals(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
         let t = self.trained_or_err()?;
-        let mut rows = Vec::with_capacity(t.points.points.len());
-        for p in &t.points.points {
-            rows.push((
-                p.set.as_str(),
-                p.temp_c,
-                p.rate_dps,
-                p.voltage_v,
-                p.omega_c_dps,
-                p.delta_dps(),
-                p.rate_est_dps,
-                p.residual_dps(),
-            ));
-        }
-        write_atomic_with(path, overwrite, |w| {
-            let mut csv = csv::Writer::from_writer(w);
-            csv.write_record([
-                "set",
-                "temperature_c",
-                "rate_dps",
-                "voltage_v",
-                "omega_c_dps",
-                "delta_omega_dps",
-                "rate_est_dps",
-                "residual_dps",
-            ])?;
-            let num = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-            for (set, t, w, u, wc, d, est, res) in &rows {
-                csv.write_record([
-                    set.to_string(),
-                    t.to_string(),
-                    w.to_string(),
-                    u.to_string(),
-                    wc.to_string(),
-                    d.to_string(),
-                    num(*est),
-                    num(*res),
-                ])?;
-            }
-            csv.flush()
-        })?;
-        Ok(())
+        Ok(write_residuals(path, &t.outcome.model, &t.pool, overwrite)?)
     }
 }

@@ -105,7 +105,10 @@ impl WorkbenchApp {
         self.data.specs = sample::runs();
         self.data.expected_sha256 = [None, None];
         // The sample session opens worked through with tuned settings.
-        self.model.tune_next = true;
+        let mut settings = self.session.settings().clone();
+        settings.model.spread = crate::report::Setting::Auto;
+        settings.model.goal = crate::report::Setting::Auto;
+        self.session.set_settings(settings);
         for run in RunKind::ALL {
             self.refresh_previews(run);
             self.start_import(run);
@@ -221,7 +224,7 @@ impl WorkbenchApp {
                     self.check_hashes(run, &imported);
                     self.data.runs[run.index()] = Some(imported);
                     self.view.envelopes.clear();
-                    self.recompute_points();
+                    self.session_run_changed(run);
                 }
                 Poll::Failed(e) => {
                     self.data.imports[run.index()] = None;

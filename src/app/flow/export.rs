@@ -8,9 +8,6 @@ use std::sync::mpsc::{Receiver, channel};
 
 use egui::{ColorImage, Rect};
 
-use crate::app::session::RunKind;
-use crate::app::session::file::{FORMAT, RecordedRun, SessionFile, VERSION};
-use crate::app::session::settings::NominalChoice;
 use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::fsio::{Overwrite, write_atomic};
@@ -26,7 +23,7 @@ pub enum Artifact {
     Residuals,
     /// The before/after figures and the comparison (JSON).
     Report,
-    /// The session file.
+    /// The session as a job file (TOML; `fogcal run` runs it).
     Session,
     /// A plot, by its figure id and title.
     Plot(String),
@@ -46,7 +43,7 @@ impl Artifact {
             }
             Self::Residuals => vec![dir.join(format!("{base}_residuals.csv"))],
             Self::Report => vec![dir.join(format!("{base}_report.json"))],
-            Self::Session => vec![dir.join(format!("{base}_session.json"))],
+            Self::Session => vec![dir.join(format!("{base}_job.toml"))],
             Self::Plot(id) => vec![dir.join(format!("{base}_{id}.png"))],
         }
     }
@@ -123,61 +120,6 @@ impl WorkbenchApp {
                 .info(Step::Export, format!("wrote {}", p.display()));
         }
         self.export.written.extend(paths);
-    }
-
-    /// The session as it stands: sources with hashes, mappings, settings.
-    pub(crate) fn session_file(&self) -> SessionFile {
-        let run = |k: RunKind| {
-            let spec = self.data.specs[k.index()].clone();
-            let imported = self.data.run(k).filter(|r| r.spec == spec);
-            RecordedRun {
-                turntable_sha256: imported.map(|r| r.turntable_sha256.clone()),
-                thermostat_sha256: imported.and_then(|r| r.thermostat_sha256.clone()),
-                spec,
-            }
-        };
-        SessionFile {
-            format: FORMAT.into(),
-            version: VERSION,
-            fogcal_version: env!("CARGO_PKG_VERSION").into(),
-            runs: [run(RunKind::Modelling), run(RunKind::Verification)],
-            plateau: self.points.plateau,
-            nominal: self.points.nominal_choice.unwrap_or(NominalChoice::Fitted),
-            split: self.points.split_settings.clone(),
-            model: self.model.settings,
-        }
-    }
-
-    /// Reopen a saved session: its logs are imported again and checked against the
-    /// recorded hashes.
-    pub(crate) fn open_session(&mut self, path: &Path) {
-        let s = match SessionFile::load(path) {
-            Ok(s) => s,
-            Err(e) => {
-                self.notices.error(Step::Data, format!("{e:#}"));
-                return;
-            }
-        };
-        self.apply_session(s);
-        self.state.last_session = Some(path.to_path_buf());
-        self.state.remember(path);
-        self.notices
-            .info(Step::Data, format!("opened session {}", path.display()));
-    }
-
-    /// Take over a session's logs and settings and import its runs.
-    pub(crate) fn apply_session(&mut self, s: SessionFile) {
-        self.points.plateau = s.plateau;
-        self.points.nominal_choice = Some(s.nominal);
-        self.points.split_settings = s.split;
-        self.model.settings = s.model;
-        for (k, run) in RunKind::ALL.into_iter().zip(s.runs) {
-            self.data.expected_sha256[k.index()] =
-                Some((run.turntable_sha256, run.thermostat_sha256));
-            self.data.specs[k.index()] = run.spec;
-            self.refresh_previews(k);
-            self.start_import(k);
-        }
     }
 
     /// Ask the renderer for the next frame and crop it to the plot `id`.

@@ -7,3 +7,4 @@ pub mod dialog;
 pub mod export;
 pub mod model;
 pub mod points;
+pub mod session_io;

@@ -1,36 +1,33 @@
-//! Retraining: every change of the sets or of the model settings schedules a training
-//! job on a worker. While a slider is dragged the start is debounced; on release it
-//! starts at once. A new job replaces (and so cancels) a running one, whose result is
-//! never looked at. A failed job leaves the last good model in place.
+//! Retraining: whenever the session's model stage goes stale (the sets or the model
+//! settings changed) a training job starts on a worker. While a slider is dragged the
+//! start is debounced; on release it starts at once. A new job replaces (and so
+//! cancels) a running one; a result the session has moved past is not taken. A failed
+//! job leaves the last good model on screen.
 
 use std::time::Instant;
 
 use egui::TextureHandle;
 
-use crate::app::results::train::{TrainInput, Trained, train};
-use crate::app::session::settings::ModelSettings;
+use crate::app::results::train::{Trained, train};
 use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::app::worker::{Poll, Worker};
-use crate::report::Sources;
+use crate::report::Setting;
+use crate::session::{ModelJob, ModelSettings};
 
 /// A training job and when its cause happened (for the latency readout).
 pub struct TrainJob {
-    /// The worker.
-    pub worker: Worker<Trained>,
+    /// The worker: the job it ran and the model trained.
+    pub worker: Worker<(ModelJob, Trained)>,
     /// When the change that caused it was made.
     pub requested: Instant,
-    /// The generation of the sets it trains on.
-    pub generation: u64,
-    /// Whether it searches spread and goal (auto-tune).
+    /// Whether it searches spread or goal (auto-tune).
     pub tune: bool,
 }
 
-/// Settings, the running job and the last trained model.
+/// The running job and the last trained model.
 #[derive(Default)]
 pub struct ModelState {
-    /// The RBF settings.
-    pub settings: ModelSettings,
     /// Start a job once the input clock passes this time, s (debounce).
     pub due_at: Option<f64>,
     /// When the pending change was made.
@@ -45,9 +42,6 @@ pub struct ModelState {
     pub latency_ms: Option<f64>,
     /// Why the last job failed, when it did (the shown model is then older).
     pub error: Option<String>,
-    /// The next job searches spread and goal (asked for, or at start on the sample
-    /// session); cleared when a search succeeds or the user sets them by hand.
-    pub tune_next: bool,
     /// The last search, for the verification-RMS-against-spread plot.
     pub tuning: Option<crate::rbf::tune::TuneResult>,
 }
@@ -60,11 +54,6 @@ impl ModelState {
 }
 
 impl WorkbenchApp {
-    /// The sets changed: retrain (debounced, as the change may come from a dragged slider).
-    pub(crate) fn on_sets_changed(&mut self) {
-        self.schedule_training(true);
-    }
-
     /// Ask for a retrain; `debounce` waits for the settings to rest a moment.
     pub(crate) fn schedule_training(&mut self, debounce: bool) {
         self.model.requested = Some(Instant::now());
@@ -97,13 +86,17 @@ impl WorkbenchApp {
         };
         match job.worker.poll() {
             Poll::Running => {}
-            Poll::Done(mut trained) => {
-                let (requested, generation, tuned) = (job.requested, job.generation, job.tune);
-                trained.sets_generation = generation;
+            Poll::Done((model_job, mut trained)) => {
+                let (requested, tuned) = (job.requested, job.tune);
                 self.model.job = None;
+                trained.sets_generation = model_job.generation;
+                if !self
+                    .session
+                    .accept_model(&model_job, Ok(trained.outcome.clone()))
+                {
+                    return;
+                }
                 if tuned {
-                    self.model.tune_next = false;
-                    self.model.settings = trained.settings;
                     let primary = trained.settings.target;
                     self.model.tuning = trained
                         .outcome
@@ -131,50 +124,71 @@ impl WorkbenchApp {
         }
     }
 
-    /// Start training on the current sets (replacing a running job).
+    /// Start training on the session's current sets (replacing a running job).
     fn start_training(&mut self) {
         let requested = self.model.requested.take().unwrap_or_else(Instant::now);
-        let (Some(sets), Some(nominal)) = (self.points.sets(), self.points.nominal()) else {
+        let (Ok(job), Some(sets)) = (self.session.model_job(), self.session.sets()) else {
             self.model.job = None;
             return;
         };
-        let tune = self.model.tune_next;
-        let input = TrainInput {
-            pool: sets.points.clone(),
-            modelling: sets.split.modelling.clone(),
-            verification: sets.split.verification.clone(),
-            nominal,
-            settings: self.model.settings,
-            tune,
-            sources: Sources {
-                input_files: self.input_files(),
-                split: Some(sets.split.strategy.clone()),
-            },
-        };
+        let pool = sets.points.clone();
+        let tune = matches!(job.settings.spread, Setting::Auto)
+            || matches!(job.settings.goal, Setting::Auto);
         let ctx = self.ctx.clone();
         let worker = Worker::spawn(
             if tune { "auto-tune" } else { "training" },
             move || ctx.request_repaint(),
-            move |r, c| train(input, r, c),
+            move |r, c| train(job, pool, r, c),
         );
         self.model.job = Some(TrainJob {
             worker,
             requested,
-            generation: self.points.generation,
             tune,
         });
     }
 
-    /// Search spread and goal now (the Auto-tune button).
+    /// The model settings in use.
+    pub fn model_settings(&self) -> ModelSettings {
+        self.session.settings().model
+    }
+
+    /// Search spread and goal now (the Auto-tune button): both become `auto`.
     pub(crate) fn auto_tune(&mut self) {
-        self.model.tune_next = true;
+        let model = ModelSettings {
+            spread: Setting::Auto,
+            goal: Setting::Auto,
+            ..self.model_settings()
+        };
+        let mut settings = self.session.settings().clone();
+        settings.model = model;
+        self.session.set_settings(settings);
+        // A search with the same settings as the last (already auto) still runs.
         self.schedule_training(false);
     }
 
     /// New model settings; `immediate` on slider release or typed entry.
-    pub(crate) fn set_model(&mut self, settings: ModelSettings, immediate: bool) {
-        self.model.settings = settings;
-        self.model.tune_next = false;
-        self.schedule_training(!immediate);
+    pub(crate) fn set_model(&mut self, model: ModelSettings, immediate: bool) {
+        let mut settings = self.session.settings().clone();
+        settings.model = model;
+        self.set_settings(settings, !immediate);
+    }
+
+    /// The spread and goal on screen: the settings' values, or where one is `auto`, the
+    /// value the last training chose.
+    pub fn shown_spread_goal(&self) -> (f64, f64) {
+        let s = self.model_settings();
+        let trained = self
+            .model
+            .trained
+            .as_ref()
+            .map(|t| (t.outcome.report.model.spread, t.outcome.report.model.goal));
+        let pick = |setting: Setting, chosen: Option<f64>, paper: f64| match setting {
+            Setting::Given(x) => x,
+            Setting::Auto => chosen.unwrap_or(paper),
+        };
+        (
+            pick(s.spread, trained.map(|t| t.0), crate::report::PAPER_SPREAD),
+            pick(s.goal, trained.map(|t| t.1), crate::report::PAPER_GOAL),
+        )
     }
 }

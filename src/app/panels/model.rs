@@ -13,6 +13,7 @@ use crate::app::session::settings::{
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
 use crate::model_file::Target;
+use crate::report::Setting;
 use crate::rbf::InputMode;
 
 /// What a control change asks for: nothing, a debounced retrain (dragging) or an
@@ -31,7 +32,10 @@ impl WorkbenchApp {
     /// Side panel of the Model step.
     pub(crate) fn model_ui(&mut self, ui: &mut Ui) {
         let palette = Palette::of(ui.ctx());
-        let mut s: ModelSettings = self.model.settings;
+        let current: ModelSettings = self.model_settings();
+        let mut s = current;
+        let (mut spread, mut goal) = self.shown_spread_goal();
+        let (spread0, goal0) = (spread, goal);
         let mut change: Option<bool> = None;
         let mut note = |c: Option<bool>| {
             if let Some(now) = c {
@@ -44,7 +48,7 @@ impl WorkbenchApp {
             InputMode::Scaled => "fractions of the half-range of u and T",
         };
         let r = ui
-            .add(Slider::new(&mut s.spread, 0.01..=100.0).logarithmic(true).text("spread")
+            .add(Slider::new(&mut spread, 0.01..=100.0).logarithmic(true).text("spread")
                 // A formatter only changes what is shown; `max_decimals` would round
                 // the tuned value itself.
                 .custom_formatter(|v, _| crate::app::plots::figure::short(v)))
@@ -52,7 +56,7 @@ impl WorkbenchApp {
         note(urgency(&r));
         let r = ui
             .add(
-                Slider::new(&mut s.goal, 1e-10..=10.0)
+                Slider::new(&mut goal, 1e-10..=10.0)
                     .logarithmic(true)
                     .text("goal")
                     .suffix(" (deg/s)²")
@@ -60,8 +64,13 @@ impl WorkbenchApp {
             )
             .on_hover_text("Training stops when the mean squared error on the modelling set falls below this, (deg/s)²");
         note(urgency(&r));
+        if spread != spread0 || goal != goal0 {
+            // Moving either slider fixes both at the values shown.
+            s.spread = Setting::Given(spread);
+            s.goal = Setting::Given(goal);
+        }
         let n_model = self
-            .points
+            .session
             .sets()
             .map_or(1, |s| s.split.modelling.len().max(1));
         ui.horizontal(|ui| {
@@ -141,13 +150,13 @@ impl WorkbenchApp {
                 .on_hover_text(format!("Spread {PAPER_SPREAD}, goal {PAPER_GOAL:e} (paper section 4.4). The paper does not say how it scaled its inputs, so they need not transfer."))
                 .clicked()
             {
-                s.spread = PAPER_SPREAD;
-                s.goal = PAPER_GOAL;
+                s.spread = Setting::Given(PAPER_SPREAD);
+                s.goal = Setting::Given(PAPER_GOAL);
                 note(Some(true));
             }
         });
         match change {
-            Some(immediate) if s != self.model.settings => {
+            Some(immediate) if s != current => {
                 self.push(Command::SetModel(s, immediate))
             }
             // Released after dragging: start the debounced retrain now.
@@ -217,7 +226,7 @@ impl WorkbenchApp {
                 .collect(),
             _ => Vec::new(),
         };
-        let goal = self.model.settings.goal;
+        let goal = self.shown_spread_goal().1;
         let log: Vec<[f64; 2]> = history
             .iter()
             .filter(|p| p[1] > 0.0)

@@ -5,9 +5,9 @@
 use egui::{RichText, Slider, Ui};
 
 use crate::app::command::Command;
-use crate::app::flow::points::NominalInUse;
+use crate::session::NominalInUse;
 use crate::app::session::RunKind;
-use crate::app::session::settings::NominalChoice;
+use crate::session::NominalSettings;
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
 
@@ -16,7 +16,7 @@ impl WorkbenchApp {
     pub(crate) fn points_ui(&mut self, ui: &mut Ui) {
         let palette = Palette::of(ui.ctx());
         ui.label(RichText::new("Plateau detection").strong());
-        let mut s = self.points.plateau;
+        let mut s = self.session.settings().plateau;
         ui.add(
             Slider::new(&mut s.settle_s, 0.0..=30.0)
                 .text("settle time")
@@ -47,11 +47,11 @@ impl WorkbenchApp {
                 .suffix(" s"),
         )
         .on_hover_text("A pause between samples longer than this ends a plateau (the table idles while the chamber soaks), s");
-        if s != self.points.plateau {
+        if s != self.session.settings().plateau {
             self.push(Command::SetPlateau(s));
         }
         for run in RunKind::ALL {
-            match &self.points.runs[run.index()] {
+            match self.session.points_result(run) {
                 None => {}
                 Some(Ok(rp)) => {
                     let unsettled = rp.points.iter().filter(|p| !p.temp_stable).count();
@@ -83,9 +83,9 @@ impl WorkbenchApp {
         let palette = Palette::of(ui.ctx());
         ui.label(RichText::new("Nominal calibration ω_c = (u − u0)/K0").strong())
             .on_hover_text("The factory's linear calibration (paper Eq. 2); Δω = ω − ω_c is what the model learns");
-        let current = self.points.nominal();
-        let choice = self.points.nominal_choice.unwrap_or(NominalChoice::Fitted);
-        let fitted = matches!(choice, NominalChoice::Fitted);
+        let current = self.session.nominal();
+        let choice = self.session.settings().nominal;
+        let fitted = matches!(choice, NominalSettings::Fitted);
         ui.horizontal(|ui| {
             if ui
                 .radio(fitted, "Fitted at ±10 deg/s, 20 °C")
@@ -93,7 +93,7 @@ impl WorkbenchApp {
                 .clicked()
                 && !fitted
             {
-                self.push(Command::SetNominal(NominalChoice::Fitted));
+                self.push(Command::SetNominal(NominalSettings::Fitted));
             }
             if ui
                 .radio(!fitted, "Data sheet")
@@ -105,13 +105,13 @@ impl WorkbenchApp {
                     k0_v_per_dps: 1e-3,
                     u0_v: 0.0,
                 });
-                self.push(Command::SetNominal(NominalChoice::DataSheet {
+                self.push(Command::SetNominal(NominalSettings::DataSheet {
                     k0_v_per_dps: n.k0_v_per_dps,
                     u0_v: n.u0_v,
                 }));
             }
         });
-        if let NominalChoice::DataSheet {
+        if let NominalSettings::DataSheet {
             mut k0_v_per_dps,
             mut u0_v,
         } = choice
@@ -139,13 +139,13 @@ impl WorkbenchApp {
             if k0_mv != k0_v_per_dps * 1e3 || u0_mv != u0_v * 1e3 {
                 k0_v_per_dps = k0_mv * 1e-3;
                 u0_v = u0_mv * 1e-3;
-                self.push(Command::SetNominal(NominalChoice::DataSheet {
+                self.push(Command::SetNominal(NominalSettings::DataSheet {
                     k0_v_per_dps,
                     u0_v,
                 }));
             }
         }
-        match &self.points.nominal {
+        match self.session.nominal_result() {
             Some(Ok(n)) => {
                 let k = n.nominal();
                 let mut text = format!(

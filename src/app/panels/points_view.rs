@@ -72,8 +72,8 @@ impl WorkbenchApp {
             .map(|r| r.sweeps.clone())
             .unwrap_or_default();
         let temps = self
-            .points
-            .run(run)
+            .session
+            .points(run)
             .map(|rp| sweep_temperatures(&sweeps, &rp.points))
             .unwrap_or_default();
         let name = |i: Option<usize>| match i {
@@ -128,7 +128,7 @@ impl WorkbenchApp {
             );
             return;
         };
-        let points = self.points.run(run);
+        let points = self.session.points(run);
         let table_width: f32 = COLUMNS.iter().map(|c| c.width + 8.0).sum();
         let plot_width = (ui.available_width() - table_width - 16.0).max(300.0);
         let height = ui.available_height();

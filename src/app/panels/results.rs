@@ -40,17 +40,19 @@ impl WorkbenchApp {
                 RichText::new(format!(
                     "Model: {} neurons, spread {}, goal {:.1e} (deg/s)², {} inputs, target {}",
                     t.network().neurons(),
-                    crate::app::plots::figure::short(s.spread),
-                    s.goal,
+                    crate::app::plots::figure::short(t.outcome.report.model.spread),
+                    t.outcome.report.model.goal,
                     s.inputs.as_str(),
                     crate::app::session::settings::target_label(s.target)
                 ))
                 .color(palette.weak),
             );
-            ui.label(
-                RichText::new(format!("Polynomial baseline: degree {}", t.poly_degree()))
-                    .color(palette.weak),
-            );
+            if let Some(degree) = t.poly_degree() {
+                ui.label(
+                    RichText::new(format!("Polynomial baseline: degree {degree}"))
+                        .color(palette.weak),
+                );
+            }
         }
         if let Some(e) = &self.model.error {
             ui.label(
@@ -64,7 +66,7 @@ impl WorkbenchApp {
             ui.separator();
             super::results_table::results_table_ui(ui, t, palette);
         }
-        if let Some(Err(e)) = &self.points.split {
+        if let Some(Err(e)) = self.session.split_result() {
             ui.label(
                 RichText::new(format!(
                     "The sets cannot be made: {e}\nThe results shown are from the last good sets."
@@ -114,7 +116,7 @@ impl WorkbenchApp {
                 super::results_table::scale_factor_ui(
                     ui,
                     &mut self.plots,
-                    &self.points.scale_factor,
+                    self.session.scale_factor(),
                     half,
                 );
             }

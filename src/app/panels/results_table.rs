@@ -98,7 +98,7 @@ fn stats_cells(ui: &mut Ui, s: &ErrorStats, reduction: Option<[f64; 3]>, palette
 pub fn scale_factor_ui(
     ui: &mut Ui,
     plots: &mut PlotRegistry,
-    report: &Option<Result<ScaleFactorReport, String>>,
+    report: Option<&Result<ScaleFactorReport, String>>,
     height: f32,
 ) {
     let palette = Palette::of(ui.ctx());

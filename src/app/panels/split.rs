@@ -15,7 +15,7 @@ impl WorkbenchApp {
     /// Side panel of the Split step.
     pub(crate) fn split_ui(&mut self, ui: &mut Ui) {
         let palette = Palette::of(ui.ctx());
-        let mut s = self.points.split_settings.clone();
+        let mut s = self.session.settings().split.clone();
         ui.label(RichText::new("Which points train, which verify").strong());
         let kind = |st: &SplitStrategy| std::mem::discriminant(st);
         let choices = [
@@ -116,11 +116,11 @@ impl WorkbenchApp {
             ui.checkbox(&mut s.pool_both_runs, "Split the verification run's points too")
                 .on_hover_text("Off: only the modelling run's points are split. On: both runs' points are pooled first");
         }
-        if s != self.points.split_settings {
+        if s != self.session.settings().split {
             self.push(Command::SetSplit(s));
         }
         ui.separator();
-        match &self.points.split {
+        match self.session.split_result() {
             Some(Ok(sets)) => {
                 ui.label(
                     RichText::new(format!("{} modelling points", sets.split.modelling.len()))
@@ -147,7 +147,7 @@ impl WorkbenchApp {
     /// coloured by set.
     pub(crate) fn split_view_ui(&mut self, ui: &mut Ui) {
         let palette = Palette::of(ui.ctx());
-        let sets = match &self.points.split {
+        let sets = match self.session.split_result() {
             Some(Ok(sets)) => sets,
             Some(Err(e)) => {
                 ui.label(RichText::new(e).color(palette.error).size(16.0));
@@ -155,7 +155,7 @@ impl WorkbenchApp {
             }
             None => return,
         };
-        let nominal = self.points.nominal();
+        let nominal = self.session.nominal();
         let height = (ui.available_height() / 2.0 - 40.0).max(150.0);
         let series =
             |role: SetRole, f: &dyn Fn(&crate::points::CalibrationPoint) -> Option<[f64; 2]>| {

@@ -7,7 +7,7 @@ use egui_plot::{Line, PlotPoints, PlotUi, Span};
 
 use super::decimate::{EnvelopeCache, envelope};
 use super::figure::{Figure, PlotRegistry};
-use crate::app::flow::points::RunPoints;
+use crate::session::RunPoints;
 use crate::app::session::ImportedRun;
 use crate::app::theme::Palette;
 use crate::import::TurntableSample;

@@ -5,14 +5,16 @@
 
 use std::time::Instant;
 
-use crate::app::session::settings::ModelSettings;
+use std::sync::Arc;
+
 use crate::app::worker::Reporter;
 use crate::calib::Nominal;
 use crate::model_file::Target;
 use crate::points::CalibrationPoint;
 use crate::progress::CancelToken;
 use crate::rbf::RbfModel;
-use crate::report::{FitOutcome, FitSpec, FitStage, Method, Setting, Sources, fit_and_report};
+use crate::report::{FitOutcome, FitStage, Method};
+use crate::session::{ModelJob, ModelSettings};
 
 use super::points::{DeltaMap, ResultPoints};
 use super::table::ResultsTable;
@@ -20,31 +22,15 @@ use super::table::ResultsTable;
 /// Grid of the Δω map, cells in u and in T.
 pub const MAP_CELLS: [usize; 2] = [80, 48];
 
-/// What a training job needs.
-#[derive(Clone, Debug)]
-pub struct TrainInput {
-    /// The split pool (every point has its set).
-    pub pool: Vec<CalibrationPoint>,
-    /// Indices of the modelling points in the pool.
-    pub modelling: Vec<usize>,
-    /// Indices of the verification points.
-    pub verification: Vec<usize>,
-    /// K0, u0 (as the Points step shows them).
-    pub nominal: Nominal,
-    /// RBF settings.
-    pub settings: ModelSettings,
-    /// Search spread and goal by cross-validation instead of using the settings'.
-    pub tune: bool,
-    /// The logs and the split, for the model's provenance.
-    pub sources: Sources,
-}
-
 /// A trained model and everything shown about it.
 pub struct Trained {
-    /// The settings of this model (the chosen ones after a search).
+    /// The settings it was trained with (`auto` where the spread or goal was searched;
+    /// the values chosen are in the outcome's report).
     pub settings: ModelSettings,
     /// The library's outcome: model file, networks, baseline, report.
-    pub outcome: FitOutcome,
+    pub outcome: Arc<FitOutcome>,
+    /// The split pool it was trained and tested on (every point has its set).
+    pub pool: Vec<CalibrationPoint>,
     /// Before/after statistics as the table shows them.
     pub table: ResultsTable,
     /// The points with the model's estimates.
@@ -77,90 +63,59 @@ impl Trained {
     }
 
     /// Degree of the polynomial baseline.
-    pub fn poly_degree(&self) -> usize {
-        self.outcome.baseline.degree()
+    pub fn poly_degree(&self) -> Option<usize> {
+        self.outcome.baseline.as_ref().map(|b| b.degree())
     }
 }
 
-/// Run the pipeline; `reporter` gets neurons and MSE after every neuron of the chosen
-/// target's network (and the MSE-against-neurons curve), or the search's progress.
+/// Run the model job (always with the comparison models, which the Results step
+/// shows); `reporter` gets neurons and MSE after every neuron of the chosen target's
+/// network (and the MSE-against-neurons curve), or the search's progress.
 pub fn train(
-    input: TrainInput,
+    mut job: ModelJob,
+    pool: Vec<CalibrationPoint>,
     reporter: &Reporter,
     cancel: &CancelToken,
-) -> anyhow::Result<Trained> {
+) -> anyhow::Result<(ModelJob, Trained)> {
     let started = Instant::now();
-    let TrainInput {
-        pool,
-        modelling,
-        verification,
-        nominal,
-        settings,
-        tune,
-        sources,
-    } = input;
-    let m: Vec<CalibrationPoint> = modelling.iter().map(|&i| pool[i].clone()).collect();
-    let v: Vec<CalibrationPoint> = verification.iter().map(|&i| pool[i].clone()).collect();
-    let setting = |x: f64| {
-        if tune {
-            Setting::Auto
-        } else {
-            Setting::Given(x)
-        }
-    };
-    let spec = FitSpec {
-        spread: setting(settings.spread),
-        goal: setting(settings.goal),
-        max_neurons: settings.max_neurons,
-        inputs: settings.inputs,
-        target: settings.target,
-        nominal: Some(nominal),
-        ..FitSpec::default()
-    };
+    let settings = job.settings;
+    job.settings.compare = true;
     reporter.clear_series();
     let primary = settings.target;
-    let outcome = fit_and_report(
-        &spec,
-        &m,
-        &v,
-        &sources,
-        &mut |stage| match stage {
-            FitStage::Training(t, tp) if t == primary => {
-                reporter.point([tp.neurons as f64, tp.mse]);
-                reporter.report(
-                    Some(tp.progress()),
-                    Some(format!(
-                        "training: {} neurons, MSE {:.3e} (deg/s)²",
-                        tp.neurons, tp.mse
-                    )),
-                );
-            }
-            FitStage::Training(t, _) => reporter.message(format!(
-                "training the {} model for the comparison",
-                t.as_str()
-            )),
-            FitStage::Tuning(t, p) => reporter.report(
-                Some(p),
-                Some(format!(
-                    "auto-tune, {} target: {} of {} trainings",
-                    t.as_str(),
-                    p.done,
-                    p.total.unwrap_or(0)
+    let outcome = job
+        .run(
+            &mut |stage| match stage {
+                FitStage::Training(t, tp) if t == primary => {
+                    reporter.point([tp.neurons as f64, tp.mse]);
+                    reporter.report(
+                        Some(tp.progress()),
+                        Some(format!(
+                            "training: {} neurons, MSE {:.3e} (deg/s)²",
+                            tp.neurons, tp.mse
+                        )),
+                    );
+                }
+                FitStage::Training(t, _) => reporter.message(format!(
+                    "training the {} model for the comparison",
+                    t.as_str()
                 )),
-            ),
-            FitStage::Baseline => reporter.message("fitting the polynomial baseline"),
-            FitStage::Nominal => {}
-        },
-        cancel,
-    )?;
-    let tr = outcome.network.training();
-    let settings = ModelSettings {
-        spread: tr.spread,
-        goal: tr.goal,
-        ..settings
-    };
+                FitStage::Tuning(t, p) => reporter.report(
+                    Some(p),
+                    Some(format!(
+                        "auto-tune, {} target: {} of {} trainings",
+                        t.as_str(),
+                        p.done,
+                        p.total.unwrap_or(0)
+                    )),
+                ),
+                FitStage::Baseline => reporter.message("fitting the polynomial baseline"),
+            },
+            cancel,
+        )
+        .map_err(|e| anyhow::anyhow!(e))?;
     let table = ResultsTable::of_report(&outcome.report)?;
     let model = &outcome.model;
+    let nominal = job.nominal;
     let points = ResultPoints::new(&pool, nominal, |p| {
         Some(model.rate_est_dps(p.voltage_v, p.temperature_c))
     });
@@ -168,13 +123,15 @@ pub fn train(
     let map = DeltaMap::sample(u_box, t_box, MAP_CELLS[0], MAP_CELLS[1], |u, t| {
         model.delta_omega_est_dps(u, t)
     });
-    Ok(Trained {
+    let trained = Trained {
         settings,
-        outcome,
+        outcome: Arc::new(outcome),
+        pool,
         table,
         points,
         map,
         elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
         sets_generation: 0,
-    })
+    };
+    Ok((job, trained))
 }

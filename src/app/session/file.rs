@@ -1,31 +1,16 @@
-//! The session file: everything needed to redo a calibration session — each log's
-//! source with its SHA-256, the column mappings, the plateau, nominal, split and model
-//! settings — as JSON, to save and reopen.
+//! The workbench's session as it is saved and reopened: each run's logs (a file, or a
+//! log of the embedded sample) with their SHA-256 and column mapping, and every
+//! stage's settings. On disk it is the library's job file (TOML, `fogcal run` runs
+//! it); between runs of the workbench it is kept in eframe's storage.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
-use super::spec::{RunSpec, SourceSpec};
+use super::sample;
+use super::spec::{RunKind, RunSpec, SourceSpec};
 use crate::fsio::{Overwrite, write_atomic};
-
-/// The `format` field of a session file.
-pub const FORMAT: &str = "fogcal-session";
-/// The version written; files of a newer version are refused.
-pub const VERSION: u32 = 1;
-/// Largest session file read, bytes (a session is a few kB; this guards against
-/// opening a log by mistake).
-pub const MAX_BYTES: u64 = 4 << 20;
-
-/// A log's source and the SHA-256 of its bytes when the session was saved.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RecordedLog {
-    /// Where it came from.
-    pub source: SourceSpec,
-    /// Lowercase hex SHA-256, when the log had been imported.
-    pub sha256: Option<String>,
-}
+use crate::session::{Job, JobFile, RunInputs, Settings};
 
 /// A run as recorded.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -39,66 +24,106 @@ pub struct RecordedRun {
     pub thermostat_sha256: Option<String>,
 }
 
-/// The whole session file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// The workbench's session: the runs and every stage's settings.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SessionFile {
-    /// Always [`FORMAT`].
-    pub format: String,
-    /// [`VERSION`] when written.
-    pub version: u32,
-    /// The fogcal version that wrote it.
-    pub fogcal_version: String,
     /// Modelling run, then verification run.
     pub runs: [RecordedRun; 2],
-    /// Plateau detection.
-    pub plateau: PlateauSettings,
-    /// K0/u0 source.
-    pub nominal: NominalChoice,
-    /// The split.
-    pub split: SplitSettings,
-    /// The RBF settings.
-    pub model: ModelSettings,
+    /// Every stage's settings.
+    pub settings: Settings,
+    /// The job's record fields (gyro, lab, acceptance, outputs) as last opened, kept
+    /// when the session is saved again.
+    pub record: Option<JobFile>,
 }
 
 impl SessionFile {
-    /// Serialise as pretty JSON and write atomically (never replacing a file unless
-    /// `overwrite` allows it).
-    pub fn save(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
-        let json = serde_json::to_vec_pretty(self)?;
-        Ok(write_atomic(path, &json, overwrite)?)
+    /// The job file of this session, to be written into `dir`: file paths relative to
+    /// it; a log of the embedded sample session is written into `dir` first (unless a
+    /// file of that name is there already), so that the job runs anywhere.
+    pub fn to_job(&self, dir: &Path) -> anyhow::Result<JobFile> {
+        let mut runs = Vec::new();
+        for run in &self.runs {
+            let path = |source: &Option<SourceSpec>| -> anyhow::Result<Option<PathBuf>> {
+                match source {
+                    None => Ok(None),
+                    Some(SourceSpec::File(p)) => Ok(Some(p.clone())),
+                    Some(SourceSpec::Sample(name)) => {
+                        let bytes = sample::bytes(name).ok_or_else(|| {
+                            anyhow::anyhow!("'{name}' is not a log of the bundled sample session")
+                        })?;
+                        let p = dir.join(name);
+                        if !p.exists() {
+                            write_atomic(&p, bytes, Overwrite::Refuse)?;
+                        }
+                        Ok(Some(p))
+                    }
+                }
+            };
+            runs.push(RunInputs {
+                turntable: path(&run.spec.turntable)?,
+                thermostat: path(&run.spec.thermostat)?,
+                import: run.spec.import_settings(),
+            });
+        }
+        let verification = runs.pop().unwrap_or_default();
+        let modelling = runs.pop().unwrap_or_default();
+        let mut job = self.record.clone().unwrap_or_default();
+        job.modelling = modelling;
+        job.verification = verification;
+        job.settings = self.settings.clone();
+        Ok(job.relative_to(dir))
     }
 
-    /// Read and check a session file: size, JSON, format name and version.
+    /// Save as a job file at `path`.
+    pub fn save(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
+        crate::fsio::ensure_writable(path, overwrite)?;
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        Ok(self.to_job(dir)?.save(path, overwrite)?)
+    }
+
+    /// The session of a loaded job (paths already resolved against its folder).
+    pub fn from_job(job: &Job) -> Self {
+        let run = |r: RunKind| {
+            let inputs = job.inputs(r);
+            let mut spec = RunSpec {
+                turntable: inputs.turntable.clone().map(SourceSpec::File),
+                thermostat: inputs.thermostat.clone().map(SourceSpec::File),
+                ..RunSpec::default()
+            };
+            spec.set_import_settings(&inputs.import);
+            RecordedRun {
+                spec,
+                ..RecordedRun::default()
+            }
+        };
+        Self {
+            runs: [run(RunKind::Modelling), run(RunKind::Verification)],
+            settings: job.file.settings.clone(),
+            record: Some(job.file.clone()),
+        }
+    }
+
+    /// Open a job file. A session file of an earlier fogcal (JSON) is refused with a
+    /// message saying what to do.
     pub fn load(path: &Path) -> anyhow::Result<Self> {
-        let shown = path.display();
-        let meta =
-            std::fs::metadata(path).map_err(|e| anyhow::anyhow!("{shown}: cannot read: {e}"))?;
-        if meta.len() > MAX_BYTES {
+        let head = std::fs::read(path)
+            .map(|b| b.iter().copied().take(4096).collect::<Vec<u8>>())
+            .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
+        let text = String::from_utf8_lossy(&head);
+        if text.trim_start().starts_with('{') && text.contains("\"fogcal-session\"") {
             anyhow::bail!(
-                "{shown}: {} bytes; a session file is at most {MAX_BYTES} bytes — is this a log?",
-                meta.len()
+                "{}: a session file of an earlier fogcal (JSON); fogcal now saves sessions as \
+                 job files (TOML). Import its logs again (their paths are in its \"runs\" \
+                 field) and save the session: the job file then opens here and runs with \
+                 `fogcal run`",
+                path.display()
             );
         }
-        let bytes =
-            std::fs::read(path).map_err(|e| anyhow::anyhow!("{shown}: cannot read: {e}"))?;
-        let head: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| {
-            anyhow::anyhow!(
-                "{shown}: line {}, column {}: not a fogcal session file (invalid JSON: {e})",
-                e.line(),
-                e.column()
-            )
-        })?;
-        let format = head.get("format").and_then(|f| f.as_str());
-        if format != Some(FORMAT) {
-            anyhow::bail!("{shown}: field 'format' is {format:?}; expected \"{FORMAT}\"");
-        }
-        let version = head.get("version").and_then(|v| v.as_u64());
-        if version.is_none_or(|v| v > u64::from(VERSION)) {
-            anyhow::bail!(
-                "{shown}: session file version {version:?}; this fogcal reads version {VERSION} (upgrade fogcal)"
-            );
-        }
-        serde_json::from_value(head).map_err(|e| anyhow::anyhow!("{shown}: {e}"))
+        Ok(Self::from_job(&JobFile::load(path)?))
     }
 }
 
@@ -106,31 +131,17 @@ impl SessionFile {
 mod tests {
     use super::*;
 
-    fn session() -> SessionFile {
-        SessionFile {
-            format: FORMAT.into(),
-            version: VERSION,
-            fogcal_version: "test".into(),
-            runs: Default::default(),
-            plateau: PlateauSettings::default(),
-            nominal: NominalChoice::DataSheet {
-                k0_v_per_dps: 8.4e-3,
-                u0_v: 0.0126,
-            },
-            split: SplitSettings::default(),
-            model: ModelSettings::default(),
-        }
-    }
-
     #[test]
-    fn a_saved_session_reopens_identical() {
+    fn a_saved_session_reopens_with_the_same_files_and_settings() {
         let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("s.json");
-        let mut s = session();
-        s.runs[0].spec.turntable = Some(SourceSpec::File("/lab/run1.csv".into()));
-        s.runs[0].turntable_sha256 = Some("ab".repeat(32));
+        let p = dir.path().join("job.toml");
+        let mut s = SessionFile::default();
+        s.runs[0].spec.turntable = Some(SourceSpec::File(dir.path().join("run1.csv")));
+        s.settings.model.goal = crate::report::Setting::Auto;
         s.save(&p, Overwrite::Refuse).unwrap();
-        assert_eq!(SessionFile::load(&p).unwrap(), s);
+        let back = SessionFile::load(&p).unwrap();
+        assert_eq!(back.runs[0].spec.turntable, s.runs[0].spec.turntable);
+        assert_eq!(back.settings, s.settings);
         assert!(
             s.save(&p, Overwrite::Refuse).is_err(),
             "must not overwrite without asking"
@@ -138,29 +149,26 @@ mod tests {
     }
 
     #[test]
-    fn refuses_a_file_of_another_format_or_a_newer_version() {
+    fn the_bundled_sample_is_written_beside_the_job_so_that_it_runs_anywhere() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = SessionFile::default();
+        for (k, spec) in sample::runs().into_iter().enumerate() {
+            s.runs[k].spec = spec;
+        }
+        let job = s.to_job(dir.path()).unwrap();
+        assert_eq!(
+            job.modelling.turntable,
+            Some(PathBuf::from("modelling_turntable.csv"))
+        );
+        assert!(dir.path().join("verification_thermostat.csv").exists());
+    }
+
+    #[test]
+    fn an_old_json_session_file_gets_a_message_saying_what_to_do() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("s.json");
-        std::fs::write(&p, r#"{"format":"fogcal-model","version":1}"#).unwrap();
-        assert!(
-            SessionFile::load(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("format")
-        );
-        std::fs::write(&p, r#"{"format":"fogcal-session","version":99}"#).unwrap();
-        assert!(
-            SessionFile::load(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("version")
-        );
-        std::fs::write(&p, "time,rate\n1,2\n").unwrap();
-        assert!(
-            SessionFile::load(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("line 1")
-        );
+        std::fs::write(&p, r#"{"format":"fogcal-session","version":1}"#).unwrap();
+        let e = SessionFile::load(&p).unwrap_err().to_string();
+        assert!(e.contains("earlier fogcal") && e.contains("job file"), "{e}");
     }
 }

@@ -1,101 +1,10 @@
-//! The processing settings of a session, as the user set them: plateau detection, the
-//! nominal calibration, the split, the RBF training. Serialisable for the session file; each converts
-//! to the library's checked parameters.
+//! The workbench's names for the library's stage settings, and how the Model step
+//! labels the targets.
 
-use serde::{Deserialize, Serialize};
+pub use crate::report::{PAPER_GOAL, PAPER_SPREAD};
+pub use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 
-use crate::calib::{Nominal, NominalError, SplitStrategy};
 use crate::model_file::Target;
-use crate::points::{PlateauOptions, PlateauOptionsError, PlateauParams};
-use crate::rbf::{InputMode, RbfParams};
-
-/// Plateau-detection settings (see [`PlateauOptions`] for their meaning).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct PlateauSettings {
-    /// Time dropped at the start of each plateau, s.
-    pub settle_s: f64,
-    /// Shortest averaged part that makes a point, s.
-    pub min_dwell_s: f64,
-    /// Rate tolerance around the commanded rate, deg/s.
-    pub rate_tol_dps: f64,
-    /// Largest temperature span of a plateau still flagged stable, °C.
-    pub temp_tol_c: f64,
-    /// Longest pause between samples inside one plateau, s.
-    pub max_gap_s: f64,
-}
-
-impl Default for PlateauSettings {
-    /// The library's defaults.
-    fn default() -> Self {
-        let p = PlateauParams::default();
-        Self {
-            settle_s: p.settle_s(),
-            min_dwell_s: p.min_dwell_s(),
-            rate_tol_dps: p.rate_tol_dps(),
-            temp_tol_c: p.temp_tol_c(),
-            max_gap_s: p.max_gap_s(),
-        }
-    }
-}
-
-impl PlateauSettings {
-    /// The library's checked parameters.
-    pub fn params(&self) -> Result<PlateauParams, PlateauOptionsError> {
-        PlateauOptions::new()
-            .settle_s(self.settle_s)
-            .min_dwell_s(self.min_dwell_s)
-            .rate_tol_dps(self.rate_tol_dps)
-            .temp_tol_c(self.temp_tol_c)
-            .max_gap_s(self.max_gap_s)
-            .check()
-    }
-}
-
-/// Where K0 and u0 come from.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum NominalChoice {
-    /// Fitted on the modelling run at ±10 deg/s near 20 °C (the paper's convention).
-    Fitted,
-    /// The data sheet's values.
-    DataSheet {
-        /// K0, V per deg/s.
-        k0_v_per_dps: f64,
-        /// u0, V.
-        u0_v: f64,
-    },
-}
-
-impl NominalChoice {
-    /// The data-sheet calibration, checked.
-    pub fn data_sheet(&self) -> Option<Result<Nominal, NominalError>> {
-        match *self {
-            Self::Fitted => None,
-            Self::DataSheet { k0_v_per_dps, u0_v } => Some(Nominal::new(k0_v_per_dps, u0_v)),
-        }
-    }
-}
-
-/// How points are split, and which points are split.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct SplitSettings {
-    /// The library's strategy.
-    pub strategy: SplitStrategy,
-    /// With a strategy other than separate runs: also put the verification run's points
-    /// into the pool that is split (else only the modelling run's points are).
-    pub pool_both_runs: bool,
-}
-
-impl Default for SplitSettings {
-    /// The paper's scheme: the separately acquired verification run verifies.
-    fn default() -> Self {
-        Self {
-            strategy: SplitStrategy::SeparateRuns,
-            pool_both_runs: false,
-        }
-    }
-}
 
 /// Both targets, the paper's first.
 pub const TARGETS: [Target; 2] = [Target::Error, Target::Rate];
@@ -105,53 +14,5 @@ pub fn target_label(t: Target) -> &'static str {
     match t {
         Target::Error => "error Δω (paper)",
         Target::Rate => "rate ω (direct)",
-    }
-}
-
-/// The RBF training settings of the Model step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct ModelSettings {
-    /// Spread, network input units (see `RbfParams::spread`).
-    pub spread: f64,
-    /// MSE goal, (deg/s)².
-    pub goal: f64,
-    /// Neuron limit (`None`: the number of modelling points).
-    pub max_neurons: Option<usize>,
-    /// Raw or scaled inputs.
-    pub inputs: InputMode,
-    /// What the network learns.
-    pub target: Target,
-}
-
-/// The paper's settings (section 4.4): spread 0.96, goal 5e-6.
-pub const PAPER_SPREAD: f64 = 0.96;
-/// The paper's MSE goal, (deg/s)².
-pub const PAPER_GOAL: f64 = 5e-6;
-
-impl Default for ModelSettings {
-    /// The paper's spread and goal on scaled inputs, error target.
-    fn default() -> Self {
-        Self {
-            spread: PAPER_SPREAD,
-            goal: PAPER_GOAL,
-            max_neurons: None,
-            inputs: InputMode::Scaled,
-            target: Target::Error,
-        }
-    }
-}
-
-impl ModelSettings {
-    /// The library's unchecked parameters.
-    pub fn params(&self) -> RbfParams {
-        let p = RbfParams::new()
-            .spread(self.spread)
-            .goal(self.goal)
-            .inputs(self.inputs);
-        match self.max_neurons {
-            Some(n) => p.max_neurons(n),
-            None => p,
-        }
     }
 }

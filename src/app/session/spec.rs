@@ -10,35 +10,7 @@ use crate::import::{LogSource, Role, ThermostatMapping, TurntableMapping};
 
 use super::sample;
 
-/// The modelling run (trains the model) or the separately acquired verification run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum RunKind {
-    /// The run the model is trained on (paper section 4.2, modelling data).
-    Modelling,
-    /// The run at other rates that tests it (verification data).
-    Verification,
-}
-
-impl RunKind {
-    /// Both runs, modelling first.
-    pub const ALL: [Self; 2] = [Self::Modelling, Self::Verification];
-
-    /// "Modelling run" / "Verification run".
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Modelling => "Modelling run",
-            Self::Verification => "Verification run",
-        }
-    }
-
-    /// 0 for modelling, 1 for verification (array index).
-    pub fn index(self) -> usize {
-        match self {
-            Self::Modelling => 0,
-            Self::Verification => 1,
-        }
-    }
-}
+pub use crate::session::RunKind;
 
 /// Which log of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -172,6 +144,30 @@ pub struct RunSpec {
 }
 
 impl RunSpec {
+    /// How the library reads this run's logs.
+    pub fn import_settings(&self) -> crate::import::ImportSettings {
+        crate::import::ImportSettings {
+            turntable: self.turntable_columns.mapping(),
+            thermostat: self.thermostat_columns.mapping(),
+        }
+    }
+
+    /// Take the column mapping of `settings`.
+    pub fn set_import_settings(&mut self, settings: &crate::import::ImportSettings) {
+        let (t, h) = (&settings.turntable, &settings.thermostat);
+        self.turntable_columns = TurntableColumns {
+            time: t.time.clone(),
+            command: t.command.clone(),
+            rate: t.rate.clone(),
+            voltage: t.voltage.clone(),
+            temp: t.temp.clone(),
+        };
+        self.thermostat_columns = ThermostatColumns {
+            time: h.time.clone(),
+            temp: h.temp.clone(),
+        };
+    }
+
     /// The source of one of the logs.
     pub fn source(&self, log: LogKind) -> Option<&SourceSpec> {
         match log {

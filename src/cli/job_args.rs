@@ -1,0 +1,222 @@
+//! The flags that describe a calibration job — inputs, how they are read, every
+//! stage's settings, the gyro and the acceptance limits — shared by `fogcal fit`,
+//! `fogcal tune` and `fogcal job new`. Each maps onto a field of the library's
+//! settings types ([`fogcal::session`]); a flag not given keeps the library's default.
+
+use std::path::PathBuf;
+
+use fogcal::model_file::Target;
+use fogcal::rbf::InputMode;
+use fogcal::report::Setting;
+use fogcal::session::job::{AcceptanceLimits, GyroInfo, LabInfo};
+use fogcal::session::{JobFile, ModelSettings, NominalSettings, RunInputs, Settings};
+
+use super::import_args::{MappingArgs, PlateauArgs};
+
+/// Input scaling, as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputsArg {
+    /// No scaling, as MATLAB's newrb (spread in mixed V/°C units).
+    Raw,
+    /// u and T each mapped to [−1, 1] by the modelling set's range.
+    Scaled,
+}
+
+impl From<InputsArg> for InputMode {
+    fn from(a: InputsArg) -> Self {
+        match a {
+            InputsArg::Raw => InputMode::Raw,
+            InputsArg::Scaled => InputMode::Scaled,
+        }
+    }
+}
+
+/// Network target, as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TargetArg {
+    /// The angular-rate error Δω (the paper's method).
+    Error,
+    /// The angular rate ω directly (the paper's ref. [3]).
+    Rate,
+}
+
+impl From<TargetArg> for Target {
+    fn from(a: TargetArg) -> Self {
+        match a {
+            TargetArg::Error => Target::Error,
+            TargetArg::Rate => Target::Rate,
+        }
+    }
+}
+
+/// The modelling and verification runs' files.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Modelling points (from `fogcal points` or `fogcal split`), or the modelling
+    /// run's raw turntable log. A points file with a `set` column contributes its
+    /// modelling points.
+    #[arg(long, value_name = "M.csv")]
+    pub modelling: PathBuf,
+    /// Verification points, or the verification run's raw turntable log. A points
+    /// file with a `set` column contributes its verification points (so one split
+    /// file may be given to both flags).
+    #[arg(long, value_name = "V.csv")]
+    pub verification: PathBuf,
+    /// Thermostat log of the modelling run, when --modelling is a raw turntable log.
+    #[arg(long, value_name = "F")]
+    pub modelling_thermostat: Option<PathBuf>,
+    /// Thermostat log of the verification run, when --verification is a raw log.
+    #[arg(long, value_name = "F")]
+    pub verification_thermostat: Option<PathBuf>,
+    #[command(flatten)]
+    pub mapping: MappingArgs,
+}
+
+impl RunArgs {
+    /// Both runs' inputs (the same reading settings for both).
+    pub fn inputs(&self) -> [RunInputs; 2] {
+        let import = self.mapping.import_settings();
+        [
+            (&self.modelling, &self.modelling_thermostat),
+            (&self.verification, &self.verification_thermostat),
+        ]
+        .map(|(turntable, thermostat)| RunInputs {
+            turntable: Some(turntable.clone()),
+            thermostat: thermostat.clone(),
+            import: import.clone(),
+        })
+    }
+}
+
+/// The model stage's flags ([`ModelSettings`]).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// Spread (distance at which a neuron's output is 0.5, network input units), or
+    /// `auto` to choose it by cross-validation on the modelling set. The paper: 0.96.
+    #[arg(long, value_name = "S|auto", allow_negative_numbers = true,
+          default_value_t = ModelSettings::default().spread)]
+    pub spread: Setting,
+    /// Mean squared error goal, (deg/s)², or `auto`. The paper: 5e-6.
+    #[arg(long, value_name = "G|auto", allow_negative_numbers = true,
+          default_value_t = ModelSettings::default().goal)]
+    pub goal: Setting,
+    /// Most neurons to add [default: one per modelling point].
+    #[arg(long, value_name = "N")]
+    pub max_neurons: Option<usize>,
+    /// Input scaling [default: scaled].
+    #[arg(long, value_enum)]
+    pub inputs: Option<InputsArg>,
+    /// What the network learns [default: error].
+    #[arg(long, value_enum)]
+    pub target: Option<TargetArg>,
+    /// Nominal scale factor K0, V per deg/s (with --u0) [default: fitted on the
+    /// modelling points with |rate| ≤ 10 deg/s at the temperature nearest 20 °C].
+    #[arg(long, value_name = "K", requires = "u0", allow_negative_numbers = true)]
+    pub k0: Option<f64>,
+    /// Zero-rate output u0, V (with --k0).
+    #[arg(long, value_name = "U", requires = "k0", allow_negative_numbers = true)]
+    pub u0: Option<f64>,
+    /// Folds of the cross-validations (settings search, polynomial degree).
+    #[arg(long, value_name = "K", default_value_t = ModelSettings::default().folds)]
+    pub folds: usize,
+    /// Also train the rate-target network and the polynomial baseline on the same
+    /// split, and report them under the report's `comparison` key.
+    #[arg(long)]
+    pub compare: bool,
+}
+
+impl ModelArgs {
+    /// The model settings these flags give.
+    pub fn model_settings(&self) -> ModelSettings {
+        let d = ModelSettings::default();
+        ModelSettings {
+            spread: self.spread,
+            goal: self.goal,
+            max_neurons: self.max_neurons,
+            inputs: self.inputs.map_or(d.inputs, Into::into),
+            target: self.target.map_or(d.target, Into::into),
+            folds: self.folds,
+            compare: self.compare,
+        }
+    }
+
+    /// K0/u0 from the data sheet when given, else fitted.
+    pub fn nominal_settings(&self) -> NominalSettings {
+        match (self.k0, self.u0) {
+            (Some(k0_v_per_dps), Some(u0_v)) => NominalSettings::DataSheet { k0_v_per_dps, u0_v },
+            _ => NominalSettings::Fitted,
+        }
+    }
+}
+
+/// The gyro, the operator and the acceptance limits, for the calibration report.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct RecordArgs {
+    /// The gyro's serial number.
+    #[arg(long, value_name = "SN")]
+    pub serial: Option<String>,
+    /// The gyro's type (model designation).
+    #[arg(long, value_name = "TYPE")]
+    pub gyro_type: Option<String>,
+    /// The operator's name.
+    #[arg(long, value_name = "NAME")]
+    pub operator: Option<String>,
+    /// The laboratory.
+    #[arg(long, value_name = "NAME")]
+    pub lab: Option<String>,
+    /// Acceptance limit: largest verification RMS after compensation, deg/s.
+    #[arg(long, value_name = "DPS")]
+    pub accept_rms_dps: Option<f64>,
+    /// Acceptance limit: largest |error| on the verification set after compensation,
+    /// deg/s.
+    #[arg(long, value_name = "DPS")]
+    pub accept_max_dps: Option<f64>,
+}
+
+/// Everything that describes one calibration job on the command line.
+#[derive(Debug, Clone, clap::Args)]
+pub struct JobArgs {
+    #[command(flatten)]
+    pub runs: RunArgs,
+    #[command(flatten)]
+    pub plateau: PlateauArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub record: RecordArgs,
+}
+
+impl JobArgs {
+    /// The settings of every stage.
+    pub fn settings(&self) -> Settings {
+        Settings {
+            plateau: self.plateau.plateau_settings(),
+            nominal: self.model.nominal_settings(),
+            split: Default::default(),
+            model: self.model.model_settings(),
+        }
+    }
+
+    /// The job these flags describe (outputs at their defaults).
+    pub fn job_file(&self) -> JobFile {
+        let [modelling, verification] = self.runs.inputs();
+        let r = &self.record;
+        let text = |s: &Option<String>| s.clone().unwrap_or_default();
+        JobFile {
+            gyro: GyroInfo {
+                serial: text(&r.serial),
+                kind: text(&r.gyro_type),
+                notes: String::new(),
+            },
+            lab: LabInfo {
+                operator: text(&r.operator),
+                lab: text(&r.lab),
+            },
+            acceptance: AcceptanceLimits {
+                verification_rms_dps: r.accept_rms_dps,
+                verification_max_abs_dps: r.accept_max_dps,
+            },
+            ..JobFile::new(modelling, verification, self.settings())
+        }
+    }
+}
