@@ -15,9 +15,9 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use fogcal::report::Setting;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fogcal::app::{PersistedState, Step, WorkbenchApp};
+use fogcal::report::Setting;
 
 /// A headless window: an egui context, the app, and a clock for input time.
 struct Window {

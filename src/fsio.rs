@@ -156,13 +156,22 @@ mod tests {
         });
         let won = results.iter().filter(|r| r.is_ok()).count();
         assert_eq!(won, 1, "exactly one writer may create the file");
-        assert!(results
-            .iter()
-            .filter_map(|r| r.as_ref().err())
-            .all(|e| matches!(e, WriteError::Exists { .. })));
+        assert!(
+            results
+                .iter()
+                .filter_map(|r| r.as_ref().err())
+                .all(|e| matches!(e, WriteError::Exists { .. }))
+        );
         let bytes = fs::read(&p).unwrap();
-        assert!(bytes.iter().all(|b| *b == bytes[0]), "one writer's bytes, whole");
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary left");
+        assert!(
+            bytes.iter().all(|b| *b == bytes[0]),
+            "one writer's bytes, whole"
+        );
+        assert_eq!(
+            fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
     }
 
     #[test]

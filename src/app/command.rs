@@ -7,11 +7,11 @@ use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
 use super::session::SourceSpec;
-use crate::points::PlateauOptions;
-use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::Role;
+use crate::points::PlateauOptions;
+use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 
 /// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]

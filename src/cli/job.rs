@@ -29,8 +29,8 @@ pub enum JobAction {
 pub struct JobNewArgs {
     #[command(flatten)]
     pub job: JobArgs,
-    /// The job's output folder (relative paths are taken from the job file's folder
-    /// when the job runs; written relative to it).
+    /// The job's output folder (stored relative to the job file's folder when it lies
+    /// below it, else as an absolute path).
     #[arg(long, value_name = "DIR")]
     pub out_dir: PathBuf,
     /// Where to write the job file (TOML).
@@ -89,8 +89,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if threads == 0 {
         bail!("--jobs 0: expected at least 1 job at once");
     }
-    let rows = run_jobs(&args.job_files, threads, overwrite, &|row: &SummaryRow| {
-        match &row.result {
+    let rows = run_jobs(
+        &args.job_files,
+        threads,
+        overwrite,
+        &|row: &SummaryRow| match &row.result {
             Ok(s) => eprintln!(
                 "{}: ok, {} neurons, verification RMS {:.4} → {:.4} deg/s",
                 row.job.display(),
@@ -99,8 +102,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
                 s.verification_rms_after_dps
             ),
             Err(e) => eprintln!("{}: failed: {e}", row.job.display()),
-        }
-    });
+        },
+    );
     if let Some(path) = &args.summary {
         write_atomic_with(path, overwrite, |w| {
             let mut csv = csv::Writer::from_writer(w);
@@ -115,7 +118,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     println!("{} of {} jobs ok", rows.len() - failed, rows.len());
     if failed > 0 {
-        bail!("{failed} of {} jobs failed (see the messages above)", rows.len());
+        bail!(
+            "{failed} of {} jobs failed (see the messages above)",
+            rows.len()
+        );
     }
     Ok(())
 }

@@ -54,6 +54,9 @@ pub fn render_table(r: &Report) -> String {
         "  {:<22} {:>9.1}% {:>9.1}% {:>9.1}%",
         "reduction", p.max_pct, p.min_pct, p.rms_pct
     );
+    if r.comparison.is_empty() {
+        return o;
+    }
     let _ = writeln!(o);
     let _ = writeln!(
         o,

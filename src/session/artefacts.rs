@@ -38,7 +38,11 @@ pub fn estimate_cells(
 }
 
 /// Write the report as pretty JSON (the keys of `fogcal fit --report`).
-pub fn write_report_json(path: &Path, report: &Report, overwrite: Overwrite) -> Result<(), WriteError> {
+pub fn write_report_json(
+    path: &Path,
+    report: &Report,
+    overwrite: Overwrite,
+) -> Result<(), WriteError> {
     // Serialising plain data with finite and non-finite floats into a Vec cannot fail
     // except on a map with non-string keys, which the report does not have.
     let mut bytes = serde_json::to_vec_pretty(report).map_err(|e| WriteError::Io {

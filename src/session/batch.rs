@@ -10,8 +10,8 @@ use super::inputs::{InputError, RunKind, import_run};
 use super::job::{Job, JobError, JobFile};
 use super::stages::Session;
 use crate::fsio::{Overwrite, WriteError};
-use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c};
 use crate::model_file::SaveError;
+use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::import::{
-    ImportError, ImportSettings, ImportSummary, LogSource, read_thermostat_from,
-    stream_turntable,
+    ImportError, ImportSettings, ImportSummary, LogSource, read_thermostat_from, stream_turntable,
 };
 use crate::model_file::InputFile;
 use crate::points::table::{PointsFileError, is_points_file, read_points_file};
@@ -62,9 +61,10 @@ impl RunKind {
     }
 }
 
-/// What an input file is to a run: the provenance role is `<run>_<kind>`, e.g.
-/// `modelling_turntable`, `verification_thermostat`, `modelling_points`. The one
-/// place where roles are named (model files, reports, job outputs, the workbench).
+/// What an input file is to a run. The provenance role is the run's name for its main
+/// file (the turntable log or points table: `modelling`, `verification`) and
+/// `<run>_thermostat` for its thermostat log. The one place where roles are named
+/// (model files, reports, job outputs, the workbench).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FileKind {
     /// A turntable log.
@@ -88,7 +88,10 @@ impl FileKind {
 
 /// The provenance role of a file of `run`.
 pub fn input_role(run: RunKind, kind: FileKind) -> String {
-    format!("{}_{}", run.as_str(), kind.as_str())
+    match kind {
+        FileKind::Turntable | FileKind::Points => run.as_str().to_owned(),
+        FileKind::Thermostat => format!("{}_{}", run.as_str(), kind.as_str()),
+    }
 }
 
 /// A run's files and how to read them, as a job file and the CLI give them.

@@ -304,22 +304,9 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-/// `path` relative to `base` (both absolute), with `..` where needed; `None` when they
-/// share no prefix (another drive).
+/// `path` relative to `base` (both absolute) when it lies below `base`.
 fn relative_path(path: &Path, base: &Path) -> Option<PathBuf> {
-    let (p, b): (Vec<_>, Vec<_>) = (path.components().collect(), base.components().collect());
-    let common = p.iter().zip(&b).take_while(|(x, y)| x == y).count();
-    if common == 0 {
-        return None;
-    }
-    let mut out = PathBuf::new();
-    for _ in common..b.len() {
-        out.push("..");
-    }
-    for c in &p[common..] {
-        out.push(c);
-    }
-    Some(out)
+    path.strip_prefix(base).ok().map(Path::to_path_buf)
 }
 
 #[cfg(test)]

@@ -346,9 +346,11 @@ impl Session {
             let mut pool = match (&settings.strategy, v) {
                 (SplitStrategy::SeparateRuns, Some(v)) => split::join_runs(m, v),
                 (SplitStrategy::SeparateRuns, None) => {
-                    return Err("the split 'separate runs' needs a verification run: import \
+                    return Err(
+                        "the split 'separate runs' needs a verification run: import \
                                 one, or choose another strategy"
-                        .to_owned());
+                            .to_owned(),
+                    );
                 }
                 (_, Some(v)) if settings.pool_both_runs => split::join_runs(m, v),
                 (_, _) => m,
@@ -419,7 +421,9 @@ impl Session {
         // A points file given as both runs was split before (`fogcal split`); its
         // strategy is not known here.
         let same_file = match (&self.runs[0], &self.runs[1]) {
-            (Some(m), Some(v)) => m.files.first().map(|f| &f.sha256) == v.files.first().map(|f| &f.sha256),
+            (Some(m), Some(v)) => {
+                m.files.first().map(|f| &f.sha256) == v.files.first().map(|f| &f.sha256)
+            }
             _ => false,
         };
         let split = (!same_file).then(|| self.settings.split.strategy.clone());

@@ -114,7 +114,10 @@ fn a_split_change_redoes_the_split_and_the_model_but_keeps_points_and_nominal() 
     assert_eq!(after[3], before[3] + 1);
     assert_eq!(after[4], before[4] + 1);
     let sets = s.sets().unwrap();
-    assert_eq!(sets.points.len(), s.points(RunKind::Modelling).unwrap().points.len());
+    assert_eq!(
+        sets.points.len(),
+        s.points(RunKind::Modelling).unwrap().points.len()
+    );
 }
 
 #[test]
@@ -153,13 +156,18 @@ fn without_a_verification_run_the_paper_split_says_what_to_do() {
 #[test]
 fn the_sources_name_each_file_by_run_and_kind() {
     let s = imported_session(Settings::default());
-    let roles: Vec<String> = s.sources().input_files.into_iter().map(|f| f.role).collect();
+    let roles: Vec<String> = s
+        .sources()
+        .input_files
+        .into_iter()
+        .map(|f| f.role)
+        .collect();
     assert_eq!(
         roles,
         [
-            "modelling_turntable",
+            "modelling",
             "modelling_thermostat",
-            "verification_turntable",
+            "verification",
             "verification_thermostat"
         ]
     );

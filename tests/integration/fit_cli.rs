@@ -32,7 +32,7 @@ fn fit(dir: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
 #[test]
 fn fit_prints_the_papers_table_and_writes_a_report_with_every_key() {
     let dir = tempfile::tempdir().unwrap();
-    fit(dir.path(), &[])
+    fit(dir.path(), &["--compare"])
         .success()
         .stdout(predicate::str::contains("before compensation"))
         .stdout(predicate::str::contains("reduction"))
@@ -274,6 +274,20 @@ fn fit_on_raw_logs_trains_the_same_network_as_on_their_points() {
 }
 
 #[test]
+fn fit_trains_only_the_requested_model_unless_asked_to_compare() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[])
+        .success()
+        .stderr(predicate::str::contains("training (error target)"))
+        .stderr(predicate::str::contains("rate target").not())
+        .stderr(predicate::str::contains("polynomial").not())
+        .stdout(predicate::str::contains("Comparison").not());
+    let r: Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+    assert_eq!(r["comparison"], serde_json::json!([]));
+}
+
+#[test]
 fn a_thermostat_log_with_a_points_file_is_a_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     let stale = dir.path().join("model.json");
@@ -285,6 +299,8 @@ fn a_thermostat_log_with_a_points_file_is_a_clear_error() {
         ],
     )
     .failure()
-    .stderr(predicate::str::contains("is a points file"));
+    .stderr(predicate::str::contains(
+        "a points table already has its temperatures",
+    ));
     assert!(!stale.exists());
 }

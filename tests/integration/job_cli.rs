@@ -33,12 +33,14 @@ const QUICK: [&str; 4] = ["--spread", "0.5", "--goal", "1e-3"];
 
 fn job_new(dir: &Path, name: &str, out_dir: &str) -> PathBuf {
     let job = dir.join(name);
+    let out_dir = dir.join(out_dir);
     cargo_bin_cmd!("fogcal")
         .args(["job", "new"])
         .args(sample_logs())
         .args(QUICK)
         .args(["--serial", "SN 0042", "--operator", "A. Tester"])
-        .args(["--out-dir", out_dir])
+        .arg("--out-dir")
+        .arg(&out_dir)
         .arg("--out")
         .arg(&job)
         .assert()
@@ -121,9 +123,9 @@ fn a_job_written_by_job_new_runs_and_gives_the_same_model_as_fit() {
     assert_eq!(
         roles,
         [
-            "modelling_turntable",
+            "modelling",
             "modelling_thermostat",
-            "verification_turntable",
+            "verification",
             "verification_thermostat"
         ]
     );
@@ -162,7 +164,11 @@ fn a_failing_job_does_not_stop_the_batch_and_the_run_exits_non_zero() {
 fn a_job_run_again_refuses_to_overwrite_its_outputs_before_training() {
     let dir = tempfile::tempdir().unwrap();
     let job = job_new(dir.path(), "j.toml", "out");
-    cargo_bin_cmd!("fogcal").arg("run").arg(&job).assert().success();
+    cargo_bin_cmd!("fogcal")
+        .arg("run")
+        .arg(&job)
+        .assert()
+        .success();
     let before = fs::read(dir.path().join("out/model.json")).unwrap();
     cargo_bin_cmd!("fogcal")
         .arg("run")
@@ -197,14 +203,54 @@ fn a_closed_stdout_ends_the_command_quietly() {
 #[test]
 fn an_error_states_its_cause_once() {
     let dir = tempfile::tempdir().unwrap();
-    let missing = dir.path().join("missing.toml");
+    let missing = dir.path().join("missing.csv");
     let out = cargo_bin_cmd!("fogcal")
-        .arg("run")
+        .arg("fit")
+        .arg("--modelling")
         .arg(&missing)
+        .arg("--verification")
+        .arg(&missing)
+        .arg("--out")
+        .arg(dir.path().join("m.json"))
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("missing.toml"), "{stderr}");
+    assert!(stderr.contains("missing.csv: cannot read"), "{stderr}");
     let cause = "No such file or directory";
     assert_eq!(stderr.matches(cause).count(), 1, "{stderr}");
+}
+
+/// The workbench opens the same job and trains the same model as `fogcal run`.
+#[cfg(feature = "gui")]
+#[test]
+fn the_workbench_trains_the_same_model_from_a_job_as_run_and_fit() {
+    use std::time::{Duration, Instant};
+
+    use fogcal::app::{PersistedState, WorkbenchApp};
+
+    let dir = tempfile::tempdir().unwrap();
+    let job = job_new(dir.path(), "j.toml", "out");
+    cargo_bin_cmd!("fogcal")
+        .arg("run")
+        .arg(&job)
+        .assert()
+        .success();
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .build_eframe(|cc| WorkbenchApp::with_state(&cc.egui_ctx, PersistedState::default()));
+    h.state_mut().open_job(&job);
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while h.state().is_busy() || h.state().trained().is_none() {
+        assert!(Instant::now() < deadline, "the job did not finish training");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
+    let path = dir.path().join("workbench_model.json");
+    h.state()
+        .calibration_model()
+        .unwrap()
+        .save(&path, fogcal::fsio::Overwrite::Refuse)
+        .unwrap();
+    assert_eq!(numbers(&path), numbers(&dir.path().join("out/model.json")));
 }

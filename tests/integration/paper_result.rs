@@ -7,6 +7,7 @@
 
 use crate::common;
 
+use fogcal::calib::NominalFitParams;
 use fogcal::calib::SplitStrategy;
 use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
 use fogcal::model_file::Target;
@@ -14,7 +15,6 @@ use fogcal::points::table::read_points_file;
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};
 use fogcal::progress::CancelToken;
 use fogcal::rbf::InputMode;
-use fogcal::calib::NominalFitParams;
 use fogcal::report::{
     Method, ModelSettings, NominalSource, Report, Setting, Sources, fit_and_report,
 };
@@ -71,8 +71,8 @@ fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &ModelSettings) -> 
         &mut |_| {},
         &CancelToken::new(),
     )
-        .unwrap()
-        .report
+    .unwrap()
+    .report
 }
 
 fn paper_settings(inputs: InputMode) -> ModelSettings {

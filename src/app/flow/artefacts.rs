@@ -35,8 +35,16 @@ impl WorkbenchApp {
             return Vec::new();
         };
         let logs = [
-            (LogKind::Turntable, FileKind::Turntable, Some(r.turntable_sha256.clone())),
-            (LogKind::Thermostat, FileKind::Thermostat, r.thermostat_sha256.clone()),
+            (
+                LogKind::Turntable,
+                FileKind::Turntable,
+                Some(r.turntable_sha256.clone()),
+            ),
+            (
+                LogKind::Thermostat,
+                FileKind::Thermostat,
+                r.thermostat_sha256.clone(),
+            ),
         ];
         logs.into_iter()
             .filter_map(|(log, kind, sha)| {
@@ -52,7 +60,11 @@ impl WorkbenchApp {
 
     /// Write the library's report (the keys of `fogcal fit --report`) as pretty JSON.
     pub(crate) fn write_report(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
-        Ok(write_report_json(path, &self.trained_or_err()?.outcome.report, overwrite)?)
+        Ok(write_report_json(
+            path,
+            &self.trained_or_err()?.outcome.report,
+            overwrite,
+        )?)
     }
 
     /// Write the model file.

@@ -13,8 +13,8 @@ use crate::app::session::settings::{
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
 use crate::model_file::Target;
-use crate::report::Setting;
 use crate::rbf::InputMode;
+use crate::report::Setting;
 
 /// What a control change asks for: nothing, a debounced retrain (dragging) or an
 /// immediate one (released, typed, clicked).
@@ -156,9 +156,7 @@ impl WorkbenchApp {
             }
         });
         match change {
-            Some(immediate) if s != current => {
-                self.push(Command::SetModel(s, immediate))
-            }
+            Some(immediate) if s != current => self.push(Command::SetModel(s, immediate)),
             // Released after dragging: start the debounced retrain now.
             Some(true) if self.model.due_at.is_some() => self.push(Command::SetModel(s, true)),
             _ => {}

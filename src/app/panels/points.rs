@@ -5,11 +5,11 @@
 use egui::{RichText, Slider, Ui};
 
 use crate::app::command::Command;
-use crate::session::NominalInUse;
 use crate::app::session::RunKind;
-use crate::session::NominalSettings;
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
+use crate::session::NominalInUse;
+use crate::session::NominalSettings;
 
 impl WorkbenchApp {
     /// Side panel of the Points step.

@@ -7,10 +7,10 @@ use egui_plot::{Line, PlotPoints, PlotUi, Span};
 
 use super::decimate::{EnvelopeCache, envelope};
 use super::figure::{Figure, PlotRegistry};
-use crate::session::RunPoints;
 use crate::app::session::ImportedRun;
 use crate::app::theme::Palette;
 use crate::import::TurntableSample;
+use crate::session::RunPoints;
 
 /// One trace: plot id, title, y label with unit, the sample's value, colour.
 type Trace = (

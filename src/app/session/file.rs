@@ -169,6 +169,9 @@ mod tests {
         let p = dir.path().join("s.json");
         std::fs::write(&p, r#"{"format":"fogcal-session","version":1}"#).unwrap();
         let e = SessionFile::load(&p).unwrap_err().to_string();
-        assert!(e.contains("earlier fogcal") && e.contains("job file"), "{e}");
+        assert!(
+            e.contains("earlier fogcal") && e.contains("job file"),
+            "{e}"
+        );
     }
 }
