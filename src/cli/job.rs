@@ -29,8 +29,7 @@ pub enum JobAction {
 pub struct JobNewArgs {
     #[command(flatten)]
     pub job: JobArgs,
-    /// The job's output folder (stored relative to the job file's folder when it lies
-    /// below it, else as an absolute path).
+    /// The job's output folder (stored relative to the job file's folder).
     #[arg(long, value_name = "DIR")]
     pub out_dir: PathBuf,
     /// Where to write the job file (TOML).
@@ -72,6 +71,8 @@ fn new(args: JobNewArgs) -> anyhow::Result<()> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(std::path::Path::new("."));
+    std::fs::create_dir_all(base)
+        .map_err(|e| anyhow::anyhow!("{}: cannot create the folder: {e}", base.display()))?;
     job.relative_to(base)
         .save(&args.out, Overwrite::from_force(args.force))?;
     println!("wrote {}", args.out.display());

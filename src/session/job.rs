@@ -283,8 +283,8 @@ impl JobFile {
         })
     }
 
-    /// This job with every path made relative to `base` where it lies below it (for
-    /// writing a job file into `base`); other paths are kept absolute.
+    /// This job with every path made relative to `base` where the two share a folder
+    /// (for writing a job file into `base`); other paths are kept absolute.
     pub fn relative_to(&self, base: &Path) -> Self {
         let rel = |p: &Path| -> PathBuf {
             let abs = absolute(p);
@@ -304,9 +304,26 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-/// `path` relative to `base` (both absolute) when it lies below `base`.
+/// `path` relative to `base` (both absolute), with `..` where needed, when the two
+/// share a folder below the root (`/lab/jobs` and `/lab/logs`); `None` otherwise.
 fn relative_path(path: &Path, base: &Path) -> Option<PathBuf> {
-    path.strip_prefix(base).ok().map(Path::to_path_buf)
+    use std::path::Component;
+    let (p, b): (Vec<_>, Vec<_>) = (path.components().collect(), base.components().collect());
+    let common = p.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let shared_folder = p[..common]
+        .iter()
+        .any(|c| matches!(c, Component::Normal(_)));
+    if !shared_folder {
+        return None;
+    }
+    let mut out = PathBuf::new();
+    for _ in common..b.len() {
+        out.push("..");
+    }
+    for c in &p[common..] {
+        out.push(c);
+    }
+    Some(out)
 }
 
 #[cfg(test)]
