@@ -11,7 +11,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::import::{ImportSettings, LogSource};
 use fogcal::points::{ExtractInput, PlateauParams, extract_points};
 use fogcal::progress::CancelToken;
 use fogcal::sim::{ExperimentPlan, GyroModel, benchmark_turntable_rows, write_turntable_log};
@@ -33,9 +33,8 @@ fn extract(source: &LogSource) -> usize {
     let x = extract_points(
         &ExtractInput {
             turntable: source,
-            turntable_mapping: &TurntableMapping::default(),
             thermostat: None,
-            thermostat_mapping: &ThermostatMapping::default(),
+            settings: &ImportSettings::default(),
         },
         PlateauParams::default(),
         &mut |_| {},

@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
-use super::session::SourceSpec;
-use super::session::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
+use super::session::{RunKind, SourceSpec};
+use super::session::settings::{ModelSettings, NominalChoice, SplitSettings};
+use crate::points::PlateauOptions;
 use super::state::Step;
 use super::theme::ThemeChoice;
-use crate::import::Role;
+use crate::import::{ImportSettings, Role};
 
 /// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,12 +30,15 @@ pub enum Command {
     Browse(Purpose),
     /// Map a role of a slot's log to a column header (`None`: guess).
     SetRole(Slot, Role, Option<String>),
+    /// New import settings for a run (units, temperature source, clock offset, bad
+    /// rows, unused columns): import it again.
+    SetImport(RunKind, ImportSettings),
     /// Files dropped on the window.
     DropFiles(Vec<PathBuf>),
     /// Reload the bundled sample session.
     LoadSample,
     /// New plateau-detection settings: re-segment both runs.
-    SetPlateau(PlateauSettings),
+    SetPlateau(PlateauOptions),
     /// New source of K0/u0.
     SetNominal(NominalChoice),
     /// New split settings.

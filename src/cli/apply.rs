@@ -163,7 +163,7 @@ fn apply_log(
     let thermostat = args
         .thermostat
         .as_ref()
-        .map(|p| read_thermostat(p, &args.mapping.thermostat()))
+        .map(|p| read_thermostat(p, &args.mapping.import_settings()))
         .transpose()?;
     let source = LogSource::file(&args.input);
     let mut import_error = None;
@@ -177,7 +177,7 @@ fn apply_log(
         let mut write_error: Option<io::Error> = None;
         let result = stream_turntable(
             &source,
-            &args.mapping.turntable(),
+            &args.mapping.import_settings(),
             thermostat.as_ref(),
             &mut |_| {},
             &CancelToken::new(),

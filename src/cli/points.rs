@@ -4,10 +4,12 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use fogcal::fsio::{Overwrite, ensure_writable, write_atomic_with};
-use fogcal::import::TempSource;
+use fogcal::import::TempUsed;
 use fogcal::points::table::write_points;
 use fogcal::points::{Extraction, PlateauParams};
 use fogcal::progress::Progress;
+
+use fogcal::points::table::{TEMP_COLUMN_KEY, TEMP_SOURCE_KEY};
 
 use super::import_args::{MappingArgs, PlateauArgs, extract_from_logs};
 
@@ -93,12 +95,29 @@ fn provenance(x: &Extraction, params: PlateauParams) -> Vec<String> {
         ));
     }
     lines.push(match &s.import.temperature {
-        TempSource::Column(h) => format!("temperature: turntable log column '{h}'"),
-        TempSource::Thermostat { file, column } => format!(
+        TempUsed::Gyro { column } => format!("temperature: turntable log column '{column}'"),
+        TempUsed::Chamber { file, column } => format!(
             "temperature: thermostat log {} column '{column}', interpolated in time",
             file.display()
         ),
     });
+    lines.push(format!(
+        "{TEMP_SOURCE_KEY}{}",
+        s.import.temperature.source()
+    ));
+    lines.push(format!(
+        "{TEMP_COLUMN_KEY}{}",
+        s.import.temperature.column()
+    ));
+    if s.import.skipped_rows > 0 {
+        let lines_list: Vec<String> = s.import.skipped_lines.iter().map(u64::to_string).collect();
+        lines.push(format!(
+            "skipped rows: {} (lines {}{})",
+            s.import.skipped_rows,
+            lines_list.join(", "),
+            if s.import.skipped_rows > s.import.skipped_lines.len() as u64 { ", …" } else { "" }
+        ));
+    }
     lines.push(format!(
         "plateaus: settle {} s, min dwell {} s, rate tolerance {} deg/s, temperature tolerance {} °C, max gap {} s",
         params.settle_s(),
@@ -114,9 +133,13 @@ fn provenance(x: &Extraction, params: PlateauParams) -> Vec<String> {
     lines
 }
 
-/// The summary on stdout and the unstable-temperature warnings on stderr.
+/// The summary on stdout and the import notices and unstable-temperature warnings
+/// on stderr.
 fn report(x: &Extraction, params: PlateauParams, out: &std::path::Path) {
     let s = &x.summary;
+    for w in &s.warnings {
+        eprintln!("fogcal: warning: {w}");
+    }
     println!(
         "{}: {} rows → {} plateaus ({} too short dropped) → {}",
         s.import.file.display(),

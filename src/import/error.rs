@@ -188,7 +188,7 @@ pub enum ImportError {
     },
     /// No column could be found for a required role.
     #[error(
-        "{at}: no column for {role}; the columns are {available}; name it with {flag}",
+        "{at}: no column for {role}; the columns are {available}{note}; name it with {flag}",
         flag = role.flag()
     )]
     MissingColumn {
@@ -198,6 +198,9 @@ pub enum ImportError {
         role: Role,
         /// The header names, quoted and comma-separated.
         available: String,
+        /// Why a column that looks like the role was not taken (e.g. it never
+        /// changes), with a leading space and parentheses; may be empty.
+        note: String,
     },
     /// An explicit mapping names a column that is not in the header.
     #[error(
@@ -260,12 +263,177 @@ pub enum ImportError {
          log was given; expected a gyro temperature column (--temp-col) or a thermostat log (--thermostat)"
     )]
     NoTemperature(Location),
+    /// `--temp-source gyro` was asked for but the turntable log has no gyro
+    /// temperature column.
+    #[error(
+        "{at}: --temp-source gyro, but the turntable log has no gyro temperature column \
+         (the columns are {available}); name it with --temp-col, or use --temp-source chamber \
+         with a thermostat log (--thermostat)"
+    )]
+    NoGyroTemperature {
+        /// The turntable log's header line.
+        at: Location,
+        /// The header names, quoted and comma-separated.
+        available: String,
+    },
+    /// `--temp-source chamber` was asked for but no thermostat log was given.
+    #[error(
+        "{0}: --temp-source chamber, but no thermostat log was given; give it with \
+         --thermostat, or use --temp-source gyro for the turntable log's own temperature column"
+    )]
+    NoChamberTemperature(Location),
+    /// One or more rows hold an empty, non-numeric or non-finite value in a used
+    /// column (up to the first [`MAX_LISTED`] are listed).
+    #[error("{}", bad_rows_message(.file, .cells, *.more))]
+    BadRows {
+        /// The log.
+        file: Location,
+        /// The first bad cells, one per row, in file order.
+        cells: Vec<BadCell>,
+        /// Whether there are more bad rows after those listed.
+        more: bool,
+    },
+    /// A gyro voltage too large to be one: most likely a column in mV read as V.
+    #[error(
+        "{at}: gyro voltage {found_v} V is beyond ±{limit} V; expected a gyro output in V \
+         (if the column is in mV, set --voltage-unit mV or write the unit in the header, \
+         e.g. 'u [mV]' or 'gyro_mV')",
+        limit = MAX_VOLTAGE_V
+    )]
+    ImplausibleVoltage {
+        /// The cell.
+        at: Location,
+        /// The value after unit conversion, V.
+        found_v: f64,
+    },
+    /// The measured and commanded rates differ by a constant factor: one of them is in
+    /// another unit.
+    #[error(
+        "{file}: the measured rate '{rate_column}' is {ratio:.4} times the commanded rate \
+         '{command_column}' on average{hint}; expected them to agree on the plateaus. Write \
+         each column's unit in its header (e.g. 'rate [rad/s]', 'rate_rad_s', 'rate [rpm]'), \
+         or set --rate-unit deg/s|rad/s|rpm for both"
+    )]
+    RateMismatch {
+        /// The turntable log.
+        file: Location,
+        /// The measured-rate column.
+        rate_column: String,
+        /// The commanded-rate column.
+        command_column: String,
+        /// Least-squares factor `Σ ω·ω_cmd / Σ ω_cmd²`.
+        ratio: f64,
+        /// What the factor suggests (with a leading `; `), or empty.
+        hint: String,
+    },
+    /// One log has time stamps in seconds and the other date-times.
+    #[error(
+        "turntable log {} has {turntable_kind} as time stamps but thermostat log {} has \
+         {thermostat_kind}; expected both logs of a run to use the same kind of time stamps: \
+         export both with date-times or both in seconds (and shift the thermostat log with \
+         --thermo-offset-s if its clock differs)",
+        turntable.display(), thermostat.display()
+    )]
+    MixedTimeKinds {
+        /// The turntable log.
+        turntable: PathBuf,
+        /// What its time stamps are.
+        turntable_kind: TimeKind,
+        /// The thermostat log.
+        thermostat: PathBuf,
+        /// What its time stamps are.
+        thermostat_kind: TimeKind,
+    },
+    /// A forced time format (`--time-format`) is not a valid pattern.
+    #[error("{at}: --time-format '{format}' cannot read '{found}': {reason}")]
+    TimeFormat {
+        /// The cell.
+        at: Location,
+        /// The format given.
+        format: String,
+        /// The cell's text.
+        found: String,
+        /// The parser's explanation.
+        reason: String,
+    },
     /// The thermostat log does not cover the turntable log's time span.
     #[error("{0}")]
     ThermostatSpan(Box<SpanMismatch>),
     /// The work was cancelled through its [`CancelToken`](crate::progress::CancelToken).
     #[error("{0}: import cancelled")]
     Cancelled(Location),
+}
+
+/// Bad rows listed in a [`ImportError::BadRows`] error (and skipped lines listed in a
+/// summary).
+pub const MAX_LISTED: usize = 10;
+
+/// Largest gyro output voltage magnitude accepted, V.
+pub const MAX_VOLTAGE_V: f64 = 50.0;
+
+/// What the time stamps of a log are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TimeKind {
+    /// Numbers in seconds (or the header's unit).
+    Seconds,
+    /// Date-times, converted to seconds since 1970-01-01 00:00:00 UTC (a date-time
+    /// without a zone is read as UTC).
+    DateTime,
+}
+
+impl fmt::Display for TimeKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Seconds => "numbers (seconds)",
+            Self::DateTime => "date-times",
+        })
+    }
+}
+
+/// A cell that should hold a number (or a time stamp) but does not.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BadCell {
+    /// The cell.
+    pub at: Location,
+    /// What it should hold ("a number", "a finite number", "an ISO 8601 date-time", …).
+    pub expected: &'static str,
+    /// The cell's text.
+    pub found: String,
+}
+
+impl fmt::Display for BadCell {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: expected {}, found '{}'",
+            self.at, self.expected, self.found
+        )
+    }
+}
+
+/// The message of [`ImportError::BadRows`].
+fn bad_rows_message(file: &Location, cells: &[BadCell], more: bool) -> String {
+    const HINT: &str = "--skip-bad-rows skips rows with an empty, non-numeric or non-finite value";
+    match cells {
+        [one] if !more => format!("{one}; {HINT}"),
+        _ => {
+            let lines: Vec<String> = cells
+                .iter()
+                .filter_map(|c| c.at.line.map(|l| l.to_string()))
+                .collect();
+            let mut s = format!(
+                "{file}: {}{} rows with a bad value (lines {}{}); {HINT}",
+                cells.len(),
+                if more { " or more" } else { "" },
+                lines.join(", "),
+                if more { ", …" } else { "" }
+            );
+            for c in cells {
+                s.push_str(&format!("\n  {c}"));
+            }
+            s
+        }
+    }
 }
 
 /// A thermostat log that does not cover the turntable log's time span.

@@ -200,7 +200,34 @@ fn split_unit(raw: &str) -> (String, Option<String>) {
     };
     split('[', ']')
         .or_else(|| split('(', ')'))
+        .or_else(|| split_suffix(raw))
         .unwrap_or_else(|| (raw.to_owned(), None))
+}
+
+/// Unit suffixes recognised at the end of a name (`gyro_mV`, `rate_rad_s`, `T_degC`),
+/// compared case-insensitively, longest first, with the unit each stands for.
+const UNIT_SUFFIXES: [(&str, &str); 11] = [
+    ("_rad_s", "rad/s"),
+    ("_deg_s", "deg/s"),
+    ("_rads", "rad/s"),
+    ("_degc", "degC"),
+    ("_dps", "deg/s"),
+    ("_rpm", "rpm"),
+    ("_mv", "mV"),
+    ("_ms", "ms"),
+    ("_v", "V"),
+    ("_c", "degC"),
+    ("_s", "s"),
+];
+
+/// `(name, unit)` from `name_unit` with one of [`UNIT_SUFFIXES`] (a name must remain).
+fn split_suffix(raw: &str) -> Option<(String, Option<String>)> {
+    let lower = raw.to_ascii_lowercase();
+    UNIT_SUFFIXES.iter().find_map(|&(suffix, unit)| {
+        let stem = lower.strip_suffix(suffix)?;
+        (!stem.trim_matches('_').is_empty())
+            .then(|| (raw[..stem.len()].to_owned(), Some(unit.to_owned())))
+    })
 }
 
 /// Lowercase alphanumeric words of a name (`ω` reads as `omega`).
@@ -227,6 +254,27 @@ mod tests {
         let h = Header::parse("Uout [mV]");
         assert_eq!(h.unit, Some(Unit::Millivolts));
         assert_eq!(h.unit.unwrap().conversion().apply(1500.0), 1.5);
+    }
+
+    #[test]
+    fn recognises_units_written_as_name_suffixes() {
+        let cases = [
+            ("gyro_mV", "gyro", Unit::Millivolts),
+            ("u_mv", "u", Unit::Millivolts),
+            ("gyro_v", "gyro", Unit::Volts),
+            ("rate_rad_s", "rate", Unit::RadPerS),
+            ("omega_rads", "omega", Unit::RadPerS),
+            ("rate_cmd_dps", "rate_cmd", Unit::DegPerS),
+            ("T_gyro_degC", "T_gyro", Unit::Celsius),
+            ("temp_c", "temp", Unit::Celsius),
+            ("elapsed_s", "elapsed", Unit::Seconds),
+        ];
+        for (raw, name, unit) in cases {
+            let h = Header::parse(raw);
+            assert_eq!((h.name.as_str(), h.unit), (name, Some(unit)), "{raw}");
+        }
+        assert_eq!(Header::parse("_v").unit, None);
+        assert_eq!(Header::parse("voltage").unit, None);
     }
 
     #[test]

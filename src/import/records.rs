@@ -52,6 +52,9 @@ pub(crate) struct Records<R: Read> {
     spans: Vec<(usize, usize)>,
     line_no: u64,
     bytes_read: u64,
+    /// Whether the current line ended with a line end (only the last line of a file
+    /// may not).
+    terminated: bool,
 }
 
 impl<R: Read> Records<R> {
@@ -80,6 +83,7 @@ impl<R: Read> Records<R> {
             spans: Vec::with_capacity(16),
             line_no: 0,
             bytes_read: 0,
+            terminated: true,
         }
     }
 
@@ -117,6 +121,7 @@ impl<R: Read> Records<R> {
                 self.bytes_read += (nl + 1 - self.start) as u64;
                 self.start = nl + 1;
                 self.line_no += 1;
+                self.terminated = true;
                 return Ok(true);
             }
             if self.eof {
@@ -127,6 +132,7 @@ impl<R: Read> Records<R> {
                 self.bytes_read += (self.end - self.start) as u64;
                 self.start = self.end;
                 self.line_no += 1;
+                self.terminated = false;
                 return Ok(true);
             }
             if self.end - self.start >= MAX_LINE_BYTES {
@@ -276,6 +282,13 @@ impl<R: Read> Records<R> {
     pub(crate) fn line_no(&self) -> u64 {
         self.line_no
     }
+
+    /// Whether the current record's line ended with a line end; `false` only for a
+    /// last line cut short (a logger killed mid-write).
+    pub(crate) fn terminated(&self) -> bool {
+        self.terminated
+    }
+
 
     /// Bytes consumed so far (for progress).
     pub(crate) fn bytes_read(&self) -> u64 {

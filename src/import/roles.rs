@@ -12,7 +12,7 @@
 use crate::location::Location;
 
 use super::error::{ImportError, Role};
-use super::header::{Conversion, Header, UnitKind, accepted_units};
+use super::header::{Conversion, Header, Unit, UnitKind, accepted_units};
 
 /// Words that mark a set point or command (not a measured value).
 const COMMAND_WORDS: &[&str] = &[
@@ -57,6 +57,11 @@ const VOLTAGE_WORDS: &[&str] = &[
 ];
 const OUTPUT_WORDS: &[&str] = &["output", "out", "signal", "ausgang"];
 const TEMP_WORDS: &[&str] = &["temp", "temperature", "temperatur", "tgyro", "tchamber"];
+/// Words that mark a voltage other than the gyro's output (supply, battery, reference).
+const SUPPLY_WORDS: &[&str] = &[
+    "supply", "battery", "bat", "batt", "vbat", "vcc", "vdd", "vin", "power", "psu", "bus",
+    "ref", "reference", "excitation",
+];
 const GYRO_WORDS: &[&str] = &[
     "gyro", "sensor", "internal", "int", "fog", "ofog", "imu", "kreisel",
 ];
@@ -141,8 +146,32 @@ fn name_score(role: Role, h: &Header) -> u32 {
     }
 }
 
+/// Whether the name of `h` rules it out for `role` whatever its unit: a set point or a
+/// reference is never a measured rate, voltage or temperature, and a supply, battery
+/// or reference voltage is never the gyro output.
+fn ruled_out(role: Role, h: &Header) -> bool {
+    let has = |set: &[&str]| h.words.iter().any(|x| set.contains(&x.as_str()));
+    match role {
+        Role::Voltage => has(COMMAND_WORDS) || has(SUPPLY_WORDS),
+        Role::Rate | Role::Temp | Role::ThermoTemp => has(COMMAND_WORDS),
+        Role::Time | Role::ThermoTime | Role::Command => false,
+    }
+}
+
+/// Whether a role can never be held by a column whose values never change: a time,
+/// a measured rate or a gyro voltage always varies.
+fn never_constant(role: Role) -> bool {
+    matches!(
+        role,
+        Role::Time | Role::ThermoTime | Role::Rate | Role::Voltage
+    )
+}
+
 /// How much `h` looks like `role`, names and units together.
 fn score(role: Role, h: &Header) -> u32 {
+    if ruled_out(role, h) {
+        return 0;
+    }
     let name = name_score(role, h);
     match h.unit.map(|u| u.kind()) {
         Some(k) if k != kind(role) => 0,
@@ -162,6 +191,39 @@ pub(crate) struct Want<'a> {
     pub explicit: Option<&'a str>,
     /// Whether the import fails without it.
     pub required: bool,
+    /// The unit the user declared for the column (overrides the header's).
+    pub unit: Option<Unit>,
+}
+
+/// What is known about each column before roles are assigned.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct ColumnFacts {
+    /// Columns the user marked unused: never guessed.
+    pub unused: Vec<bool>,
+    /// Columns whose values were the same in every sampled row: never guessed for a
+    /// role that must vary.
+    pub constant: Vec<bool>,
+}
+
+impl ColumnFacts {
+    /// Facts for `headers`: the columns named in `unused`, and the constant ones.
+    pub fn new(headers: &[Header], unused: &[String], constant: Vec<bool>) -> Self {
+        Self {
+            unused: headers
+                .iter()
+                .map(|h| unused.iter().any(|u| h.raw == u.trim()))
+                .collect(),
+            constant,
+        }
+    }
+
+    fn unused(&self, i: usize) -> bool {
+        self.unused.get(i).copied().unwrap_or(false)
+    }
+
+    fn constant(&self, i: usize) -> bool {
+        self.constant.get(i).copied().unwrap_or(false)
+    }
 }
 
 /// A column found for a role: its index and the conversion to base units.
@@ -171,6 +233,8 @@ pub(crate) struct Found {
     pub index: usize,
     /// Conversion of its values to the role's base unit.
     pub conversion: Conversion,
+    /// The header's own unit when a declared unit overrode a different one.
+    pub overridden: Option<Unit>,
 }
 
 /// `'a', 'b', 'c'`.
@@ -205,21 +269,31 @@ pub(crate) fn check_unique(headers: &[Header], at: &Location) -> Result<(), Impo
 pub(crate) fn resolve(
     headers: &[Header],
     wants: &[Want<'_>],
+    facts: &ColumnFacts,
     at: &Location,
 ) -> Result<Vec<Option<Found>>, ImportError> {
-    let chosen = assign(headers, wants, vec![None; headers.len()], at)?;
+    let chosen = assign(headers, wants, facts, vec![None; headers.len()], at)?;
     chosen
         .iter()
         .zip(wants)
         .map(|(c, want)| {
-            c.map(|index| found(&headers[index], index, want.role, at))
+            c.map(|index| found(&headers[index], index, want, at))
                 .transpose()
         })
         .collect()
 }
 
-/// The column of `index`, with the conversion of its unit to the role's base unit.
-fn found(h: &Header, index: usize, role: Role, at: &Location) -> Result<Found, ImportError> {
+/// The column of `index`, with the conversion of its unit (declared, or from the
+/// header) to the role's base unit.
+fn found(h: &Header, index: usize, want: &Want<'_>, at: &Location) -> Result<Found, ImportError> {
+    let role = want.role;
+    if let Some(unit) = want.unit {
+        return Ok(Found {
+            index,
+            conversion: unit.conversion(),
+            overridden: h.unit.filter(|&u| u != unit),
+        });
+    }
     let conversion = match (&h.unit_text, h.unit) {
         (None, _) => Conversion::IDENTITY,
         (Some(_), Some(u)) if u.kind() == kind(role) => u.conversion(),
@@ -235,7 +309,11 @@ fn found(h: &Header, index: usize, role: Role, at: &Location) -> Result<Found, I
             });
         }
     };
-    Ok(Found { index, conversion })
+    Ok(Found {
+        index,
+        conversion,
+        overridden: None,
+    })
 }
 
 /// Column indices for `wants`: explicit mappings, then guesses among the columns not
@@ -243,6 +321,7 @@ fn found(h: &Header, index: usize, role: Role, at: &Location) -> Result<Found, I
 fn assign(
     headers: &[Header],
     wants: &[Want<'_>],
+    facts: &ColumnFacts,
     mut taken: Vec<Option<Role>>,
     at: &Location,
 ) -> Result<Vec<Option<usize>>, ImportError> {
@@ -294,7 +373,8 @@ fn assign(
             .iter()
             .enumerate()
             .map(|(i, h)| {
-                if taken[i].is_some() {
+                let constant = facts.constant(i) && never_constant(want.role);
+                if taken[i].is_some() || facts.unused(i) || constant {
                     0
                 } else {
                     score(want.role, h)
@@ -304,10 +384,29 @@ fn assign(
         let best = scores.iter().copied().max().unwrap_or(0);
         if best == 0 {
             if want.required {
+                let constant: Vec<&str> = (0..headers.len())
+                    .filter(|&i| {
+                        facts.constant(i)
+                            && never_constant(want.role)
+                            && taken[i].is_none()
+                            && score(want.role, &headers[i]) > 0
+                    })
+                    .map(|i| headers[i].raw.as_str())
+                    .collect();
+                let note = if constant.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " ({} never changes, so it cannot be {})",
+                        quoted_list(constant),
+                        want.role
+                    )
+                };
                 return Err(ImportError::MissingColumn {
                     at: at.clone(),
                     role: want.role,
                     available: available(),
+                    note,
                 });
             }
             continue;
@@ -328,7 +427,7 @@ fn assign(
 
 /// The roles a guess would give each column (no explicit mappings; roles that are
 /// missing or ambiguous are left unassigned), for a column-mapping view.
-pub(crate) fn guess(headers: &[Header], roles: &[Role]) -> Vec<Option<Role>> {
+pub(crate) fn guess(headers: &[Header], roles: &[Role], facts: &ColumnFacts) -> Vec<Option<Role>> {
     let at = Location::file(std::path::Path::new(""));
     let mut taken = vec![None; headers.len()];
     for &role in roles {
@@ -336,8 +435,9 @@ pub(crate) fn guess(headers: &[Header], roles: &[Role]) -> Vec<Option<Role>> {
             role,
             explicit: None,
             required: false,
+            unit: None,
         }];
-        if let Ok(chosen) = assign(headers, &wants, taken.clone(), &at)
+        if let Ok(chosen) = assign(headers, &wants, facts, taken.clone(), &at)
             && let Some(Some(index)) = chosen.first()
         {
             taken[*index] = Some(role);

@@ -11,9 +11,8 @@ use crate::location::Location;
 use super::dialect::{Dialect, sniff};
 use super::error::ImportError;
 use super::header::Header;
-use super::number::{NumberError, parse_number};
 use super::records::Records;
-use super::roles::{Found, check_unique};
+use super::roles::check_unique;
 
 /// Bytes looked at to guess the dialect.
 const SNIFF_BYTES: usize = 64 * 1024;
@@ -82,6 +81,8 @@ pub(crate) struct OpenLog<'a> {
     pub header_line: u64,
     /// The data rows.
     pub records: Records<Box<dyn Read + 'a>>,
+    /// The last line, when it had no line end and was dropped.
+    pub dropped_line: Option<u64>,
 }
 
 impl<'a> OpenLog<'a> {
@@ -135,6 +136,7 @@ impl<'a> OpenLog<'a> {
             headers,
             header_line,
             records,
+            dropped_line: None,
         })
     }
 
@@ -149,10 +151,15 @@ impl<'a> OpenLog<'a> {
     }
 
     /// Advance to the next data row, checking it has as many fields as the header;
-    /// `Ok(false)` at the end of the file.
+    /// `Ok(false)` at the end of the file. A last line without a line end (cut short)
+    /// is not a row: it ends the file and is recorded in `dropped_line`.
     #[inline]
     pub fn next_row(&mut self) -> Result<bool, ImportError> {
         if !self.records.next_record()? {
+            return Ok(false);
+        }
+        if !self.records.terminated() {
+            self.dropped_line = Some(self.records.line_no());
             return Ok(false);
         }
         if self.records.len() != self.headers.len() {
@@ -164,41 +171,5 @@ impl<'a> OpenLog<'a> {
             });
         }
         Ok(true)
-    }
-
-    /// The number in column `col` of the current row, in the role's base unit.
-    #[inline]
-    pub fn number(&self, col: Found) -> Result<f64, ImportError> {
-        match parse_number(self.records.field(col.index), self.dialect.decimal_comma) {
-            Ok(x) => Ok(col.conversion.apply(x)),
-            Err(e) => Err(self.cell_error(col.index, e)),
-        }
-    }
-
-    /// Where column `index` of the current row is.
-    pub fn cell_at(&self, index: usize) -> Location {
-        Location::cell(
-            &self.name,
-            self.records.line_no(),
-            self.headers[index].raw.clone(),
-        )
-    }
-
-    #[cold]
-    fn cell_error(&self, index: usize, e: NumberError) -> ImportError {
-        let at = self.cell_at(index);
-        let found = String::from_utf8_lossy(self.records.field(index)).into_owned();
-        match e {
-            NumberError::NotFinite => ImportError::NotFinite { at, found },
-            NumberError::Invalid => ImportError::NotANumber {
-                at,
-                expected: if self.dialect.decimal_comma {
-                    "a number with a decimal comma"
-                } else {
-                    "a number"
-                },
-                found,
-            },
-        }
     }
 }

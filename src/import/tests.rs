@@ -11,9 +11,13 @@ fn read(
 ) -> Result<(Vec<TurntableSample>, ImportSummary), ImportError> {
     let source = LogSource::bytes("table.csv", text.as_bytes().to_vec());
     let mut samples = Vec::new();
+    let settings = ImportSettings {
+        turntable: mapping.clone(),
+        ..ImportSettings::default()
+    };
     let summary = stream_turntable(
         &source,
-        mapping,
+        &settings,
         thermostat,
         &mut |_| {},
         &CancelToken::new(),
@@ -132,7 +136,7 @@ fn guesses_other_plausible_lab_headers() {
 
 fn thermostat_for_all_time() -> Option<ThermostatLog> {
     let source = LogSource::bytes("chamber.csv", &b"time,T_chamber\n-1e9,20\n1e9,20\n"[..]);
-    Some(read_thermostat_from(&source, &ThermostatMapping::default()).unwrap())
+    Some(read_thermostat_from(&source, &ImportSettings::default()).unwrap())
 }
 
 #[test]
@@ -154,6 +158,7 @@ fn an_explicit_mapping_overrides_the_guess() {
         rate: Some("c".into()),
         voltage: Some("B".into()),
         temp: Some("d".into()),
+        unused: vec![],
     };
     let (s, summary) = read(text, &mapping, None).unwrap();
     assert_eq!(
@@ -170,25 +175,25 @@ fn joins_the_thermostat_by_time_when_the_log_has_no_temperature() {
             "chamber.csv",
             &b"time [s],setpoint [\xC2\xB0C],T_chamber [\xC2\xB0C]\n0,20,10\n10,20,20\n"[..],
         ),
-        &ThermostatMapping::default(),
+        &ImportSettings::default(),
     )
     .unwrap();
     let (s, summary) = read(
-        "time,cmd,rate,u\n2,0,0,0\n7.5,0,0,0\n",
+        "time,cmd,rate,u\n2,0,0,0\n7.5,0,0.1,0.01\n",
         &TurntableMapping::default(),
         Some(&th),
     )
     .unwrap();
     assert!((s[0].temp_c - 12.0).abs() < 1e-12);
     assert!((s[1].temp_c - 17.5).abs() < 1e-12);
-    assert!(matches!(summary.temperature, TempSource::Thermostat { .. }));
+    assert!(matches!(summary.temperature, TempUsed::Chamber { .. }));
 }
 
 #[test]
 fn rejects_a_thermostat_log_that_ends_before_the_turntable_log() {
     let th = read_thermostat_from(
         &LogSource::bytes("chamber.csv", &b"time,T\n0,20\n10,20\n"[..]),
-        &ThermostatMapping::default(),
+        &ImportSettings::default(),
     )
     .unwrap();
     let err = read(
@@ -270,11 +275,11 @@ fn reports_bad_cells_with_file_line_and_column() {
     let cases = [
         (
             "time,rate,u,T\n# c\n0,1,x,2\n",
-            "table.csv:3, column 'u': expected a number, found 'x'",
+            "table.csv:3, column 'u': expected a number, found 'x'; --skip-bad-rows skips rows with an empty, non-numeric or non-finite value",
         ),
         (
             "time,rate,u,T\n0,1,NaN,2\n",
-            "table.csv:2, column 'u': expected a finite number, found 'NaN'",
+            "table.csv:2, column 'u': expected a finite number, found 'NaN'; --skip-bad-rows skips rows with an empty, non-numeric or non-finite value",
         ),
         (
             "time,rate,u,T\n0,1,2\n",
@@ -319,13 +324,13 @@ fn reports_bad_cells_with_file_line_and_column() {
 fn rejects_a_decimal_point_in_a_decimal_comma_file() {
     let mut text = String::from("time;rate;u;T\n");
     for i in 0..60 {
-        text.push_str(&format!("{i},5;1;2,5;3\n"));
+        text.push_str(&format!("{i},5;{};0,{i:02};3\n", i % 4));
     }
     text.push_str("60,5;1;2.5;3\n");
     let err = read(&text, &TurntableMapping::default(), None).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "table.csv:62, column 'u': expected a number with a decimal comma, found '2.5'"
+        "table.csv:62, column 'u': expected a number with a decimal comma, found '2.5'; --skip-bad-rows skips rows with an empty, non-numeric or non-finite value"
     );
 }
 
@@ -336,7 +341,7 @@ fn refuses_binary_garbage() {
     let source = LogSource::bytes("image.png", bytes);
     let err = stream_turntable(
         &source,
-        &TurntableMapping::default(),
+        &ImportSettings::default(),
         None,
         &mut |_| {},
         &CancelToken::new(),
@@ -354,8 +359,8 @@ fn refuses_binary_garbage() {
 #[test]
 fn stops_when_cancelled() {
     let mut text = String::from("time,rate,u,T\n");
-    for i in 0..70_000 {
-        text.push_str(&format!("{i},0,0,20\n"));
+    for i in 0..300_000 {
+        text.push_str(&format!("{i},{},{},20\n", i % 7, i % 3));
     }
     let source = LogSource::bytes("big.csv", text.into_bytes());
     let cancel = CancelToken::new();
@@ -363,7 +368,7 @@ fn stops_when_cancelled() {
     let mut reports = 0;
     let err = stream_turntable(
         &source,
-        &TurntableMapping::default(),
+        &ImportSettings::default(),
         None,
         &mut |p| {
             reports += 1;
@@ -380,7 +385,7 @@ fn stops_when_cancelled() {
 #[test]
 fn previews_the_first_rows_and_the_guessed_roles() {
     let text = "# rig 2\ntime [s];setpoint [°C];T_chamber [°C]\n0;20;19,5\n1;20;19,6\n2;20;19,7\n";
-    let p = preview(&LogSource::bytes("c.csv", text.as_bytes().to_vec()), 2).unwrap();
+    let p = preview(&LogSource::bytes("c.csv", text.as_bytes().to_vec()), 2, &[]).unwrap();
     assert_eq!(p.header_line, 2);
     assert!(p.dialect.decimal_comma);
     assert_eq!(

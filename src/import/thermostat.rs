@@ -3,22 +3,20 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::location::Location;
+
 use super::dialect::Dialect;
-use super::error::{ImportError, Role, Span};
-use super::roles::{Want, resolve};
+use super::error::{BadCell, ImportError, MAX_LISTED, Role, Span, TimeKind};
+use super::number::{NumberError, parse_number};
+use super::probe::constant_columns;
+use super::roles::{ColumnFacts, Want, resolve};
+use super::settings::ImportSettings;
 use super::source::{LogSource, OpenLog};
+use super::time::{TimeError, TimeParser};
+use super::warning::ImportWarning;
 
-/// Which columns of a thermostat log to use; `None` guesses from the header (the
-/// set-point column is recognised and ignored).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct ThermostatMapping {
-    /// Header of the time column, s.
-    pub time: Option<String>,
-    /// Header of the measured chamber temperature column, °C.
-    pub temp: Option<String>,
-}
-
-/// A thermostat log: chamber temperature against time, on the turntable log's clock.
+/// A thermostat log: chamber temperature against time, on the turntable log's clock
+/// (the settings' `thermo_offset_s` already added).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThermostatLog {
     /// The file, as named in messages.
@@ -29,14 +27,26 @@ pub struct ThermostatLog {
     pub time_column: String,
     /// The header of the temperature column used.
     pub temp_column: String,
+    /// What its time stamps were.
+    pub time_kind: TimeKind,
+    /// Rows skipped for a bad value (`skip_bad_rows`).
+    pub skipped_rows: u64,
+    /// The first skipped lines.
+    pub skipped_lines: Vec<u64>,
+    /// Notices (a dropped incomplete last line, skipped rows).
+    pub warnings: Vec<ImportWarning>,
     times_s: Vec<f64>,
     temps_c: Vec<f64>,
+    /// The median step between time stamps, s (0 for a single sample): how far
+    /// past either end the log still answers, with the end value.
+    interval_s: f64,
 }
 
 impl ThermostatLog {
     /// Chamber temperature at `t_s`, °C, linearly interpolated between the samples
-    /// around it; `None` outside [`span`](Self::span). At a repeated time stamp the
-    /// later sample wins.
+    /// around it. Up to one sample interval (the median step) before the first or
+    /// after the last sample the end value holds; further out `None`. At a repeated
+    /// time stamp the later sample wins.
     pub fn temp_at(&self, t_s: f64) -> Option<f64> {
         let i = self.times_s.partition_point(|&x| x < t_s);
         self.interpolate(i, t_s)
@@ -45,14 +55,17 @@ impl ThermostatLog {
     /// `T(t)` given `i`, the first index with `times[i] >= t`.
     #[inline]
     fn interpolate(&self, i: usize, t_s: f64) -> Option<f64> {
-        let t1 = *self.times_s.get(i)?;
+        let Some(&t1) = self.times_s.get(i) else {
+            let last = *self.times_s.last()?;
+            return (t_s - last <= self.interval_s).then(|| self.temps_c.last().copied()).flatten();
+        };
         if t1 == t_s {
             // The last of equal time stamps.
             let j = i + self.times_s[i..].partition_point(|&x| x == t_s) - 1;
             return Some(self.temps_c[j]);
         }
         if i == 0 {
-            return None;
+            return (t1 - t_s <= self.interval_s).then_some(self.temps_c[0]);
         }
         let (t0, y0, y1) = (self.times_s[i - 1], self.temps_c[i - 1], self.temps_c[i]);
         Some(y0 + (y1 - y0) * (t_s - t0) / (t1 - t0))
@@ -65,6 +78,11 @@ impl ThermostatLog {
             start_s: self.times_s.first().copied().unwrap_or(f64::NAN),
             end_s: self.times_s.last().copied().unwrap_or(f64::NAN),
         }
+    }
+
+    /// The median step between time stamps, s: the slack allowed at either end.
+    pub fn interval_s(&self) -> f64 {
+        self.interval_s
     }
 
     /// Number of samples.
@@ -115,69 +133,183 @@ impl<'a> Cursor<'a> {
 }
 
 /// Read a thermostat log from a file.
-pub fn read_thermostat(
-    path: &Path,
-    mapping: &ThermostatMapping,
-) -> Result<ThermostatLog, ImportError> {
-    read_thermostat_from(&LogSource::file(path), mapping)
+pub fn read_thermostat(path: &Path, settings: &ImportSettings) -> Result<ThermostatLog, ImportError> {
+    read_thermostat_from(&LogSource::file(path), settings)
 }
 
-/// Read a thermostat log from a file or from bytes in memory.
+/// Read a thermostat log from a file or from bytes in memory, with the columns of
+/// `settings.thermostat`, its time format, and `thermo_offset_s` added to every time.
+/// Bad rows are refused (the first [`MAX_LISTED`] listed) or skipped with
+/// `skip_bad_rows`; a last line without a line end is dropped with a warning.
 pub fn read_thermostat_from(
     source: &LogSource,
-    mapping: &ThermostatMapping,
+    settings: &ImportSettings,
 ) -> Result<ThermostatLog, ImportError> {
+    let mapping = &settings.thermostat;
     let mut log = OpenLog::open(source)?;
+    let constant = constant_columns(
+        source,
+        log.dialect.delimiter,
+        log.header_line,
+        log.headers.len(),
+    );
+    let facts = ColumnFacts::new(&log.headers, &mapping.unused, constant);
     let wants = [
         Want {
             role: Role::ThermoTime,
             explicit: mapping.time.as_deref(),
             required: true,
+            unit: None,
         },
         Want {
             role: Role::ThermoTemp,
             explicit: mapping.temp.as_deref(),
             required: true,
+            unit: None,
         },
     ];
-    let found = resolve(&log.headers, &wants, &log.header_at())?;
+    let found = resolve(&log.headers, &wants, &facts, &log.header_at())?;
     let [Some(time), Some(temp)] = found[..] else {
         // `resolve` returns a column for every required role or an error.
         return Err(ImportError::MissingColumn {
             at: log.header_at(),
             role: Role::ThermoTemp,
             available: String::new(),
+            note: String::new(),
         });
     };
-    let (mut times_s, mut temps_c) = (Vec::new(), Vec::new());
-    let mut previous: Option<(f64, u64)> = None;
+    let decimal_comma = log.dialect.decimal_comma;
+    // (line, time cell, temperature, the temperature cell when it is bad)
+    type RawRow = (u64, Vec<u8>, Result<f64, NumberError>, Vec<u8>);
+    let mut rows: Vec<RawRow> = Vec::new();
     while log.next_row()? {
-        let t = log.number(time)?;
+        let cell = log.records.field(time.index).to_vec();
+        let temp_cell = log.records.field(temp.index);
+        let temp_c = parse_number(temp_cell, decimal_comma).map(|x| temp.conversion.apply(x));
+        let bad_cell = if temp_c.is_err() {
+            temp_cell.to_vec()
+        } else {
+            Vec::new()
+        };
+        rows.push((log.records.line_no(), cell, temp_c, bad_cell));
+    }
+    let parser = TimeParser::new(
+        &settings.time_format,
+        rows.iter().take(100).map(|r| r.1.as_slice()),
+        decimal_comma,
+    );
+    let (mut times_s, mut temps_c) = (Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()));
+    let mut previous: Option<(f64, u64)> = None;
+    let (mut bad, mut skipped, mut skipped_lines) = (Vec::new(), 0u64, Vec::new());
+    let time_header = log.headers[time.index].raw.clone();
+    let temp_header = log.headers[temp.index].raw.clone();
+    for (line, cell, temp_c, temp_cell) in rows {
+        let t = parser.parse(&cell, decimal_comma, time.conversion);
+        let problem = match (&t, &temp_c) {
+            (Err(TimeError::Number(NumberError::NotFinite)), _) => {
+                Some((&time_header, "a finite number", &cell[..]))
+            }
+            (Err(_), _) => Some((&time_header, parser.expected(decimal_comma), &cell[..])),
+            (_, Err(NumberError::NotFinite)) => {
+                Some((&temp_header, "a finite number", &temp_cell[..]))
+            }
+            (_, Err(NumberError::Invalid)) if decimal_comma => Some((
+                &temp_header,
+                "a number with a decimal comma",
+                &temp_cell[..],
+            )),
+            (_, Err(NumberError::Invalid)) => Some((&temp_header, "a number", &temp_cell[..])),
+            _ => None,
+        };
+        if let Some((column, expected, found)) = problem {
+            skipped += 1;
+            if skipped_lines.len() < MAX_LISTED {
+                skipped_lines.push(line);
+            }
+            if !settings.skip_bad_rows {
+                if bad.len() == MAX_LISTED {
+                    return Err(ImportError::BadRows {
+                        file: Location::file(&log.name),
+                        cells: bad,
+                        more: true,
+                    });
+                }
+                let found = String::from_utf8_lossy(found).into_owned();
+                bad.push(BadCell {
+                    at: Location::cell(&log.name, line, column.clone()),
+                    expected,
+                    found,
+                });
+            }
+            continue;
+        }
+        let (Ok(t), Ok(temp_c)) = (t, temp_c) else {
+            continue;
+        };
+        let t = t + settings.thermo_offset_s;
         if let Some((t0, line0)) = previous
             && t < t0
         {
             return Err(ImportError::TimeBackwards {
-                at: log.cell_at(time.index),
+                at: Location::cell(&log.name, line, time_header),
                 found_s: t,
                 previous_s: t0,
                 previous_line: line0,
             });
         }
-        previous = Some((t, log.records.line_no()));
+        previous = Some((t, line));
         times_s.push(t);
-        temps_c.push(log.number(temp)?);
+        temps_c.push(temp_c);
+    }
+    if !bad.is_empty() {
+        return Err(ImportError::BadRows {
+            file: Location::file(&log.name),
+            cells: bad,
+            more: false,
+        });
     }
     if times_s.is_empty() {
         return Err(log.header_only());
     }
+    let mut warnings = Vec::new();
+    if let Some(line) = log.dropped_line {
+        warnings.push(ImportWarning::IncompleteLastLine {
+            file: log.name.clone(),
+            line,
+        });
+    }
+    if skipped > 0 {
+        warnings.push(ImportWarning::SkippedRows {
+            file: log.name.clone(),
+            count: skipped,
+            lines: skipped_lines.clone(),
+        });
+    }
+    let interval_s = median_step(&times_s);
     Ok(ThermostatLog {
         file: log.name.clone(),
         dialect: log.dialect,
-        time_column: log.headers[time.index].raw.clone(),
-        temp_column: log.headers[temp.index].raw.clone(),
+        time_column: time_header,
+        temp_column: temp_header,
+        time_kind: parser.kind(),
+        skipped_rows: skipped,
+        skipped_lines,
+        warnings,
         times_s,
         temps_c,
+        interval_s,
     })
+}
+
+/// The median of the steps between consecutive times (0 with fewer than two).
+fn median_step(times_s: &[f64]) -> f64 {
+    let mut steps: Vec<f64> = times_s.windows(2).map(|w| w[1] - w[0]).collect();
+    if steps.is_empty() {
+        return 0.0;
+    }
+    let mid = steps.len() / 2;
+    let (_, m, _) = steps.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
 }
 
 #[cfg(test)]
@@ -187,7 +319,7 @@ mod tests {
     fn log(text: &'static str) -> Result<ThermostatLog, ImportError> {
         read_thermostat_from(
             &LogSource::bytes("chamber.csv", text.as_bytes()),
-            &ThermostatMapping::default(),
+            &ImportSettings::default(),
         )
     }
 
@@ -200,8 +332,11 @@ mod tests {
         assert!((t.temp_at(2.5).unwrap() - 18.25).abs() < 1e-12);
         assert!((t.temp_at(15.0).unwrap() - 19.25).abs() < 1e-12);
         assert_eq!(t.temp_at(20.0), Some(19.5));
-        assert_eq!(t.temp_at(20.5), None);
-        assert_eq!(t.temp_at(-0.1), None);
+        // Within one sample interval (10 s) of either end the end value holds.
+        assert_eq!(t.temp_at(29.9), Some(19.5));
+        assert_eq!(t.temp_at(-9.9), Some(18.0));
+        assert_eq!(t.temp_at(30.1), None);
+        assert_eq!(t.temp_at(-10.1), None);
         assert_eq!(
             t.span(),
             Span {
@@ -243,7 +378,7 @@ mod tests {
             };
             let text = format!("{head}\n{}\n{}\n", row(0, 20), row(1, 21));
             let source = LogSource::bytes("c.csv", text.into_bytes());
-            let t = read_thermostat_from(&source, &ThermostatMapping::default()).unwrap();
+            let t = read_thermostat_from(&source, &ImportSettings::default()).unwrap();
             assert_eq!(t.temp_at(0.5), Some(20.5), "{head}");
         }
     }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::import::{
-    ImportError, ImportSummary, LogSource, Span, ThermostatMapping, TurntableMapping,
+    ImportError, ImportSettings, ImportSummary, ImportWarning, LogSource, Span,
     read_thermostat_from, stream_turntable,
 };
 use crate::location::Location;
@@ -13,16 +13,14 @@ use crate::progress::{CancelToken, Progress};
 use super::{CalibrationPoint, PlateauDetector, PlateauParams};
 
 /// The logs of one run and how to read them.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct ExtractInput<'a> {
     /// The turntable log.
     pub turntable: &'a LogSource,
-    /// Its column mapping (`Default` guesses every column).
-    pub turntable_mapping: &'a TurntableMapping,
-    /// The thermostat log, when temperatures should come from the chamber.
+    /// The thermostat log, when there is one.
     pub thermostat: Option<&'a LogSource>,
-    /// Its column mapping.
-    pub thermostat_mapping: &'a ThermostatMapping,
+    /// How to read both (`Default` guesses every column).
+    pub settings: &'a ImportSettings,
 }
 
 /// What a thermostat log contributed.
@@ -30,9 +28,13 @@ pub struct ExtractInput<'a> {
 pub struct ThermostatSummary {
     /// The file, as named in messages.
     pub file: PathBuf,
+    /// Its temperature column.
+    pub temp_column: String,
     /// Samples read.
     pub rows: usize,
-    /// First and last time stamps, s.
+    /// Rows skipped for a bad value.
+    pub skipped_rows: u64,
+    /// First and last time stamps, s (offset applied).
     pub span: Span,
 }
 
@@ -49,6 +51,9 @@ pub struct ExtractSummary {
     pub rejected_short: u64,
     /// Points whose temperature span exceeded the tolerance (`temp_stable == false`).
     pub unstable: usize,
+    /// Notices from both logs, to show the user (dropped last lines, skipped rows,
+    /// the temperature source chosen when both exist, unit overrides).
+    pub warnings: Vec<ImportWarning>,
 }
 
 /// Calibration points and how they were obtained.
@@ -68,9 +73,9 @@ pub enum ExtractError {
     Import(#[from] ImportError),
     /// The log was read but holds no plateau long enough.
     #[error(
-        "{file}: no rate plateaus found in {rows} rows ({rejected_short} too short); expected the \
-         table to dwell at each rate for the settle time plus the minimum dwell \
-         (check --settle-s, --min-dwell-s and --rate-tol-dps)"
+        "{file}: no rate plateaus found in {rows} rows ({rejected_short} too short) using \
+         {columns}{constant}; expected the table to dwell at each rate for the settle time \
+         plus the minimum dwell (check --settle-s, --min-dwell-s and --rate-tol-dps)"
     )]
     NoPlateaus {
         /// The turntable log.
@@ -79,13 +84,20 @@ pub enum ExtractError {
         rows: u64,
         /// Plateaus dropped as too short.
         rejected_short: u64,
+        /// The columns used, e.g. `time 't', command 'cmd', rate 'w', voltage 'u'`.
+        columns: String,
+        /// `; column 'x' never changes (name another with --rate-col)` for each used
+        /// column that is constant, or empty.
+        constant: String,
     },
 }
 
 /// Import `input` and return one calibration point per plateau (see
-/// [`PlateauDetector`]). `progress` reports bytes of the turntable log read; `cancel`
-/// stops the work with [`ImportError::Cancelled`]. Nothing partial is returned: any
-/// bad row is an error.
+/// [`PlateauDetector`]), reading both logs with `input.settings` (see
+/// [`stream_turntable`] for the rules). `progress` reports bytes of the turntable log
+/// read; `cancel` stops the work with [`ImportError::Cancelled`]. Nothing partial is
+/// returned: a bad row is an error unless `skip_bad_rows` is set, and then the
+/// summary counts and lists the skipped rows.
 pub fn extract_points(
     input: &ExtractInput<'_>,
     params: PlateauParams,
@@ -94,13 +106,13 @@ pub fn extract_points(
 ) -> Result<Extraction, ExtractError> {
     let thermostat = input
         .thermostat
-        .map(|source| read_thermostat_from(source, input.thermostat_mapping))
+        .map(|source| read_thermostat_from(source, input.settings))
         .transpose()?;
     let mut detector = PlateauDetector::new(params);
     let mut points = Vec::new();
     let import = stream_turntable(
         input.turntable,
-        input.turntable_mapping,
+        input.settings,
         thermostat.as_ref(),
         progress,
         cancel,
@@ -108,25 +120,70 @@ pub fn extract_points(
     )?;
     points.extend(detector.finish());
     if points.is_empty() {
-        return Err(ExtractError::NoPlateaus {
-            file: Location::file(&import.file),
-            rows: import.rows,
-            rejected_short: detector.rejected_short(),
-        });
+        return Err(no_plateaus(&import, detector.rejected_short()));
     }
     let unstable = points.iter().filter(|p| !p.temp_stable).count();
+    let mut warnings = Vec::new();
+    if let Some(t) = &thermostat {
+        warnings.extend(t.warnings.iter().cloned());
+    }
+    warnings.extend(import.warnings.iter().cloned());
     Ok(Extraction {
         summary: ExtractSummary {
             thermostat: thermostat.map(|t| ThermostatSummary {
                 file: t.file.clone(),
+                temp_column: t.temp_column.clone(),
                 rows: t.len(),
+                skipped_rows: t.skipped_rows,
                 span: t.span(),
             }),
             import,
             plateaus: detector.plateaus(),
             rejected_short: detector.rejected_short(),
             unstable,
+            warnings,
         },
         points,
     })
+}
+
+/// The "no plateaus" error for an import, naming the columns used and any of them
+/// that never changes.
+pub(crate) fn no_plateaus(import: &ImportSummary, rejected_short: u64) -> ExtractError {
+    let c = &import.columns;
+    let columns = format!(
+        "time '{}', command {}, rate '{}', voltage '{}'",
+        c.time,
+        c.command
+            .as_deref()
+            .map_or("none".to_owned(), |h| format!("'{h}'")),
+        c.rate,
+        c.voltage
+    );
+    let flag = |col: &str| {
+        if col == c.time {
+            "--time-col"
+        } else if col == c.rate {
+            "--rate-col"
+        } else {
+            "--voltage-col"
+        }
+    };
+    let constant = import
+        .constant_columns
+        .iter()
+        .map(|col| {
+            format!(
+                "; column '{col}' never changes (name the right one with {})",
+                flag(col)
+            )
+        })
+        .collect::<String>();
+    ExtractError::NoPlateaus {
+        file: Location::file(&import.file),
+        rows: import.rows,
+        rejected_short,
+        columns,
+        constant,
+    }
 }

@@ -10,22 +10,33 @@
 //! plateau. The first `settle_s` of each plateau are dropped; what remains must last
 //! `min_dwell_s` to become a [`CalibrationPoint`].
 
+use serde::{Deserialize, Serialize};
+
 use crate::import::TurntableSample;
 
 use super::CalibrationPoint;
 use super::accumulator::{PlateauStats, Welford};
 
-/// Plateau-detection settings, unchecked; [`check`](Self::check) validates them.
+/// Plateau-detection settings, unchecked; [`check`](Self::check) validates them. The
+/// one settings type of plateau detection: the CLI flags, the workbench and job
+/// files read and write it.
 ///
 /// Defaults: `settle_s` 1 s, `min_dwell_s` 2 s, `rate_tol_dps` 0.5 deg/s,
 /// `temp_tol_c` 0.5 °C, `max_gap_s` 1 s.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlateauOptions {
-    settle_s: f64,
-    min_dwell_s: f64,
-    rate_tol_dps: f64,
-    temp_tol_c: f64,
-    max_gap_s: f64,
+    /// Time dropped at the start of each plateau while the table settles, s (≥ 0).
+    pub settle_s: f64,
+    /// Shortest averaged part (after settling) that makes a point, s (≥ 0).
+    pub min_dwell_s: f64,
+    /// How far the measured rate may be from the commanded rate (or, without a
+    /// command column, from the plateau's mean) and still be on the plateau, deg/s (> 0).
+    pub rate_tol_dps: f64,
+    /// Largest temperature excursion (max − min) of a plateau still flagged stable, °C (≥ 0).
+    pub temp_tol_c: f64,
+    /// Longest step between time stamps inside one plateau, s (> 0); a longer gap ends it.
+    pub max_gap_s: f64,
 }
 
 impl Default for PlateauOptions {

@@ -1,9 +1,14 @@
 //! The points CSV file: what `fogcal points` writes and `fogcal fit` reads.
 //!
 //! Columns, in this order: `temperature_c, rate_dps, voltage_v, voltage_std_v, samples,
-//! t_start_s, t_end_s, command_dps, temp_span_c, temp_stable, set`. The first seven are
-//! required when reading; the rest may be absent or empty. Lines starting with `#` are
-//! comments (the writer records provenance there).
+//! t_start_s, t_end_s, command_dps, temp_span_c, temp_stable, set`. Only the first three
+//! are required when reading, so a table made elsewhere (a spreadsheet with
+//! `temperature_c, rate_dps, voltage_v`) fits the same model; the rest may be absent or
+//! empty: an unknown `voltage_std_v`, `t_start_s` or `t_end_s` reads as NaN (written
+//! back as an empty cell), an unknown `samples` as 0, `temp_span_c` as 0 and
+//! `temp_stable` as true. Lines starting with `#` are comments (the writer records
+//! provenance there, including the temperature source as `# temp_source: gyro` and
+//! `# temp_column: T_gyro [°C]`, which [`read_points_meta`] reads back).
 
 use std::io::{self, Read, Write};
 use std::path::Path;
@@ -28,7 +33,48 @@ pub const COLUMNS: [&str; 11] = [
 ];
 
 /// How many leading columns of [`COLUMNS`] a points file must have.
-const REQUIRED: usize = 7;
+const REQUIRED: usize = 3;
+
+/// The comment prefix that records the temperature source (`gyro` or `chamber`).
+pub const TEMP_SOURCE_KEY: &str = "temp_source: ";
+
+/// The comment prefix that records the temperature column's header.
+pub const TEMP_COLUMN_KEY: &str = "temp_column: ";
+
+/// What a points file's comments record about where its temperatures came from.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PointsMeta {
+    /// `gyro` or `chamber`, when recorded.
+    pub temp_source: Option<crate::import::TempSource>,
+    /// The temperature column's header, when recorded.
+    pub temp_column: Option<String>,
+}
+
+/// The temperature source and column recorded in a points file's comment lines
+/// (written by `fogcal points`); empty for a table made elsewhere.
+pub fn read_points_meta(path: &Path) -> io::Result<PointsMeta> {
+    let mut head = Vec::with_capacity(1 << 16);
+    std::fs::File::open(path)?
+        .take(1 << 16)
+        .read_to_end(&mut head)?;
+    let text = String::from_utf8_lossy(&head);
+    let mut meta = PointsMeta::default();
+    for line in text.lines() {
+        let Some(comment) = line.trim_start().strip_prefix('#') else {
+            if !line.trim().is_empty() {
+                break;
+            }
+            continue;
+        };
+        let comment = comment.trim();
+        if let Some(v) = comment.strip_prefix(TEMP_SOURCE_KEY) {
+            meta.temp_source = v.parse().ok();
+        } else if let Some(v) = comment.strip_prefix(TEMP_COLUMN_KEY) {
+            meta.temp_column = Some(v.to_owned());
+        }
+    }
+    Ok(meta)
+}
 
 /// Why a points file could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -111,10 +157,10 @@ pub fn write_points(
             fmt_f64(p.temperature_c),
             fmt_f64(p.rate_dps),
             fmt_f64(p.voltage_v),
-            fmt_f64(p.voltage_std_v),
+            fmt_known(p.voltage_std_v),
             p.samples.to_string(),
-            fmt_f64(p.t_start_s),
-            fmt_f64(p.t_end_s),
+            fmt_known(p.t_start_s),
+            fmt_known(p.t_end_s),
             p.command_dps.map(fmt_f64).unwrap_or_default(),
             fmt_f64(p.temp_span_c),
             p.temp_stable.to_string(),
@@ -127,6 +173,11 @@ pub fn write_points(
 /// Shortest text that reads back to the same `f64` (Rust's `Display` round-trips).
 fn fmt_f64(x: f64) -> String {
     format!("{x}")
+}
+
+/// Like [`fmt_f64`], but an unknown value (NaN) is an empty cell.
+fn fmt_known(x: f64) -> String {
+    if x.is_nan() { String::new() } else { fmt_f64(x) }
 }
 
 /// Whether the file at `path` starts (after blank and `#` comment lines) with a points
@@ -247,16 +298,13 @@ pub fn read_points(
                 Some(_) => num(k).map(Some),
             }
         };
-        let samples_s = cell(4).unwrap_or("");
-        let samples = samples_s.parse::<u64>().map_err(|_| {
-            bad(
-                path,
-                line,
-                COLUMNS[4],
-                "a whole number of samples",
-                samples_s,
-            )
-        })?;
+        let samples = match cell(4) {
+            None | Some("") => 0,
+            Some(s) => s
+                .parse::<u64>()
+                .map_err(|_| bad(path, line, COLUMNS[4], "a whole number of samples", s))?,
+        };
+        let unknown = |k: usize| opt_num(k).map(|x| x.unwrap_or(f64::NAN));
         let temp_stable = match cell(9) {
             None | Some("") => true,
             Some(s) => match s.to_ascii_lowercase().as_str() {
@@ -276,10 +324,10 @@ pub fn read_points(
             temperature_c: num(0)?,
             rate_dps: num(1)?,
             voltage_v: num(2)?,
-            voltage_std_v: num(3)?,
+            voltage_std_v: unknown(3)?,
             samples,
-            t_start_s: num(5)?,
-            t_end_s: num(6)?,
+            t_start_s: unknown(5)?,
+            t_end_s: unknown(6)?,
             command_dps: opt_num(7)?,
             temp_span_c: opt_num(8)?.unwrap_or(0.0),
             temp_stable,
@@ -380,12 +428,30 @@ mod tests {
             err.to_string().contains("p.csv:2, column 'rate_dps'"),
             "{err}"
         );
-        let text = "temperature_c,rate_dps,voltage_v,samples,t_start_s,t_end_s\n1,2,3,4,5,6\n";
+        let text = "temperature_c,voltage_v,samples\n1,3,4\n";
         let err = read_points(text.as_bytes(), Path::new("p.csv")).unwrap_err();
-        assert!(
-            err.to_string().contains("missing column 'voltage_std_v'"),
-            "{err}"
+        assert_eq!(
+            err.to_string(),
+            "p.csv:1: missing column 'rate_dps'; a points file needs temperature_c, rate_dps, voltage_v"
         );
+    }
+
+    #[test]
+    fn reads_a_table_with_only_temperature_rate_and_voltage() {
+        let text = "temperature_c,rate_dps,voltage_v\n20,10,0.08\n-10,-100,-0.7\n";
+        let got = read_points(text.as_bytes(), Path::new("p.csv")).unwrap();
+        assert_eq!(got.len(), 2);
+        let p = &got[1];
+        assert_eq!((p.temperature_c, p.rate_dps, p.voltage_v), (-10.0, -100.0, -0.7));
+        assert!(p.voltage_std_v.is_nan() && p.t_start_s.is_nan() && p.t_end_s.is_nan());
+        assert_eq!((p.samples, p.command_dps, p.temp_stable, p.set), (0, None, true, None));
+        // Unknown values are written back as empty cells and read back the same.
+        let mut buf = Vec::new();
+        write_points(&mut buf, &got, &[]).unwrap();
+        let again = read_points(buf.as_slice(), Path::new("q.csv")).unwrap();
+        assert_eq!(again.len(), 2);
+        assert!(again[1].voltage_std_v.is_nan());
+        assert_eq!(again[1].rate_dps, -100.0);
     }
 
     #[test]

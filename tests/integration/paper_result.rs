@@ -8,7 +8,7 @@
 use crate::common;
 
 use fogcal::calib::SplitStrategy;
-use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::import::{ImportSettings, LogSource};
 use fogcal::model_file::Target;
 use fogcal::points::table::read_points_file;
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};
@@ -35,9 +35,8 @@ fn simulated_points(gyro: &GyroModel, seed: u64) -> [Vec<CalibrationPoint>; 2] {
         extract_points(
             &ExtractInput {
                 turntable: &turntable,
-                turntable_mapping: &TurntableMapping::default(),
                 thermostat: Some(&thermostat),
-                thermostat_mapping: &ThermostatMapping::default(),
+                settings: &ImportSettings::default(),
             },
             PlateauParams::default(),
             &mut |_| {},

@@ -3,7 +3,7 @@
 //! voltages within the noise a mean of n samples allows, against the simulator's truth.
 
 use assert_cmd::cargo::cargo_bin_cmd;
-use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::import::{ImportSettings, LogSource};
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};
 use fogcal::progress::CancelToken;
 use fogcal::sim::{
@@ -88,9 +88,8 @@ fn recovers_every_plateau_of_both_simulated_runs() {
         let x = extract_points(
             &ExtractInput {
                 turntable: &turntable,
-                turntable_mapping: &TurntableMapping::default(),
                 thermostat: Some(&thermostat),
-                thermostat_mapping: &ThermostatMapping::default(),
+                settings: &ImportSettings::default(),
             },
             PlateauParams::default(),
             &mut |_| {},

@@ -4,12 +4,15 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
+use crate::app::notice::Level;
 use crate::app::session::import::preview_log;
 use crate::app::session::{ImportedRun, LogKind, RunKind, RunSpec, SourceSpec, import_run, sample};
 use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::app::worker::{Poll, Worker};
-use crate::import::{FilePreview, LogSource, Role, preview};
+use crate::import::{
+    FilePreview, ImportSettings, LogSource, Role, ThermostatMapping, TurntableMapping, preview,
+};
 
 /// A log slot: one of the four logs of a session.
 pub type Slot = (RunKind, LogKind);
@@ -31,6 +34,75 @@ pub struct DataState {
     /// SHA-256 of each run's logs recorded in a reopened session (turntable,
     /// thermostat), checked when the run is imported.
     pub expected_sha256: [Option<(Option<String>, Option<String>)>; 2],
+    /// Why the last import of each run's chosen logs failed (the run then still uses
+    /// its previous import, whose logs the path fields show).
+    pub failed: [Option<String>; 2],
+    /// The previews of the logs of each run's last successful import.
+    pub in_use_previews: HashMap<Slot, FilePreview>,
+    /// Column mappings the user chose, by log kind and exact header row: applied
+    /// (and said so) to a newly chosen file with the same headers, never to another.
+    pub remembered: HashMap<(LogKind, Vec<String>), RememberedMapping>,
+}
+
+/// A column mapping remembered for files with one header row.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RememberedMapping {
+    /// A turntable log's.
+    Turntable(TurntableMapping),
+    /// A thermostat log's.
+    Thermostat(ThermostatMapping),
+}
+
+impl RememberedMapping {
+    /// The mapping of `log` in `settings`.
+    fn of(settings: &ImportSettings, log: LogKind) -> Self {
+        match log {
+            LogKind::Turntable => Self::Turntable(settings.turntable.clone()),
+            LogKind::Thermostat => Self::Thermostat(settings.thermostat.clone()),
+        }
+    }
+
+    /// Put it into `settings`.
+    fn apply(&self, settings: &mut ImportSettings) {
+        match self {
+            Self::Turntable(m) => settings.turntable = m.clone(),
+            Self::Thermostat(m) => settings.thermostat = m.clone(),
+        }
+    }
+
+    /// `voltage 'u_mV', unused 'ref'`: what it sets, for a notice.
+    fn describe(&self) -> String {
+        let (named, unused): (Vec<(&str, &Option<String>)>, &[String]) = match self {
+            Self::Turntable(m) => (
+                vec![
+                    ("time", &m.time),
+                    ("command", &m.command),
+                    ("rate", &m.rate),
+                    ("voltage", &m.voltage),
+                    ("temperature", &m.temp),
+                ],
+                &m.unused,
+            ),
+            Self::Thermostat(m) => (
+                vec![("time", &m.time), ("chamber temperature", &m.temp)],
+                &m.unused,
+            ),
+        };
+        let mut parts: Vec<String> = named
+            .into_iter()
+            .filter_map(|(role, h)| h.as_ref().map(|h| format!("{role} '{h}'")))
+            .collect();
+        parts.extend(unused.iter().map(|h| format!("'{h}' unused")));
+        parts.join(", ")
+    }
+
+    /// Whether it sets nothing (everything guessed).
+    fn is_empty(&self) -> bool {
+        match self {
+            Self::Turntable(m) => *m == TurntableMapping::default(),
+            Self::Thermostat(m) => *m == ThermostatMapping::default(),
+        }
+    }
 }
 
 impl DataState {
@@ -54,6 +126,7 @@ impl WorkbenchApp {
         }
         self.data.specs[run.index()].set_source(log, source);
         self.refresh_preview(slot);
+        self.apply_remembered(slot);
         self.start_import(run);
     }
 
@@ -61,7 +134,69 @@ impl WorkbenchApp {
     pub(crate) fn set_role(&mut self, slot: Slot, role: Role, header: Option<String>) {
         let (run, log) = slot;
         self.data.specs[run.index()].set_role(log, role, header);
+        self.remember(slot);
         self.start_import(run);
+    }
+
+    /// New import settings for a run (from the Data step's controls): import again.
+    pub(crate) fn set_import(&mut self, run: RunKind, settings: ImportSettings) {
+        let spec = &mut self.data.specs[run.index()];
+        if spec.settings == settings {
+            return;
+        }
+        let unused_changed = spec.settings.turntable.unused != settings.turntable.unused
+            || spec.settings.thermostat.unused != settings.thermostat.unused;
+        spec.settings = settings;
+        for log in [LogKind::Turntable, LogKind::Thermostat] {
+            self.remember((run, log));
+            if unused_changed {
+                self.refresh_preview((run, log));
+            }
+        }
+        self.start_import(run);
+    }
+
+    /// The header row of a slot's previewed log.
+    fn headers(&self, slot: Slot) -> Option<Vec<String>> {
+        match self.data.previews.get(&slot) {
+            Some(Ok(p)) => Some(p.headers.iter().map(|h| h.raw.clone()).collect()),
+            _ => None,
+        }
+    }
+
+    /// Remember the slot's mapping for files with its header row.
+    fn remember(&mut self, slot: Slot) {
+        let Some(headers) = self.headers(slot) else {
+            return;
+        };
+        let mapping = RememberedMapping::of(&self.data.specs[slot.0.index()].settings, slot.1);
+        self.data.remembered.insert((slot.1, headers), mapping);
+    }
+
+    /// Apply the mapping remembered for the slot's header row, if any, and say so.
+    fn apply_remembered(&mut self, slot: Slot) {
+        let Some(headers) = self.headers(slot) else {
+            return;
+        };
+        let Some(mapping) = self.data.remembered.get(&(slot.1, headers)).cloned() else {
+            return;
+        };
+        if mapping.is_empty() {
+            return;
+        }
+        mapping.apply(&mut self.data.specs[slot.0.index()].settings);
+        self.refresh_preview(slot);
+        self.notices.push(
+            Level::Info,
+            Step::Data,
+            format!(
+                "{} — {}: applied the column mapping remembered for files with these \
+                 headers: {}",
+                slot.0.label(),
+                slot.1.label(),
+                mapping.describe()
+            ),
+        );
     }
 
     /// Read the first rows of a slot's log for the mapping view.
@@ -161,7 +296,7 @@ impl WorkbenchApp {
         let mut turntables = 0;
         let mut touched = Vec::new();
         for path in paths {
-            let kind = match preview(&LogSource::file(path.clone()), 1) {
+            let kind = match preview(&LogSource::file(path.clone()), 1, &[]) {
                 Ok(p) if p.turntable_roles.contains(&Some(Role::Voltage)) => LogKind::Turntable,
                 Ok(p) if p.thermostat_roles.contains(&Some(Role::ThermoTemp)) => {
                     LogKind::Thermostat
@@ -217,7 +352,29 @@ impl WorkbenchApp {
                 Poll::Running => {}
                 Poll::Done(imported) => {
                     self.data.imports[run.index()] = None;
+                    self.data.failed[run.index()] = None;
                     self.notices.clear_step(Step::Data);
+                    for log in [LogKind::Turntable, LogKind::Thermostat] {
+                        match self.data.previews.get(&(run, log)) {
+                            Some(Ok(p)) => {
+                                self.data.in_use_previews.insert((run, log), p.clone());
+                            }
+                            _ => {
+                                self.data.in_use_previews.remove(&(run, log));
+                            }
+                        }
+                    }
+                    let warnings = imported
+                        .thermostat
+                        .iter()
+                        .flat_map(|t| t.warnings.iter())
+                        .chain(&imported.summary.warnings)
+                        .map(ToString::to_string)
+                        .collect::<Vec<_>>();
+                    for w in warnings {
+                        self.notices
+                            .push(Level::Warning, Step::Data, format!("{}: {w}", run.label()));
+                    }
                     self.check_hashes(run, &imported);
                     self.data.runs[run.index()] = Some(imported);
                     self.view.envelopes.clear();
@@ -225,13 +382,27 @@ impl WorkbenchApp {
                 }
                 Poll::Failed(e) => {
                     self.data.imports[run.index()] = None;
-                    self.notices.error(
-                        Step::Data,
-                        format!(
-                            "{}: {e}\nThe previously imported data is kept.",
-                            run.label()
-                        ),
-                    );
+                    let kept = self.data.runs[run.index()].as_ref().map(|r| r.spec.clone());
+                    let still = match &kept {
+                        Some(spec) => {
+                            // The path fields show the logs still in use.
+                            for log in [LogKind::Turntable, LogKind::Thermostat] {
+                                let text =
+                                    spec.source(log).map(SourceSpec::display).unwrap_or_default();
+                                self.data.path_text.insert((run, log), text);
+                            }
+                            let name = spec
+                                .turntable
+                                .as_ref()
+                                .map(SourceSpec::display)
+                                .unwrap_or_default();
+                            format!("\nStill using the previous import ({name}).")
+                        }
+                        None => String::new(),
+                    };
+                    self.data.failed[run.index()] = Some(e.clone());
+                    self.notices
+                        .error(Step::Data, format!("{}: {e}{still}", run.label()));
                 }
             }
         }

@@ -5,7 +5,8 @@
 //! millisecond at the paper's size).
 
 use crate::app::session::RunKind;
-use crate::app::session::settings::{NominalChoice, PlateauSettings, SplitSettings};
+use crate::app::session::settings::{NominalChoice, SplitSettings};
+use crate::points::PlateauOptions;
 use crate::app::workbench::WorkbenchApp;
 use crate::calib::split::{self, Split, SplitStrategy};
 use crate::calib::{
@@ -56,7 +57,7 @@ pub struct SplitSets {
 #[derive(Default)]
 pub struct PointsState {
     /// Plateau detection settings.
-    pub plateau: PlateauSettings,
+    pub plateau: PlateauOptions,
     /// K0/u0 source.
     pub nominal_choice: Option<NominalChoice>,
     /// Split settings.
@@ -111,7 +112,7 @@ pub fn detect(samples: &[TurntableSample], params: PlateauParams) -> RunPoints {
 impl WorkbenchApp {
     /// Recompute points, nominal calibration and split from the imported data.
     pub(crate) fn recompute_points(&mut self) {
-        let params = self.points.plateau.params().map_err(|e| e.to_string());
+        let params = self.points.plateau.check().map_err(|e| e.to_string());
         for run in RunKind::ALL {
             self.points.runs[run.index()] = self.data.run(run).map(|imported| {
                 let params = params.clone()?;

@@ -9,7 +9,7 @@ use crate::app::flow::dialog::Purpose;
 use crate::app::session::{LogKind, RunKind, SourceSpec};
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
-use crate::import::TempSource;
+use crate::import::{ImportSettings, RateUnit, TempSource, TempUsed, TimeFormat, VoltageUnit};
 
 impl WorkbenchApp {
     /// Side panel of the Data step.
@@ -33,6 +33,7 @@ impl WorkbenchApp {
                 for log in [LogKind::Turntable, LogKind::Thermostat] {
                     self.slot_ui(ui, (run, log));
                 }
+                self.import_options_ui(ui, run);
                 self.import_status_ui(ui, run);
             });
         }
@@ -99,6 +100,24 @@ impl WorkbenchApp {
         }
     }
 
+    /// How the run's logs are read: units, temperature source, time format, clock
+    /// offset, bad rows. A change imports the run again.
+    fn import_options_ui(&mut self, ui: &mut Ui, run: RunKind) {
+        let before = self.data.specs[run.index()].settings.clone();
+        let mut s = before.clone();
+        egui::CollapsingHeader::new("Import options")
+            .id_salt(("import options", run))
+            .default_open(false)
+            .show(ui, |ui| {
+                egui::Grid::new(("import options grid", run))
+                    .num_columns(2)
+                    .show(ui, |ui| options_grid(ui, run, &mut s));
+            });
+        if s != before {
+            self.push(Command::SetImport(run, s));
+        }
+    }
+
     /// Import progress and cancel, or what the last import read.
     fn import_status_ui(&mut self, ui: &mut Ui, run: RunKind) {
         let palette = Palette::of(ui.ctx());
@@ -127,14 +146,25 @@ impl WorkbenchApp {
             ui.label(RichText::new("Not imported").color(palette.weak));
             return;
         };
+        if let Some(e) = &self.data.failed[run.index()] {
+            let first = e.lines().next().unwrap_or_default();
+            ui.label(RichText::new(format!("Not imported: {first}")).color(palette.error))
+                .on_hover_text(e.as_str());
+            ui.label(RichText::new("Still using:").color(palette.weak));
+        }
         let s = &imported.summary;
         let temp = match &s.temperature {
-            TempSource::Column(c) => format!("T from column '{c}'"),
-            TempSource::Thermostat { column, .. } => format!("T from the thermostat's '{column}'"),
+            TempUsed::Gyro { column } => format!("T from the gyro's '{column}'"),
+            TempUsed::Chamber { column, .. } => format!("T from the thermostat's '{column}'"),
+        };
+        let skipped = if s.skipped_rows > 0 {
+            format!(", {} bad rows skipped", s.skipped_rows)
+        } else {
+            String::new()
         };
         ui.label(
             RichText::new(format!(
-                "{} rows, {:.0}…{:.0} s, {}",
+                "{} rows, {:.0}…{:.0} s, {}{skipped}",
                 s.rows, s.span.start_s, s.span.end_s, temp
             ))
             .color(palette.ok),
@@ -145,5 +175,92 @@ impl WorkbenchApp {
             s.dialect,
             imported.turntable_sha256
         ));
+    }
+}
+
+/// The rows of the import options grid, editing `s`.
+fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
+    ui.label("Temperature")
+        .on_hover_text("Which temperature the points get");
+    egui::ComboBox::from_id_salt(("temp source", run))
+        .selected_text(temp_source_label(s.temp_source))
+        .show_ui(ui, |ui| {
+            for t in [TempSource::Auto, TempSource::Gyro, TempSource::Chamber] {
+                ui.selectable_value(&mut s.temp_source, t, temp_source_label(t))
+                    .on_hover_text(temp_source_hint(t));
+            }
+        });
+    ui.end_row();
+    ui.label("Voltage unit")
+        .on_hover_text("Unit of the gyro voltage column; overrides the header");
+    egui::ComboBox::from_id_salt(("voltage unit", run))
+        .selected_text(s.voltage_unit.map_or("from the header", VoltageUnit::as_str))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.voltage_unit, None, "from the header");
+            for u in VoltageUnit::ALL {
+                ui.selectable_value(&mut s.voltage_unit, Some(u), u.as_str());
+            }
+        });
+    ui.end_row();
+    ui.label("Rate unit").on_hover_text(
+        "Unit of both the commanded and the measured rate; overrides the headers",
+    );
+    egui::ComboBox::from_id_salt(("rate unit", run))
+        .selected_text(s.rate_unit.map_or("from the headers", RateUnit::as_str))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.rate_unit, None, "from the headers");
+            for u in RateUnit::ALL {
+                ui.selectable_value(&mut s.rate_unit, Some(u), u.as_str());
+            }
+        });
+    ui.end_row();
+    ui.label("Time stamps").on_hover_text(
+        "auto: numbers if the first time stamp is one, else ISO 8601 date-times",
+    );
+    egui::ComboBox::from_id_salt(("time format", run))
+        .selected_text(s.time_format.as_str().to_owned())
+        .show_ui(ui, |ui| {
+            for f in [TimeFormat::Auto, TimeFormat::Seconds, TimeFormat::Iso8601] {
+                let label = f.as_str().to_owned();
+                ui.selectable_value(&mut s.time_format, f, label);
+            }
+        });
+    ui.end_row();
+    ui.label("Thermostat clock offset").on_hover_text(
+        "Seconds added to every thermostat time stamp, to put it on the turntable log's clock",
+    );
+    ui.add(
+        egui::DragValue::new(&mut s.thermo_offset_s)
+            .speed(0.1)
+            .suffix(" s"),
+    );
+    ui.end_row();
+    ui.label("Bad rows");
+    ui.checkbox(&mut s.skip_bad_rows, "Skip bad rows").on_hover_text(
+        "Skip rows with an empty, non-numeric or non-finite value in a used column (a \
+         sensor dropout) instead of refusing the log; the summary counts them",
+    );
+    ui.end_row();
+}
+
+/// A temperature source, for the menu.
+fn temp_source_label(t: TempSource) -> &'static str {
+    match t {
+        TempSource::Auto => "auto",
+        TempSource::Gyro => "gyro sensor",
+        TempSource::Chamber => "chamber (thermostat log)",
+    }
+}
+
+/// What a temperature source does.
+fn temp_source_hint(t: TempSource) -> &'static str {
+    match t {
+        TempSource::Auto => {
+            "The turntable log's gyro temperature column if it has one, else the thermostat log"
+        }
+        TempSource::Gyro => "The turntable log's gyro temperature column; an error without one",
+        TempSource::Chamber => {
+            "The thermostat log's chamber temperature, interpolated in time; an error without one"
+        }
     }
 }

@@ -5,21 +5,11 @@ use egui::{RichText, Ui};
 
 use crate::app::command::Command;
 use crate::app::flow::data::Slot;
+use crate::app::session::spec::roles;
 use crate::app::session::{LogKind, RunKind};
 use crate::app::theme::Palette;
 use crate::app::workbench::WorkbenchApp;
 use crate::import::{FilePreview, Role};
-
-/// Roles a turntable-log column can take.
-const TURNTABLE_ROLES: [Role; 5] = [
-    Role::Time,
-    Role::Command,
-    Role::Rate,
-    Role::Voltage,
-    Role::Temp,
-];
-/// Roles a thermostat-log column can take.
-const THERMOSTAT_ROLES: [Role; 2] = [Role::ThermoTime, Role::ThermoTemp];
 
 impl WorkbenchApp {
     /// Central view of the Data step: one mapping table per chosen log.
@@ -27,7 +17,8 @@ impl WorkbenchApp {
         ui.heading("Column mapping");
         ui.label(
             "The first rows of each log with the role fogcal gives each column. Change a \
-             role with its menu; the run is imported again.",
+             role with its menu (or mark a column unused); the run is imported again. A \
+             mapping you choose is remembered for files with the same headers.",
         );
         let palette = Palette::of(ui.ctx());
         egui::ScrollArea::both()
@@ -36,6 +27,8 @@ impl WorkbenchApp {
                 for run in RunKind::ALL {
                     for log in [LogKind::Turntable, LogKind::Thermostat] {
                         let slot = (run, log);
+                        let failed = self.data.failed[run.index()].is_some();
+                        let in_use = self.data.in_use_previews.get(&slot).cloned();
                         let Some(preview) = self.data.previews.get(&slot).cloned() else {
                             continue;
                         };
@@ -43,6 +36,22 @@ impl WorkbenchApp {
                         ui.label(
                             RichText::new(format!("{} — {}", run.label(), log.label())).strong(),
                         );
+                        if failed && let Some(p) = &in_use {
+                            let same = preview.as_ref().is_ok_and(|q| q.file == p.file);
+                            if !same {
+                                ui.label(
+                                    RichText::new("In use (the last import that worked):")
+                                        .color(palette.ok),
+                                );
+                                self.preview_rows_ui(ui, slot, p, false);
+                                ui.label(
+                                    RichText::new(
+                                        "Not imported — change a role to try this file again:",
+                                    )
+                                    .color(palette.error),
+                                );
+                            }
+                        }
                         match preview {
                             Ok(p) => self.preview_table_ui(ui, slot, &p),
                             Err(e) => {
@@ -56,6 +65,11 @@ impl WorkbenchApp {
 
     /// One preview table with a role menu per column.
     fn preview_table_ui(&mut self, ui: &mut Ui, slot: Slot, p: &FilePreview) {
+        self.preview_rows_ui(ui, slot, p, true);
+    }
+
+    /// A preview table; with `editable` a role menu per column, else the roles as text.
+    fn preview_rows_ui(&mut self, ui: &mut Ui, slot: Slot, p: &FilePreview, editable: bool) {
         let palette = Palette::of(ui.ctx());
         ui.label(
             RichText::new(format!(
@@ -66,22 +80,17 @@ impl WorkbenchApp {
             ))
             .color(palette.weak),
         );
-        let (roles, guessed): (&[Role], &[Option<Role>]) = match slot.1 {
-            LogKind::Turntable => (&TURNTABLE_ROLES, &p.turntable_roles),
-            LogKind::Thermostat => (&THERMOSTAT_ROLES, &p.thermostat_roles),
+        let roles = roles(slot.1);
+        let guessed: &[Option<Role>] = match slot.1 {
+            LogKind::Turntable => &p.turntable_roles,
+            LogKind::Thermostat => &p.thermostat_roles,
         };
-        let spec = &self.data.specs[slot.0.index()];
-        let chosen = |role: Role| -> Option<String> {
-            match role {
-                Role::Time => spec.turntable_columns.time.clone(),
-                Role::Command => spec.turntable_columns.command.clone(),
-                Role::Rate => spec.turntable_columns.rate.clone(),
-                Role::Voltage => spec.turntable_columns.voltage.clone(),
-                Role::Temp => spec.turntable_columns.temp.clone(),
-                Role::ThermoTime => spec.thermostat_columns.time.clone(),
-                Role::ThermoTemp => spec.thermostat_columns.temp.clone(),
-            }
+        let spec = match self.data.runs[slot.0.index()].as_ref() {
+            Some(r) if !editable => r.spec.clone(),
+            _ => self.data.specs[slot.0.index()].clone(),
         };
+        let chosen = |role: Role| spec.chosen(slot.1, role);
+        let unused = spec.unused(slot.1).to_vec();
         // The role shown for a column: the user's choice, else the guess (unless the
         // user gave the guessed role to another column).
         let shown: Vec<Option<Role>> = p
@@ -102,14 +111,24 @@ impl WorkbenchApp {
                     })
             })
             .collect();
-        let id = ui.scope_id().with(("mapping", slot));
+        let id = ui.scope_id().with(("mapping", slot, editable));
         egui::Grid::new(id)
             .striped(true)
             .min_col_width(90.0)
             .show(ui, |ui| {
                 for (i, h) in p.headers.iter().enumerate() {
                     let current = shown[i];
-                    let text = current.map_or("— unused", Role::label);
+                    let is_unused = unused.contains(&h.raw);
+                    let constant = p.constant.get(i).copied().unwrap_or(false);
+                    let text = match (current, is_unused) {
+                        (_, true) => "unused (by you)",
+                        (Some(r), false) => r.label(),
+                        (None, false) => "— not used",
+                    };
+                    if !editable {
+                        ui.label(text);
+                        continue;
+                    }
                     egui::ComboBox::from_id_salt((id, i))
                         .selected_text(text)
                         .show_ui(ui, |ui| {
@@ -125,6 +144,16 @@ impl WorkbenchApp {
                                     ));
                                 }
                             }
+                            if ui
+                                .selectable_label(is_unused, "unused")
+                                .on_hover_text("Never use this column, not even as a guess")
+                                .clicked()
+                            {
+                                let mut run = self.data.specs[slot.0.index()].clone();
+                                run.set_unused(slot.1, &h.raw, !is_unused);
+                                self.commands
+                                    .push(Command::SetImport(slot.0, run.settings));
+                            }
                             if let Some(role) = current
                                 && ui.selectable_label(false, "— guess again").clicked()
                             {
@@ -132,7 +161,12 @@ impl WorkbenchApp {
                             }
                         })
                         .response
-                        .on_hover_text(role_hint(current));
+                        .on_hover_text(if constant {
+                            "This column never changes in the rows sampled, so it is never \
+                             guessed as time, rate or voltage"
+                        } else {
+                            role_hint(current)
+                        });
                 }
                 ui.end_row();
                 for h in &p.headers {
@@ -155,11 +189,15 @@ impl WorkbenchApp {
 /// What a role means, with its unit.
 fn role_hint(role: Option<Role>) -> &'static str {
     match role {
-        Some(Role::Time | Role::ThermoTime) => "Time stamp, s (both logs on one clock)",
-        Some(Role::Command) => "Commanded table rate, deg/s",
-        Some(Role::Rate) => "Measured table rate ω (the true input rate), deg/s",
-        Some(Role::Voltage) => "Gyro output voltage u, V (mV accepted with a unit in the header)",
-        Some(Role::Temp) => "Gyro temperature sensor, °C (else the thermostat log is used)",
+        Some(Role::Time | Role::ThermoTime) => {
+            "Time stamp: seconds or date-times (both logs on one clock; see the clock offset)"
+        }
+        Some(Role::Command) => "Commanded table rate (unit: header or the rate unit setting)",
+        Some(Role::Rate) => {
+            "Measured table rate ω, the true input rate (unit: header or the rate unit setting)"
+        }
+        Some(Role::Voltage) => "Gyro output voltage u (unit: header, e.g. [mV], or the voltage unit setting)",
+        Some(Role::Temp) => "Gyro temperature sensor, °C (used as the temperature source allows)",
         Some(Role::ThermoTemp) => "Measured chamber temperature, °C (not the set point)",
         None => "This column is not used",
     }

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
+use super::settings::{ModelSettings, NominalChoice, SplitSettings};
+use crate::points::PlateauOptions;
 use super::spec::{RunSpec, SourceSpec};
 use crate::fsio::{Overwrite, write_atomic};
 
@@ -51,7 +52,7 @@ pub struct SessionFile {
     /// Modelling run, then verification run.
     pub runs: [RecordedRun; 2],
     /// Plateau detection.
-    pub plateau: PlateauSettings,
+    pub plateau: PlateauOptions,
     /// K0/u0 source.
     pub nominal: NominalChoice,
     /// The split.
@@ -112,7 +113,7 @@ mod tests {
             version: VERSION,
             fogcal_version: "test".into(),
             runs: Default::default(),
-            plateau: PlateauSettings::default(),
+            plateau: PlateauOptions::default(),
             nominal: NominalChoice::DataSheet {
                 k0_v_per_dps: 8.4e-3,
                 u0_v: 0.0126,

@@ -21,7 +21,8 @@ pub const PREVIEW_ROWS: usize = 8;
 pub struct ImportedRun {
     /// The logs and mapping it was imported from.
     pub spec: RunSpec,
-    /// What the turntable import read (columns used, rows, span, temperature source).
+    /// What the turntable import read (columns used, rows, span, temperature source,
+    /// skipped rows and warnings).
     pub summary: ImportSummary,
     /// The thermostat log, when one was given.
     pub thermostat: Option<ThermostatLog>,
@@ -51,10 +52,7 @@ pub fn import_run(
     let thermostat = match &spec.thermostat {
         Some(s) => {
             reporter.message(format!("reading {}", s.display()));
-            Some(read_thermostat_from(
-                &s.open()?,
-                &spec.thermostat_columns.mapping(),
-            )?)
+            Some(read_thermostat_from(&s.open()?, &spec.settings)?)
         }
         None => None,
     };
@@ -63,7 +61,7 @@ pub fn import_run(
     let mut samples = Vec::new();
     let summary = stream_turntable(
         &source,
-        &spec.turntable_columns.mapping(),
+        &spec.settings,
         thermostat.as_ref(),
         &mut |p| reporter.progress(p),
         cancel,
@@ -107,7 +105,7 @@ pub fn preview_log(spec: &RunSpec, log: LogKind) -> Option<anyhow::Result<FilePr
     Some(
         source
             .open()
-            .and_then(|s| preview(&s, PREVIEW_ROWS).map_err(Into::into)),
+            .and_then(|s| preview(&s, PREVIEW_ROWS, spec.unused(log)).map_err(Into::into)),
     )
 }
 

@@ -1,4 +1,5 @@
-//! The processing settings of a session, as the user set them: plateau detection, the
+//! The processing settings of a session, as the user set them (plateau detection uses
+//! the library's `PlateauOptions` directly): the
 //! nominal calibration, the split, the RBF training. Serialisable for the session file; each converts
 //! to the library's checked parameters.
 
@@ -6,51 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::calib::{Nominal, NominalError, SplitStrategy};
 use crate::model_file::Target;
-use crate::points::{PlateauOptions, PlateauOptionsError, PlateauParams};
 use crate::rbf::{InputMode, RbfParams};
-
-/// Plateau-detection settings (see [`PlateauOptions`] for their meaning).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct PlateauSettings {
-    /// Time dropped at the start of each plateau, s.
-    pub settle_s: f64,
-    /// Shortest averaged part that makes a point, s.
-    pub min_dwell_s: f64,
-    /// Rate tolerance around the commanded rate, deg/s.
-    pub rate_tol_dps: f64,
-    /// Largest temperature span of a plateau still flagged stable, °C.
-    pub temp_tol_c: f64,
-    /// Longest pause between samples inside one plateau, s.
-    pub max_gap_s: f64,
-}
-
-impl Default for PlateauSettings {
-    /// The library's defaults.
-    fn default() -> Self {
-        let p = PlateauParams::default();
-        Self {
-            settle_s: p.settle_s(),
-            min_dwell_s: p.min_dwell_s(),
-            rate_tol_dps: p.rate_tol_dps(),
-            temp_tol_c: p.temp_tol_c(),
-            max_gap_s: p.max_gap_s(),
-        }
-    }
-}
-
-impl PlateauSettings {
-    /// The library's checked parameters.
-    pub fn params(&self) -> Result<PlateauParams, PlateauOptionsError> {
-        PlateauOptions::new()
-            .settle_s(self.settle_s)
-            .min_dwell_s(self.min_dwell_s)
-            .rate_tol_dps(self.rate_tol_dps)
-            .temp_tol_c(self.temp_tol_c)
-            .max_gap_s(self.max_gap_s)
-            .check()
-    }
-}
 
 /// Where K0 and u0 come from.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,12 +1,13 @@
 //! What a run is made of, as the user chose it: the turntable and thermostat logs
-//! (a file, or a log of the embedded sample session) and the column mapping. This is
+//! (a file, or a log of the embedded sample session) and the import settings (the
+//! library's [`ImportSettings`]: column mapping, units, temperature source, …). This is
 //! what the session file records and what survives a restart.
 
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use crate::import::{LogSource, Role, ThermostatMapping, TurntableMapping};
+use crate::import::{ImportSettings, LogSource, Role, ThermostatMapping, TurntableMapping};
 
 use super::sample;
 
@@ -86,89 +87,46 @@ impl SourceSpec {
     }
 }
 
-/// A turntable-log column mapping (the serialisable form of [`TurntableMapping`]):
-/// each role names a header, or `None` to let fogcal guess.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct TurntableColumns {
-    /// Time, s.
-    pub time: Option<String>,
-    /// Commanded table rate, deg/s.
-    pub command: Option<String>,
-    /// Measured table rate, deg/s.
-    pub rate: Option<String>,
-    /// Gyro output voltage, V.
-    pub voltage: Option<String>,
-    /// Gyro temperature, °C.
-    pub temp: Option<String>,
-}
-
-/// A thermostat-log column mapping (the serialisable form of [`ThermostatMapping`]).
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct ThermostatColumns {
-    /// Time, s.
-    pub time: Option<String>,
-    /// Chamber temperature, °C.
-    pub temp: Option<String>,
-}
-
-impl TurntableColumns {
-    /// The library's mapping.
-    pub fn mapping(&self) -> TurntableMapping {
-        TurntableMapping {
-            time: self.time.clone(),
-            command: self.command.clone(),
-            rate: self.rate.clone(),
-            voltage: self.voltage.clone(),
-            temp: self.temp.clone(),
-        }
-    }
-
-    /// The slot of a role (`None` for a thermostat role).
-    pub fn slot(&mut self, role: Role) -> Option<&mut Option<String>> {
-        match role {
-            Role::Time => Some(&mut self.time),
-            Role::Command => Some(&mut self.command),
-            Role::Rate => Some(&mut self.rate),
-            Role::Voltage => Some(&mut self.voltage),
-            Role::Temp => Some(&mut self.temp),
-            Role::ThermoTime | Role::ThermoTemp => None,
-        }
+/// The mapping slot of a role in the settings (`None` for a role of the other log).
+fn slot(settings: &mut ImportSettings, log: LogKind, role: Role) -> Option<&mut Option<String>> {
+    let (t, th) = (&mut settings.turntable, &mut settings.thermostat);
+    match (log, role) {
+        (LogKind::Turntable, Role::Time) => Some(&mut t.time),
+        (LogKind::Turntable, Role::Command) => Some(&mut t.command),
+        (LogKind::Turntable, Role::Rate) => Some(&mut t.rate),
+        (LogKind::Turntable, Role::Voltage) => Some(&mut t.voltage),
+        (LogKind::Turntable, Role::Temp) => Some(&mut t.temp),
+        (LogKind::Thermostat, Role::ThermoTime) => Some(&mut th.time),
+        (LogKind::Thermostat, Role::ThermoTemp) => Some(&mut th.temp),
+        _ => None,
     }
 }
 
-impl ThermostatColumns {
-    /// The library's mapping.
-    pub fn mapping(&self) -> ThermostatMapping {
-        ThermostatMapping {
-            time: self.time.clone(),
-            temp: self.temp.clone(),
-        }
-    }
-
-    /// The slot of a role (`None` for a turntable role).
-    pub fn slot(&mut self, role: Role) -> Option<&mut Option<String>> {
-        match role {
-            Role::ThermoTime => Some(&mut self.time),
-            Role::ThermoTemp => Some(&mut self.temp),
-            _ => None,
-        }
+/// The roles of one log.
+pub fn roles(log: LogKind) -> &'static [Role] {
+    match log {
+        LogKind::Turntable => &[
+            Role::Time,
+            Role::Command,
+            Role::Rate,
+            Role::Voltage,
+            Role::Temp,
+        ],
+        LogKind::Thermostat => &[Role::ThermoTime, Role::ThermoTemp],
     }
 }
 
-/// One run: its logs and their column mappings.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// One run: its logs and how to read them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct RunSpec {
     /// The turntable log (required to import the run).
     pub turntable: Option<SourceSpec>,
     /// The thermostat log (optional when the turntable log has a temperature column).
     pub thermostat: Option<SourceSpec>,
-    /// Column mapping of the turntable log.
-    pub turntable_columns: TurntableColumns,
-    /// Column mapping of the thermostat log.
-    pub thermostat_columns: ThermostatColumns,
+    /// Column mappings, units, temperature source, time format, clock offset and bad
+    /// rows: the import settings of this run.
+    pub settings: ImportSettings,
 }
 
 impl RunSpec {
@@ -180,58 +138,74 @@ impl RunSpec {
         }
     }
 
-    /// Replace one of the logs; a new file gets its columns guessed afresh.
+    /// Replace one of the logs; a new file gets its columns guessed afresh (units,
+    /// temperature source and the other options stay).
     pub fn set_source(&mut self, log: LogKind, source: Option<SourceSpec>) {
         match log {
             LogKind::Turntable => {
                 self.turntable = source;
-                self.turntable_columns = TurntableColumns::default();
+                self.settings.turntable = TurntableMapping::default();
             }
             LogKind::Thermostat => {
                 self.thermostat = source;
-                self.thermostat_columns = ThermostatColumns::default();
+                self.settings.thermostat = ThermostatMapping::default();
             }
         }
     }
 
-    /// Map `role` to the column `header` (`None`: guess), and unmap that header from
-    /// any other role of the same log so one column never serves two roles.
-    pub fn set_role(&mut self, log: LogKind, role: Role, header: Option<String>) {
+    /// The column chosen for `role` by the user (`None`: guessed).
+    pub fn chosen(&self, log: LogKind, role: Role) -> Option<String> {
+        let mut s = self.settings.clone();
+        slot(&mut s, log, role).and_then(|c| c.clone())
+    }
+
+    /// The columns of one log marked unused.
+    pub fn unused(&self, log: LogKind) -> &[String] {
         match log {
-            LogKind::Turntable => {
-                let c = &mut self.turntable_columns;
-                for r in [
-                    Role::Time,
-                    Role::Command,
-                    Role::Rate,
-                    Role::Voltage,
-                    Role::Temp,
-                ] {
-                    if let Some(slot) = c.slot(r)
-                        && header.is_some()
-                        && *slot == header
-                    {
-                        *slot = None;
-                    }
-                }
-                if let Some(slot) = c.slot(role) {
-                    *slot = header;
+            LogKind::Turntable => &self.settings.turntable.unused,
+            LogKind::Thermostat => &self.settings.thermostat.unused,
+        }
+    }
+
+    /// Map `role` to the column `header` (`None`: guess), and unmap that header from
+    /// any other role of the same log (and from the unused columns) so one column
+    /// never serves two roles.
+    pub fn set_role(&mut self, log: LogKind, role: Role, header: Option<String>) {
+        if let Some(h) = &header {
+            self.set_unused(log, h, false);
+        }
+        for &r in roles(log) {
+            if let Some(slot) = slot(&mut self.settings, log, r)
+                && header.is_some()
+                && *slot == header
+            {
+                *slot = None;
+            }
+        }
+        if let Some(slot) = slot(&mut self.settings, log, role) {
+            *slot = header;
+        }
+    }
+
+    /// Mark the column `header` unused (never guessed, and freed from any role), or
+    /// usable again.
+    pub fn set_unused(&mut self, log: LogKind, header: &str, unused: bool) {
+        if unused {
+            for &r in roles(log) {
+                if let Some(slot) = slot(&mut self.settings, log, r)
+                    && slot.as_deref() == Some(header)
+                {
+                    *slot = None;
                 }
             }
-            LogKind::Thermostat => {
-                let c = &mut self.thermostat_columns;
-                for r in [Role::ThermoTime, Role::ThermoTemp] {
-                    if let Some(slot) = c.slot(r)
-                        && header.is_some()
-                        && *slot == header
-                    {
-                        *slot = None;
-                    }
-                }
-                if let Some(slot) = c.slot(role) {
-                    *slot = header;
-                }
-            }
+        }
+        let list = match log {
+            LogKind::Turntable => &mut self.settings.turntable.unused,
+            LogKind::Thermostat => &mut self.settings.thermostat.unused,
+        };
+        list.retain(|h| h != header);
+        if unused {
+            list.push(header.to_owned());
         }
     }
 }
@@ -245,15 +219,28 @@ mod tests {
         let mut run = RunSpec::default();
         run.set_role(LogKind::Turntable, Role::Rate, Some("w".into()));
         run.set_role(LogKind::Turntable, Role::Command, Some("w".into()));
-        assert_eq!(run.turntable_columns.command.as_deref(), Some("w"));
-        assert_eq!(run.turntable_columns.rate, None);
+        assert_eq!(run.settings.turntable.command.as_deref(), Some("w"));
+        assert_eq!(run.settings.turntable.rate, None);
     }
 
     #[test]
-    fn a_new_file_forgets_the_old_files_mapping() {
+    fn marking_a_column_unused_frees_it_and_mapping_it_again_uses_it() {
         let mut run = RunSpec::default();
+        run.set_role(LogKind::Turntable, Role::Voltage, Some("u".into()));
+        run.set_unused(LogKind::Turntable, "u", true);
+        assert_eq!(run.settings.turntable.voltage, None);
+        assert_eq!(run.unused(LogKind::Turntable), ["u"]);
+        run.set_role(LogKind::Turntable, Role::Voltage, Some("u".into()));
+        assert!(run.unused(LogKind::Turntable).is_empty());
+    }
+
+    #[test]
+    fn a_new_file_forgets_the_old_files_mapping_but_keeps_the_options() {
+        let mut run = RunSpec::default();
+        run.settings.skip_bad_rows = true;
         run.set_role(LogKind::Thermostat, Role::ThermoTemp, Some("T".into()));
         run.set_source(LogKind::Thermostat, Some(SourceSpec::File("b.csv".into())));
-        assert_eq!(run.thermostat_columns, ThermostatColumns::default());
+        assert_eq!(run.settings.thermostat, ThermostatMapping::default());
+        assert!(run.settings.skip_bad_rows);
     }
 }
