@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
-use super::session::SourceSpec;
+use super::session::{RunKind, SourceSpec};
 use super::state::Step;
 use super::theme::ThemeChoice;
-use crate::import::Role;
+use crate::import::{ImportSettings, Role};
 use crate::points::PlateauOptions;
 use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 
@@ -30,6 +30,9 @@ pub enum Command {
     Browse(Purpose),
     /// Map a role of a slot's log to a column header (`None`: guess).
     SetRole(Slot, Role, Option<String>),
+    /// New import settings for a run (units, temperature source, clock offset, bad
+    /// rows, unused columns): import it again.
+    SetImport(RunKind, ImportSettings),
     /// Files dropped on the window.
     DropFiles(Vec<PathBuf>),
     /// Reload the bundled sample session.

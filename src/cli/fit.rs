@@ -63,6 +63,9 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     let job = args.job.job_file();
     let (session, outcome) = compute_job(&job, &mut stage_printer("fit"), &CancelToken::new())?;
     for run in RunKind::ALL {
+        for w in session.run(run).map_or(&[][..], |r| &r.warnings) {
+            eprintln!("fogcal fit: warning: {w}");
+        }
         if let (Some(r), Some(p)) = (session.run(run), session.points(run))
             && matches!(r.content, RunContent::Samples(_))
         {

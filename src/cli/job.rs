@@ -95,13 +95,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         threads,
         overwrite,
         &|row: &SummaryRow| match &row.result {
-            Ok(s) => eprintln!(
-                "{}: ok, {} neurons, verification RMS {:.4} → {:.4} deg/s",
-                row.job.display(),
-                s.neurons,
-                s.verification_rms_before_dps,
-                s.verification_rms_after_dps
-            ),
+            Ok(s) => {
+                for w in &s.warnings {
+                    eprintln!("{}: warning: {w}", row.job.display());
+                }
+                eprintln!(
+                    "{}: ok, {} neurons, verification RMS {:.4} → {:.4} deg/s",
+                    row.job.display(),
+                    s.neurons,
+                    s.verification_rms_before_dps,
+                    s.verification_rms_after_dps
+                )
+            }
             Err(e) => eprintln!("{}: failed: {e}", row.job.display()),
         },
     );

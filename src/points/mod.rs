@@ -14,6 +14,7 @@ pub mod table;
 
 pub use extract::{
     ExtractError, ExtractInput, ExtractSummary, Extraction, ThermostatSummary, extract_points,
+    no_plateaus,
 };
 pub use plateau::{PlateauDetector, PlateauOptions, PlateauOptionsError, PlateauParams};
 pub use point::{CalibrationPoint, SetRole};

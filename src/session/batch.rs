@@ -95,6 +95,8 @@ pub struct JobSummary {
     pub verification_rms_after_dps: f64,
     /// Reduction of the verification RMS, %.
     pub reduction_rms_pct: f64,
+    /// What the imports noticed and worked around.
+    pub warnings: Vec<String>,
 }
 
 /// Run `job` into its output folder: the points of each run, the model file, the
@@ -162,6 +164,11 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
         verification_rms_before_dps: r.verification.before.rms_dps,
         verification_rms_after_dps: r.verification.after.rms_dps,
         reduction_rms_pct: r.reduction_pct.rms_pct,
+        warnings: RunKind::ALL
+            .iter()
+            .filter_map(|&run| session.run(run))
+            .flat_map(|r| r.warnings.iter().map(ToString::to_string))
+            .collect(),
     })
 }
 
@@ -193,7 +200,10 @@ impl SummaryRow {
             Ok(s) => [
                 job,
                 "ok".into(),
-                format!("wrote {} files", s.written.len()),
+                std::iter::once(format!("wrote {} files", s.written.len()))
+                    .chain(s.warnings.iter().map(|w| format!("warning: {w}")))
+                    .collect::<Vec<_>>()
+                    .join("; "),
                 s.neurons.to_string(),
                 s.verification_rms_before_dps.to_string(),
                 s.verification_rms_after_dps.to_string(),

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::import::{
-    ImportError, ImportSettings, ImportSummary, LogSource, read_thermostat_from, stream_turntable,
+    ImportError, ImportSettings, ImportSummary, ImportWarning, LogSource, read_thermostat_from,
+    stream_turntable,
 };
 use crate::model_file::InputFile;
 use crate::points::table::{PointsFileError, is_points_file, read_points_file};
@@ -140,6 +141,9 @@ pub struct ImportedRun {
     pub files: Vec<InputFile>,
     /// What the turntable import read (columns, rows, temperature source), for a log.
     pub summary: Option<ImportSummary>,
+    /// What the import of both logs noticed and worked around (a cut-off last line
+    /// dropped, rows skipped, which temperature was used).
+    pub warnings: Vec<ImportWarning>,
 }
 
 /// Why a run could not be imported.
@@ -240,17 +244,18 @@ pub fn import_run(
             content: RunContent::Points(chosen),
             files: vec![hash(run, FileKind::Points, path)?],
             summary: None,
+            warnings: Vec::new(),
         });
     }
     let thermostat = inputs
         .thermostat
         .as_ref()
-        .map(|t| read_thermostat_from(&LogSource::file(t), &inputs.import.thermostat))
+        .map(|t| read_thermostat_from(&LogSource::file(t), &inputs.import))
         .transpose()?;
     let mut samples = Vec::new();
     let summary = stream_turntable(
         &LogSource::file(path),
-        &inputs.import.turntable,
+        &inputs.import,
         thermostat.as_ref(),
         progress,
         cancel,
@@ -260,10 +265,13 @@ pub fn import_run(
     if let Some(t) = &inputs.thermostat {
         files.push(hash(run, FileKind::Thermostat, t)?);
     }
+    let mut warnings: Vec<ImportWarning> = thermostat.map(|t| t.warnings).unwrap_or_default();
+    warnings.extend(summary.warnings.iter().cloned());
     Ok(ImportedRun {
         name: path.clone(),
         content: RunContent::Samples(samples),
         files,
         summary: Some(summary),
+        warnings,
     })
 }

@@ -10,9 +10,8 @@ use crate::calib::{
     scale_factor_report,
 };
 use crate::import::TurntableSample;
-use crate::location::Location;
 use crate::model_file::InputFile;
-use crate::points::{CalibrationPoint, ExtractError, PlateauDetector, PlateauParams};
+use crate::points::{CalibrationPoint, PlateauDetector, PlateauParams, no_plateaus};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage, ModelSettings, NominalSource, Sources, fit_and_report};
 
@@ -519,12 +518,14 @@ fn points_of(imported: &ImportedRun, params: PlateauParams) -> Result<RunPoints,
         RunContent::Samples(samples) => {
             let rp = detect(samples, params);
             if rp.points.is_empty() {
-                return Err(ExtractError::NoPlateaus {
-                    file: Location::file(&imported.name),
-                    rows: samples.len() as u64,
-                    rejected_short: rp.rejected_short,
-                }
-                .to_string());
+                return Err(match &imported.summary {
+                    Some(summary) => no_plateaus(summary, rp.rejected_short).to_string(),
+                    None => format!(
+                        "{}: no rate plateaus in {} samples",
+                        imported.name.display(),
+                        samples.len()
+                    ),
+                });
             }
             Ok(rp)
         }

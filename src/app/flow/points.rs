@@ -17,6 +17,7 @@ impl WorkbenchApp {
                 content: RunContent::Samples(r.samples.clone()),
                 files: self.input_files_of(run),
                 summary: Some(r.summary.clone()),
+                warnings: r.summary.warnings.clone(),
             })
         });
         self.session.set_run(run, data);

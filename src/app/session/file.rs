@@ -63,7 +63,7 @@ impl SessionFile {
             runs.push(RunInputs {
                 turntable: path(&run.spec.turntable)?,
                 thermostat: path(&run.spec.thermostat)?,
-                import: run.spec.import_settings(),
+                import: run.spec.settings.clone(),
             });
         }
         let verification = runs.pop().unwrap_or_default();
@@ -89,12 +89,11 @@ impl SessionFile {
     pub fn from_job(job: &Job) -> Self {
         let run = |r: RunKind| {
             let inputs = job.inputs(r);
-            let mut spec = RunSpec {
+            let spec = RunSpec {
                 turntable: inputs.turntable.clone().map(SourceSpec::File),
                 thermostat: inputs.thermostat.clone().map(SourceSpec::File),
-                ..RunSpec::default()
+                settings: inputs.import.clone(),
             };
-            spec.set_import_settings(&inputs.import);
             RecordedRun {
                 spec,
                 ..RecordedRun::default()
