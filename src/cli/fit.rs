@@ -67,7 +67,7 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
             eprintln!("fogcal fit: warning: {w}");
         }
         if let (Some(r), Some(p)) = (session.run(run), session.points(run))
-            && matches!(r.content, RunContent::Samples(_))
+            && matches!(r.content, RunContent::Samples { .. })
         {
             eprintln!(
                 "{}: {} calibration points extracted from the raw log",

@@ -123,8 +123,14 @@ impl RunInputs {
 /// What a run's import read.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunContent {
-    /// Every sample of a turntable log, in file order.
-    Samples(Vec<crate::import::TurntableSample>),
+    /// Every sample of a turntable log, in file order, and what its import read
+    /// (columns, rows, temperature source).
+    Samples {
+        /// The samples.
+        samples: Vec<crate::import::TurntableSample>,
+        /// The import's summary.
+        summary: Box<ImportSummary>,
+    },
     /// The points of a points table that belong to this run.
     Points(Vec<CalibrationPoint>),
 }
@@ -139,8 +145,6 @@ pub struct ImportedRun {
     /// The files read, with their provenance roles and SHA-256 (turntable log or points
     /// table first).
     pub files: Vec<InputFile>,
-    /// What the turntable import read (columns, rows, temperature source), for a log.
-    pub summary: Option<ImportSummary>,
     /// What the import of both logs noticed and worked around (a cut-off last line
     /// dropped, rows skipped, which temperature was used).
     pub warnings: Vec<ImportWarning>,
@@ -243,7 +247,6 @@ pub fn import_run(
             name: path.clone(),
             content: RunContent::Points(chosen),
             files: vec![hash(run, FileKind::Points, path)?],
-            summary: None,
             warnings: Vec::new(),
         });
     }
@@ -269,9 +272,11 @@ pub fn import_run(
     warnings.extend(summary.warnings.iter().cloned());
     Ok(ImportedRun {
         name: path.clone(),
-        content: RunContent::Samples(samples),
+        content: RunContent::Samples {
+            samples,
+            summary: Box::new(summary),
+        },
         files,
-        summary: Some(summary),
         warnings,
     })
 }

@@ -515,17 +515,10 @@ fn points_of(imported: &ImportedRun, params: PlateauParams) -> Result<RunPoints,
             points: points.clone(),
             rejected_short: 0,
         }),
-        RunContent::Samples(samples) => {
+        RunContent::Samples { samples, summary } => {
             let rp = detect(samples, params);
             if rp.points.is_empty() {
-                return Err(match &imported.summary {
-                    Some(summary) => no_plateaus(summary, rp.rejected_short).to_string(),
-                    None => format!(
-                        "{}: no rate plateaus in {} samples",
-                        imported.name.display(),
-                        samples.len()
-                    ),
-                });
+                return Err(no_plateaus(summary, rp.rejected_short).to_string());
             }
             Ok(rp)
         }

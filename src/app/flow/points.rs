@@ -14,9 +14,11 @@ impl WorkbenchApp {
         let data = self.data.run(run).map(|r| {
             Arc::new(ImportedRun {
                 name: r.summary.file.clone(),
-                content: RunContent::Samples(r.samples.clone()),
+                content: RunContent::Samples {
+                    samples: r.samples.clone(),
+                    summary: Box::new(r.summary.clone()),
+                },
                 files: self.input_files_of(run),
-                summary: Some(r.summary.clone()),
                 warnings: r.summary.warnings.clone(),
             })
         });
