@@ -21,6 +21,7 @@
 //!
 //! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
 
+pub mod apply;
 pub mod calib;
 pub mod fsio;
 pub mod import;

@@ -1,4 +1,4 @@
-//! `fogcal simulate --out DIR [--seed N] [--gyro default|alt] [--rate-hz F] [--force]`.
+//! `fogcal simulate --out DIR [--seed N] [--gyro default|alt|rough] [--rate-hz F] [--force]`.
 
 use std::path::PathBuf;
 
@@ -14,6 +14,9 @@ pub enum GyroPreset {
     /// kg = 1.8e-3 rad per deg/s, stronger temperature coefficients, twice the noise.
     #[value(alias = "alternate")]
     Alt,
+    /// The default gyro with rough electronics: soft output saturation at 3 V and a
+    /// 2 mV bias step at 15 °C.
+    Rough,
 }
 
 /// Arguments of `fogcal simulate`.
@@ -41,6 +44,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let gyro = match args.gyro {
         GyroPreset::Default => GyroModel::default(),
         GyroPreset::Alt => GyroModel::alternate(),
+        GyroPreset::Rough => GyroModel::rough(),
     };
     let plan = ExperimentPlan::paper().with_sample_rate_hz(args.rate_hz);
     let session = sim::simulate(&gyro, &plan, args.seed)?;

@@ -79,6 +79,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         folds: Some(args.data.folds),
         max_neurons: args.data.max_neurons,
         inputs: args.data.inputs.into(),
+        ..TuneParams::default()
     };
     let result = tune(
         &params,

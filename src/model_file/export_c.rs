@@ -1,11 +1,18 @@
 //! Firmware export: the model as C99 source (`fogcal_model.h`, `fogcal_model.c`).
 //!
-//! The generated code uses `double`, allocates nothing and needs only libm (`exp`).
-//! Its constants are written in Rust's shortest round-trip form (`{:e}`), which a C
-//! compiler reads back to the same `double`, and it performs the same operations in
-//! the same order as [`CalibrationModel`], so with floating-point contraction off
-//! (`-ffp-contract=off`, the default of `gcc -std=c99`) and the same libm its results
-//! equal fogcal's bit for bit.
+//! [`Precision::F64`] (the default) uses `double`, allocates nothing and needs only
+//! libm (`exp`). Its constants are written in Rust's shortest round-trip form
+//! (`{:e}`), which a C compiler reads back to the same `double`, and it performs the
+//! same operations in the same order as [`CalibrationModel`], so with floating-point
+//! contraction off (`-ffp-contract=off`, the default of `gcc -std=c99`) and the same
+//! libm its results equal fogcal's bit for bit.
+//!
+//! [`Precision::F32`] is for processors with single-precision hardware only
+//! (Cortex-M4F): `float` everywhere, `expf`, every constant with an `f` suffix, no
+//! promotion to `double` (it compiles cleanly with `-Wdouble-promotion`). Its
+//! operations are those of [`F32Model`](super::F32Model), and its header states the
+//! largest deviation from the double-precision model measured over the modelling
+//! range ([`Health`](super::Health)). The function names are the same in both.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -44,6 +51,55 @@ pub enum ExportError {
     Write(#[from] WriteError),
 }
 
+/// The floating-point type of the generated code.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// `float` (single precision, `expf`), for hardware without `double`.
+    F32,
+    /// `double`, bit for bit fogcal's results.
+    #[default]
+    F64,
+}
+
+impl Precision {
+    /// `f32` or `f64`, as on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::F32 => "f32",
+            Self::F64 => "f64",
+        }
+    }
+
+    fn c_type(self) -> &'static str {
+        match self {
+            Self::F32 => "float",
+            Self::F64 => "double",
+        }
+    }
+
+    fn exp(self) -> &'static str {
+        match self {
+            Self::F32 => "expf",
+            Self::F64 => "exp",
+        }
+    }
+
+    /// `x` as a constant of this type that reads back to the same value (for `f32`,
+    /// `x` rounded to the nearest `float`).
+    fn literal(self, x: f64) -> String {
+        match self {
+            Self::F32 => c_float(x as f32),
+            Self::F64 => c_double(x),
+        }
+    }
+}
+
+/// `x` as a C `float` constant (`f` suffix) that reads back to the same bits.
+fn c_float(x: f32) -> String {
+    format!("{x:e}f")
+}
+
 /// `x` as a C `double` constant that reads back to the same bits.
 fn c_double(x: f64) -> String {
     // Rust's `{:e}` is the shortest decimal that round-trips, e.g. `-3.5e0`, `1e-320`;
@@ -73,13 +129,18 @@ fn comment_text(s: &str) -> String {
 /// `fogcal_in_range(u_v, t_c)` (1 inside the modelling range, 0 where the model
 /// extrapolates); u in V, T in °C, rates in deg/s.
 pub fn c_source(model: &CalibrationModel) -> CSource {
+    c_source_with(model, Precision::F64)
+}
+
+/// [`c_source`] in the given precision.
+pub fn c_source_with(model: &CalibrationModel, precision: Precision) -> CSource {
     CSource {
-        header: header(model),
-        source: source(model),
+        header: header(model, precision),
+        source: source(model, precision),
     }
 }
 
-fn banner(model: &CalibrationModel, what: &str) -> String {
+fn banner(model: &CalibrationModel, what: &str, precision: Precision) -> String {
     let p = model.provenance();
     let n = model.network();
     let mut s = format!(
@@ -118,17 +179,31 @@ fn banner(model: &CalibrationModel, what: &str) -> String {
             comment_text(&f.sha256)
         );
     }
-    s.push_str(
-        " *\n * C99, double precision, no allocation; needs only libm. Compile with\n \
-         * floating-point contraction off (-ffp-contract=off; gcc -std=c99 does) to\n \
-         * reproduce fogcal's results bit for bit.\n */\n",
-    );
+    match precision {
+        Precision::F64 => s.push_str(
+            " *\n * C99, double precision, no allocation; needs only libm. Compile with\n \
+             * floating-point contraction off (-ffp-contract=off; gcc -std=c99 does) to\n \
+             * reproduce fogcal's results bit for bit.\n */\n",
+        ),
+        Precision::F32 => {
+            let h = model.health_or_measure();
+            let _ = write!(
+                s,
+                " *\n * C99, single precision only (float, expf, no double anywhere), no\n \
+                 * allocation; needs only libm. Largest deviation from the double-precision\n \
+                 * model over the modelling range: {:.3e} deg/s (measured on a {n}x{n} grid).\n */\n",
+                h.f32_max_deviation_dps,
+                n = h.grid
+            );
+        }
+    }
     s
 }
 
-fn header(model: &CalibrationModel) -> String {
+fn header(model: &CalibrationModel, precision: Precision) -> String {
     let [u, t] = &model.inputs().variables;
-    let mut s = banner(model, HEADER_NAME);
+    let mut s = banner(model, HEADER_NAME, precision);
+    let ty = precision.c_type();
     let _ = write!(
         s,
         "\n#ifndef FOGCAL_MODEL_H\n#define FOGCAL_MODEL_H\n\n\
@@ -138,78 +213,86 @@ fn header(model: &CalibrationModel) -> String {
          #define FOGCAL_U_MIN_V ({umin})\n#define FOGCAL_U_MAX_V ({umax})\n\
          #define FOGCAL_T_MIN_C ({tmin})\n#define FOGCAL_T_MAX_C ({tmax})\n\n\
          /* Nominal rate omega_c = (u - u0)/K0 in deg/s for gyro output u_v in V. */\n\
-         double fogcal_omega_c_dps(double u_v);\n\n\
+         {ty} fogcal_omega_c_dps({ty} u_v);\n\n\
          /* Estimated rate error delta_omega in deg/s at gyro output u_v (V) and\n \
          * temperature t_c (degC). */\n\
-         double fogcal_delta_omega_dps(double u_v, double t_c);\n\n\
+         {ty} fogcal_delta_omega_dps({ty} u_v, {ty} t_c);\n\n\
          /* Compensated angular rate omega_c + delta_omega in deg/s at gyro output\n \
          * u_v (V) and temperature t_c (degC). */\n\
-         double fogcal_rate_dps(double u_v, double t_c);\n\n\
+         {ty} fogcal_rate_dps({ty} u_v, {ty} t_c);\n\n\
          /* 1 when (u_v, t_c) is inside the modelling range, 0 when the model\n \
          * extrapolates there (or an input is NaN). */\n\
-         int fogcal_in_range(double u_v, double t_c);\n\n\
+         int fogcal_in_range({ty} u_v, {ty} t_c);\n\n\
          #ifdef __cplusplus\n}}\n#endif\n\n#endif /* FOGCAL_MODEL_H */\n",
         n = model.network().neurons,
-        umin = c_double(u.min),
-        umax = c_double(u.max),
-        tmin = c_double(t.min),
-        tmax = c_double(t.max),
+        umin = precision.literal(u.min),
+        umax = precision.literal(u.max),
+        tmin = precision.literal(t.min),
+        tmax = precision.literal(t.max),
     );
     s
 }
 
-fn source(model: &CalibrationModel) -> String {
+fn source(model: &CalibrationModel, precision: Precision) -> String {
     let [u, t] = &model.inputs().variables;
     let n = model.network();
     let nominal = model.nominal();
-    let mut s = banner(model, SOURCE_NAME);
+    let ty = precision.c_type();
+    let lit = |x: f64| precision.literal(x);
+    let mut s = banner(model, SOURCE_NAME, precision);
     s.push_str("\n#include <math.h>\n\n#include \"fogcal_model.h\"\n\n");
     let _ = write!(
         s,
         "/* Nominal calibration: K0 in V/(deg/s), u0 in V. */\n\
-         static const double fogcal_k0_v_per_dps = {k0};\n\
-         static const double fogcal_u0_v = {u0};\n\n\
+         static const {ty} fogcal_k0_v_per_dps = {k0};\n\
+         static const {ty} fogcal_u0_v = {u0};\n\n\
          /* Network coordinates x = (input - offset)/half_range for [u, T]. */\n\
-         static const double fogcal_offset[2] = {{{ou}, {ot}}};\n\
-         static const double fogcal_half_range[2] = {{{hu}, {ht}}};\n\n\
+         static const {ty} fogcal_offset[2] = {{{ou}, {ot}}};\n\
+         static const {ty} fogcal_half_range[2] = {{{hu}, {ht}}};\n\n\
          /* Shared neuron bias b = sqrt(ln 2)/spread; output bias in deg/s. */\n\
-         static const double fogcal_b = {b};\n\
-         static const double fogcal_output_bias = {bias};\n\n\
+         static const {ty} fogcal_b = {b};\n\
+         static const {ty} fogcal_output_bias = {bias};\n\n\
          /* Neuron centres in network coordinates and output weights in deg/s. */\n\
-         static const double fogcal_centres[FOGCAL_MODEL_NEURONS][2] = {{\n",
-        k0 = c_double(nominal.k0_v_per_dps),
-        u0 = c_double(nominal.u0_v),
-        ou = c_double(u.offset),
-        ot = c_double(t.offset),
-        hu = c_double(u.half_range),
-        ht = c_double(t.half_range),
-        b = c_double(n.b),
-        bias = c_double(n.output_bias),
+         static const {ty} fogcal_centres[FOGCAL_MODEL_NEURONS][2] = {{\n",
+        k0 = lit(nominal.k0_v_per_dps),
+        u0 = lit(nominal.u0_v),
+        ou = lit(u.offset),
+        ot = lit(t.offset),
+        hu = lit(u.half_range),
+        ht = lit(t.half_range),
+        b = lit(n.b),
+        bias = lit(n.output_bias),
     );
     for c in &n.centres {
-        let _ = writeln!(s, "    {{{}, {}}},", c_double(c[0]), c_double(c[1]));
+        let _ = writeln!(s, "    {{{}, {}}},", lit(c[0]), lit(c[1]));
     }
-    s.push_str("};\n\nstatic const double fogcal_weights[FOGCAL_MODEL_NEURONS] = {\n");
+    let _ = write!(
+        s,
+        "}};\n\nstatic const {ty} fogcal_weights[FOGCAL_MODEL_NEURONS] = {{\n"
+    );
     for &w in &n.weights {
-        let _ = writeln!(s, "    {},", c_double(w));
+        let _ = writeln!(s, "    {},", lit(w));
     }
-    s.push_str(
-        "};\n\n\
+    let zero = lit(0.0);
+    let exp = precision.exp();
+    let _ = write!(
+        s,
+        "}};\n\n\
          /* sum_j w_j exp(-(b^2 |x - c_j|^2)) + output bias, in centre order. */\n\
-         static double fogcal_network(double u_v, double t_c)\n{\n\
-         \x20   const double x0 = (u_v - fogcal_offset[0]) / fogcal_half_range[0];\n\
-         \x20   const double x1 = (t_c - fogcal_offset[1]) / fogcal_half_range[1];\n\
-         \x20   const double b2 = fogcal_b * fogcal_b;\n\
-         \x20   double acc = 0.0;\n\
+         static {ty} fogcal_network({ty} u_v, {ty} t_c)\n{{\n\
+         \x20   const {ty} x0 = (u_v - fogcal_offset[0]) / fogcal_half_range[0];\n\
+         \x20   const {ty} x1 = (t_c - fogcal_offset[1]) / fogcal_half_range[1];\n\
+         \x20   const {ty} b2 = fogcal_b * fogcal_b;\n\
+         \x20   {ty} acc = {zero};\n\
          \x20   int j;\n\
-         \x20   for (j = 0; j < FOGCAL_MODEL_NEURONS; ++j) {\n\
-         \x20       const double d0 = x0 - fogcal_centres[j][0];\n\
-         \x20       const double d1 = x1 - fogcal_centres[j][1];\n\
-         \x20       acc += fogcal_weights[j] * exp(-(b2 * (d0 * d0 + d1 * d1)));\n\
-         \x20   }\n\
-         \x20   return acc + fogcal_output_bias;\n}\n\n\
-         double fogcal_omega_c_dps(double u_v)\n{\n\
-         \x20   return (u_v - fogcal_u0_v) / fogcal_k0_v_per_dps;\n}\n\n",
+         \x20   for (j = 0; j < FOGCAL_MODEL_NEURONS; ++j) {{\n\
+         \x20       const {ty} d0 = x0 - fogcal_centres[j][0];\n\
+         \x20       const {ty} d1 = x1 - fogcal_centres[j][1];\n\
+         \x20       acc += fogcal_weights[j] * {exp}(-(b2 * (d0 * d0 + d1 * d1)));\n\
+         \x20   }}\n\
+         \x20   return acc + fogcal_output_bias;\n}}\n\n\
+         {ty} fogcal_omega_c_dps({ty} u_v)\n{{\n\
+         \x20   return (u_v - fogcal_u0_v) / fogcal_k0_v_per_dps;\n}}\n\n",
     );
     let (delta, rate) = match model.target() {
         Target::Error => (
@@ -223,9 +306,9 @@ fn source(model: &CalibrationModel) -> String {
     };
     let _ = write!(
         s,
-        "double fogcal_delta_omega_dps(double u_v, double t_c)\n{{\n    return {delta};\n}}\n\n\
-         double fogcal_rate_dps(double u_v, double t_c)\n{{\n    return {rate};\n}}\n\n\
-         int fogcal_in_range(double u_v, double t_c)\n{{\n\
+        "{ty} fogcal_delta_omega_dps({ty} u_v, {ty} t_c)\n{{\n    return {delta};\n}}\n\n\
+         {ty} fogcal_rate_dps({ty} u_v, {ty} t_c)\n{{\n    return {rate};\n}}\n\n\
+         int fogcal_in_range({ty} u_v, {ty} t_c)\n{{\n\
          \x20   return u_v >= FOGCAL_U_MIN_V && u_v <= FOGCAL_U_MAX_V\n\
          \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C;\n}}\n"
     );
@@ -241,6 +324,16 @@ pub fn write_c(
     dir: &Path,
     overwrite: Overwrite,
 ) -> Result<[PathBuf; 2], ExportError> {
+    write_c_with(model, dir, Precision::F64, overwrite)
+}
+
+/// [`write_c`] in the given precision.
+pub fn write_c_with(
+    model: &CalibrationModel,
+    dir: &Path,
+    precision: Precision,
+    overwrite: Overwrite,
+) -> Result<[PathBuf; 2], ExportError> {
     std::fs::create_dir_all(dir).map_err(|source| ExportError::CreateDir {
         dir: dir.to_path_buf(),
         source,
@@ -249,7 +342,7 @@ pub fn write_c(
     for p in &paths {
         ensure_writable(p, overwrite)?;
     }
-    let code = c_source(model);
+    let code = c_source_with(model, precision);
     write_atomic(&paths[0], code.header.as_bytes(), overwrite)?;
     write_atomic(&paths[1], code.source.as_bytes(), overwrite)?;
     Ok(paths)

@@ -15,7 +15,8 @@
 //! | `network.centres` | N centres `[x_u, x_T]` in network coordinates |
 //! | `network.weights`, `network.output_bias` | N output weights and the output bias, deg/s |
 //! | `nominal` | `k0_v_per_dps`, `u0_v`: ω_c = (u − u0)/K0 (paper Eq. 2) |
-//! | `provenance` | `input_files` (`role`, `name`, `sha256`), `split`, `goal`, `max_neurons`, `samples`, `train_mse`, `statistics`, `fogcal_version`, `created` |
+//! | `provenance` | `input_files` (`role`, `name`, `sha256`), `split`, `goal`, `max_neurons`, `samples`, `train_mse`, `statistics`, `fogcal_version`, `created`, optional `temperature` (`source`: `gyro` or `chamber`, `column`) |
+//! | `health` (optional) | [`Health`]: `weight_abs_sum`, `weight_abs_max`, `condition`, `f32_max_deviation_dps`, `grid` |
 //!
 //! The network output at (u, T) is `y = Σ_j w_j·exp(−b²‖x − c_j‖²) + b2` with
 //! network coordinates `x = [(u − offset_u)/half_range_u, (T − offset_T)/half_range_T]`.
@@ -27,11 +28,14 @@
 //! claimed neuron count, every number finite, array lengths consistent, `b > 0`,
 //! K0 ≠ 0; a failure names the file and the field's path (`network.weights[17]`).
 //!
-//! [`export_c`] writes the model as C99 source for firmware.
+//! [`export_c`] writes the model as C99 source for firmware, in double or single
+//! precision; [`export_lut`] writes it as a bilinear lookup table in C99 `float`.
 
 mod bounded;
 pub mod export_c;
+pub mod export_lut;
 mod file;
+mod health;
 mod model;
 mod provenance;
 mod validate;
@@ -41,8 +45,9 @@ mod tests;
 
 pub use crate::rbf::InputMode;
 pub use file::{LoadError, SaveError};
+pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};
 pub use model::{CalibrationModel, Estimate, InputVariable, Inputs, Network, Target};
-pub use provenance::{InputFile, Provenance, utc_rfc3339};
+pub use provenance::{InputFile, Provenance, TemperatureInput, TemperatureKind, utc_rfc3339};
 pub use validate::ModelError;
 
 /// The `format` of every fogcal model file.

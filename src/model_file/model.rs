@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::bounded;
+use super::health::Health;
 use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
@@ -183,12 +184,16 @@ pub struct CalibrationModel {
     pub(super) network: Network,
     pub(super) nominal: Nominal,
     pub(super) provenance: Provenance,
+    /// Numerical health, measured when the model was made (absent in older files).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) health: Option<Health>,
 }
 
 impl CalibrationModel {
     /// A model from its parts, checked as a loaded file is (finite numbers, consistent
     /// lengths, `b > 0`, K0 ≠ 0, sane sizes); the error names the offending field by
-    /// its path in the file, e.g. `network.weights[17]`.
+    /// its path in the file, e.g. `network.weights[17]`. Its [`Health`] is measured
+    /// here and saved with it.
     pub fn from_parts(
         target: Target,
         inputs: Inputs,
@@ -204,9 +209,25 @@ impl CalibrationModel {
             network,
             nominal,
             provenance,
+            health: None,
         };
         validate(&model)?;
-        Ok(model)
+        let health = Health::of(&model);
+        Ok(Self {
+            health: Some(health),
+            ..model
+        })
+    }
+
+    /// The numerical health measured when the model was made; `None` for a file
+    /// written before fogcal stored it (then [`Health::of`] measures it).
+    pub fn health(&self) -> Option<&Health> {
+        self.health.as_ref()
+    }
+
+    /// The stored health, or, for an older file, a fresh measurement.
+    pub fn health_or_measure(&self) -> Health {
+        self.health.unwrap_or_else(|| Health::of(self))
     }
 
     /// The model file of a trained network: `fit` learnt `target` on inputs (u, T)

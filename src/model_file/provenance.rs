@@ -83,6 +83,40 @@ pub struct Provenance {
     pub fogcal_version: String,
     /// When the model was made, UTC, RFC 3339 (`2025-03-01T12:00:00Z`).
     pub created: String,
+    /// Where the temperature the model learned on came from (absent in older files):
+    /// `fogcal apply` reads its logs the same way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature: Option<TemperatureInput>,
+}
+
+/// Which temperature a model's input T is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TemperatureKind {
+    /// The gyro's own sensor, a column of the turntable log.
+    Gyro,
+    /// The thermal chamber's (thermostat's) log.
+    Chamber,
+}
+
+impl TemperatureKind {
+    /// `gyro` or `chamber`, as on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Gyro => "gyro",
+            Self::Chamber => "chamber",
+        }
+    }
+}
+
+/// The temperature source and column a model learned on.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemperatureInput {
+    /// `gyro` or `chamber`.
+    pub source: TemperatureKind,
+    /// The column's header in that log.
+    pub column: String,
 }
 
 impl Provenance {
@@ -113,6 +147,7 @@ impl Provenance {
             statistics: serde_json::Value::Null,
             fogcal_version: env!("CARGO_PKG_VERSION").to_owned(),
             created: utc_rfc3339(SystemTime::now()),
+            temperature: None,
         }
     }
 }

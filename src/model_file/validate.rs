@@ -136,7 +136,30 @@ pub(super) fn validate(m: &CalibrationModel) -> Result<(), ModelError> {
     if k0.abs() <= MIN_ABS_K0_V_PER_DPS {
         return Err(ModelError::ScaleFactor(k0));
     }
-    provenance(m)
+    provenance(m)?;
+    health(m)
+}
+
+/// Stored health figures are finite and non-negative.
+fn health(m: &CalibrationModel) -> Result<(), ModelError> {
+    let Some(h) = &m.health else {
+        return Ok(());
+    };
+    for (field, x) in [
+        ("health.weight_abs_sum", h.weight_abs_sum),
+        ("health.weight_abs_max", h.weight_abs_max),
+        ("health.condition", h.condition),
+        ("health.f32_max_deviation_dps", h.f32_max_deviation_dps),
+    ] {
+        finite(field, x)?;
+        if x < 0.0 {
+            return Err(ModelError::Negative {
+                field: field.to_owned(),
+                value: x,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn inputs(m: &CalibrationModel) -> Result<(), ModelError> {

@@ -5,9 +5,10 @@
 //! set's range, `x' = (2x − (max + min))/(max − min)`, and the basis is the products
 //! `T_i(u')·T_j(T')` of Chebyshev polynomials with `i + j ≤ d`
 //! ((d + 1)(d + 2)/2 terms); it spans the same polynomials as the monomials `uⁱTʲ`.
-//! The coefficients are the least-squares solution by singular value decomposition
-//! (nalgebra); a rank-deficient system gets the minimum-norm solution (singular
-//! values below `σ_max·max(N, terms)·ε` count as zero) and the model records its rank.
+//! The coefficients are the least-squares solution by the crate's one solver
+//! ([`lstsq`](crate::rbf::min_norm::lstsq), a complete orthogonal decomposition); a
+//! rank-deficient system gets the minimum-norm solution at the shared rank tolerance
+//! [`RANK_TOL`](crate::rbf::min_norm::RANK_TOL), and the model records its rank.
 //!
 //! Usage: `PolyParams::new(3).check()? .fit(&inputs, &targets)?` → an immutable
 //! [`PolyModel`] with [`PolyModel::predict`]; [`choose_degree`] picks d by k-fold
@@ -16,9 +17,10 @@
 mod basis;
 mod degree;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use crate::rbf::min_norm::{RANK_TOL, lstsq};
 use basis::{InputScale, terms};
 pub use degree::{DegreeChoice, choose_degree};
 
@@ -70,14 +72,6 @@ pub enum PolyError {
         terms: usize,
         /// Samples available.
         samples: usize,
-    },
-    /// The singular value decomposition did not converge.
-    #[error("the least-squares solve did not converge ({samples} samples, {terms} terms)")]
-    NoConvergence {
-        /// Samples.
-        samples: usize,
-        /// Terms.
-        terms: usize,
     },
     /// A cross-validation setting is out of range.
     #[error(
@@ -166,17 +160,8 @@ impl ValidPolyParams {
             .map(|x| basis::row(self.degree, u_scale.apply(x[0]), t_scale.apply(x[1])))
             .collect();
         let a = DMatrix::from_fn(n, m, |r, c| rows[r][active[c]]);
-        let b = DVector::from_column_slice(targets);
-        let no_conv = PolyError::NoConvergence {
-            samples: n,
-            terms: m,
-        };
-        let svd = nalgebra::SVD::try_new(a, true, true, f64::EPSILON, 100_000)
-            .ok_or_else(|| no_conv.clone())?;
-        let sigma_max = svd.singular_values.iter().copied().fold(0.0, f64::max);
-        let eps = sigma_max * n.max(m) as f64 * f64::EPSILON;
-        let rank = svd.rank(eps);
-        let x = svd.solve(&b, eps).map_err(|_| no_conv)?;
+        let solution = lstsq(a, targets, RANK_TOL);
+        let (x, rank) = (solution.x, solution.rank);
         let mut coefficients = vec![0.0; all_terms.len()];
         for (c, &k) in active.iter().enumerate() {
             coefficients[k] = x[c];

@@ -11,10 +11,17 @@
 //! follow from the triangular factor by back-substitution. `β` and `γ` are taken from
 //! the running `r` and `e` (modified Gram–Schmidt), so `t = Qβ + r` and `1 = Qγ + e`
 //! hold to rounding.
+//!
+//! With a ridge λ > 0 (regularised OLS, Chen, Chng & Alkadhimi 1996) the coefficient
+//! of the orthogonalised column `w_k = R_kk·q_k` is `g_k = w_kᵀt/(w_kᵀw_k + λ)`, so along
+//! `q_k` the fit keeps `c_k = β_k·R_kk²/(R_kk² + λ)` instead of `β_k`; the bias column,
+//! orthogonalised last, is not penalised. The MSE gains `Σ_k (β_k − c_k)²/Q`, and the
+//! weights solve the same triangular system with `c` for `β`. With λ = 0 every
+//! operation is the unregularised one.
 
 use super::kernel::{BLOCK, dot, dots, sub_combination, sub_scaled};
 use super::pages::PagedVec;
-use super::select::numerically_dependent;
+use super::select::Rule;
 
 /// A candidate column as the selection holds it: `values` is the kernel column `g`
 /// with its components along the first `from` basis vectors already removed (`from = 0`
@@ -30,6 +37,11 @@ pub struct Column<'a> {
 /// Incremental QR of `[chosen kernel columns, 1]` and the target's residual.
 pub struct Basis {
     q: usize,
+    rule: Rule,
+    /// `c_k`, the kept part of `β_k` with a ridge (empty for exact `newrb`, which keeps `β`).
+    kept: Vec<f64>,
+    /// `Σ_k (β_k − c_k)²`.
+    shrink_sse: f64,
     /// Orthonormal vectors `q_1…q_k`, `k × q`.
     vecs: PagedVec<f64>,
     /// `R` packed by columns: column `l` holds `R[0..=l][l]` from offset `l(l+1)/2`.
@@ -47,11 +59,15 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// The empty basis for target `t`, with room for `max_vectors` vectors.
-    pub fn new(t: &[f64], max_vectors: usize) -> Self {
+    /// The empty basis for target `t`, with room for `max_vectors` vectors, under
+    /// selection rule `rule` (its ridge and dependence test).
+    pub fn new(t: &[f64], max_vectors: usize, rule: Rule) -> Self {
         let q = t.len();
         Self {
             q,
+            rule,
+            kept: Vec::new(),
+            shrink_sse: 0.0,
             vecs: PagedVec::with_capacity(max_vectors.saturating_mul(q)),
             r: Vec::new(),
             beta: Vec::new(),
@@ -71,7 +87,7 @@ impl Basis {
     /// Add a candidate column, given its Gram–Schmidt coefficients `h_m = q_mᵀg` so far
     /// (the selection has computed them already) and its original squared norm
     /// `norm2_0`. Returns whether it added a direction: `false` when the column is
-    /// numerically in the span already (see [`numerically_dependent`]), leaving the
+    /// numerically in the span already (see [`Rule::dependent`]), leaving the
     /// basis unchanged; the new unit vector and `β_k` are then [`Basis::last`].
     ///
     /// The column is first reduced by `Σ h_m q_m` over the basis vectors it is not yet
@@ -88,7 +104,7 @@ impl Basis {
         coef.extend_from_slice(h);
         self.reorthogonalise(&mut work, &mut coef);
         let norm2 = dot(&work, &work);
-        let added = !numerically_dependent(norm2, norm2_0);
+        let added = !self.rule.dependent(norm2, norm2_0);
         if added {
             let rkk = norm2.sqrt();
             self.r.extend_from_slice(&coef);
@@ -103,6 +119,11 @@ impl Basis {
             sub_scaled(&mut self.ones_resid, gamma, v);
             self.beta.push(beta);
             self.gamma.push(gamma);
+            if !self.rule.is_exact() {
+                let kept = beta * (norm2 / (norm2 + self.rule.lambda));
+                self.shrink_sse += (beta - kept) * (beta - kept);
+                self.kept.push(kept);
+            }
         }
         self.work = work;
         self.coef_sum = coef;
@@ -167,12 +188,14 @@ impl Basis {
     /// Whether the bias column is numerically independent of the chosen columns
     /// (its remainder `e` passes the same test as a candidate's, against `‖1‖² = Q`).
     pub fn bias_independent(&self) -> bool {
-        !numerically_dependent(dot(&self.ones_resid, &self.ones_resid), self.q as f64)
+        !self
+            .rule
+            .dependent(dot(&self.ones_resid, &self.ones_resid), self.q as f64)
     }
 
     /// Mean squared training error of the least-squares fit with bias over the chosen
     /// columns: `‖r − e·(eᵀr/eᵀe)‖²/Q` (without the bias term when the bias is
-    /// dependent).
+    /// dependent), plus `Σ_k (β_k − c_k)²/Q` with a ridge.
     pub fn mse(&self) -> f64 {
         let s = if self.bias_independent() {
             dot(&self.ones_resid, &self.resid) / dot(&self.ones_resid, &self.ones_resid)
@@ -194,26 +217,46 @@ impl Basis {
             let f = r - s * e;
             sum += f * f;
         }
-        sum / self.q as f64
+        if self.rule.is_exact() {
+            sum / self.q as f64
+        } else {
+            (sum + self.shrink_sse) / self.q as f64
+        }
     }
 
     /// Weights of the chosen columns (in the order added) and the output bias, by
-    /// back-substitution on `[[R, γ], [0, ‖e‖]]·[w; b2] = [β; eᵀr/‖e‖]`. `None` when
-    /// the bias column is dependent (the caller then solves by SVD).
+    /// back-substitution on `[[R, γ], [0, ‖e‖]]·[w; b2] = [c; eᵀr/‖e‖]` (`c = β` without
+    /// a ridge). `None` when the bias column is dependent: exact `newrb` then solves by
+    /// minimum norm; with a ridge, use [`solve_without_bias`](Self::solve_without_bias).
     pub fn solve(&self) -> Option<(Vec<f64>, f64)> {
         if !self.bias_independent() {
             return None;
         }
-        let k = self.len();
         let bias = dot(&self.ones_resid, &self.resid) / dot(&self.ones_resid, &self.ones_resid);
+        Some((self.back_substitute(bias), bias))
+    }
+
+    /// With a ridge, the weights when the bias column is dependent on the chosen
+    /// columns: the fit with bias is the fit without it, so `b2 = 0` and `R·w = c`.
+    pub fn solve_without_bias(&self) -> (Vec<f64>, f64) {
+        (self.back_substitute(0.0), 0.0)
+    }
+
+    fn back_substitute(&self, bias: f64) -> Vec<f64> {
+        let k = self.len();
+        let kept = if self.rule.is_exact() {
+            &self.beta
+        } else {
+            &self.kept
+        };
         let mut w = vec![0.0; k];
         for m in (0..k).rev() {
-            let mut s = self.beta[m] - self.gamma[m] * bias;
+            let mut s = kept[m] - self.gamma[m] * bias;
             for (l, wl) in w.iter().enumerate().skip(m + 1) {
                 s -= self.r[l * (l + 1) / 2 + m] * wl;
             }
             w[m] = s / self.r[m * (m + 1) / 2 + m];
         }
-        Some((w, bias))
+        w
     }
 }

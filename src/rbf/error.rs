@@ -12,6 +12,9 @@ pub enum ParamError {
     /// `max_neurons` must allow at least one neuron.
     #[error("max_neurons = 0: expected at least 1 neuron")]
     MaxNeurons,
+    /// `regularization` must be a finite ridge parameter `λ ≥ 0`.
+    #[error("regularization = {0}: expected a finite ridge parameter λ ≥ 0 (0: exact newrb)")]
+    Regularization(f64),
 }
 
 /// Why a network could not be trained.

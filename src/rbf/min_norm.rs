@@ -1,4 +1,6 @@
-//! The minimum-norm least-squares weights, for a rank-deficient design.
+//! The crate's least-squares solver: the minimum-norm solution of any system, and
+//! the one rank tolerance ([`RANK_TOL`]) that fogcal's regularised training and the
+//! polynomial baseline share.
 //!
 //! When the chosen kernel columns and the bias column are not independent (always the
 //! case with as many neurons as samples: `Q` equations, `Q + 1` unknowns), the
@@ -6,8 +8,9 @@
 //! Euclidean norm `‖[w; b2]‖`, the pseudo-inverse solution, computed by a complete
 //! orthogonal decomposition (LAPACK `xGELSY`'s method): Householder QR with
 //! column-norm pivoting `A·P = Q·[R11 R12; 0 R22]`, numerical rank `r` = the number of
-//! diagonal entries `|R_ii| > max(m, n)·ε·|R_00|` (MATLAB `pinv`'s tolerance, with
-//! `|R_00|`, the largest column norm, standing in for `σ_max`), then an LQ step on
+//! diagonal entries `|R_ii| > τ·|R_00|` (`|R_00|`, the largest column norm, standing in
+//! for `σ_max`; `τ` is [`RANK_TOL`], or for exact `newrb` MATLAB `pinv`'s
+//! `max(m, n)·ε`, [`pinv_tol`]), then an LQ step on
 //! `[R11 R12]` to find the shortest solution. (MATLAB's `newrb` solves with
 //! `mrdivide`, which returns a basic solution with at most `r` non-zeros instead; its
 //! residual is the same. nalgebra's SVD is not used: on some well-conditioned
@@ -18,8 +21,36 @@
 
 use nalgebra::DMatrix;
 
+/// The rank tolerance, relative: a column whose part orthogonal to the columns before
+/// it is at most `RANK_TOL` times its own norm (in the solver: times the largest
+/// column norm) is numerically dependent on them.
+///
+/// Regularised RBF training never adds such a neuron (it stops with
+/// [`StopReason::Rank`](super::StopReason::Rank)), its bias column passes the same test,
+/// and the polynomial baseline counts its rank with it. At `1e-8 ≈ √ε` a coefficient
+/// along the weakest accepted direction is still determined to about `ε/τ ≈ 2e-8`
+/// relative; anything weaker would amplify rounding and measurement noise into
+/// weights that only cancel each other.
+pub const RANK_TOL: f64 = 1e-8;
+
+/// MATLAB `pinv`'s relative tolerance for an `m×n` matrix: `max(m, n)·ε`. Exact `newrb`
+/// (regularisation 0) uses it for its minimum-norm weights.
+pub fn pinv_tol(m: usize, n: usize) -> f64 {
+    m.max(n) as f64 * f64::EPSILON
+}
+
+/// A least-squares solution and the numerical rank it was found with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solution {
+    /// The minimum-norm least-squares solution.
+    pub x: Vec<f64>,
+    /// Numerical rank of the matrix at the tolerance used.
+    pub rank: usize,
+}
+
 /// Minimum-norm `[w; b2]` minimising `‖t − Σ_j w_j·g_j − b2‖`, `g_j` the kernel
-/// columns of the neurons (their outputs at the training inputs).
+/// columns of the neurons (their outputs at the training inputs), at MATLAB `pinv`'s
+/// tolerance ([`pinv_tol`]).
 pub fn min_norm_weights(columns: &[&[f64]], t: &[f64]) -> (Vec<f64>, f64) {
     let (q, k) = (t.len(), columns.len());
     let design = DMatrix::from_fn(q, k + 1, |i, j| if j < k { columns[j][i] } else { 1.0 });
@@ -28,9 +59,17 @@ pub fn min_norm_weights(columns: &[&[f64]], t: &[f64]) -> (Vec<f64>, f64) {
     (sol, bias)
 }
 
-/// The minimum-norm least-squares solution of `a·x ≈ rhs` (`a` is `m×n`, any shape
-/// and rank; see the module docs for the method and the rank tolerance).
+/// The minimum-norm least-squares solution of `a·x ≈ rhs` at MATLAB `pinv`'s tolerance
+/// ([`pinv_tol`]; see the module docs for the method).
 pub fn min_norm_lstsq(a: DMatrix<f64>, rhs: &[f64]) -> Vec<f64> {
+    let (m, n) = a.shape();
+    lstsq(a, rhs, pinv_tol(m, n)).x
+}
+
+/// The minimum-norm least-squares solution of `a·x ≈ rhs` (`a` is `m×n`, any shape
+/// and rank) with relative rank tolerance `rel_tol` (usually [`RANK_TOL`]), and the
+/// rank found. `rhs` must have `m` entries.
+pub fn lstsq(a: DMatrix<f64>, rhs: &[f64], rel_tol: f64) -> Solution {
     let (m, n) = a.shape();
     // Column-major: column j is a[j*m..(j+1)*m].
     let mut a: Vec<f64> = a.as_slice().to_vec();
@@ -49,7 +88,7 @@ pub fn min_norm_lstsq(a: DMatrix<f64>, rhs: &[f64]) -> Vec<f64> {
         }
         let norm = best.1.sqrt();
         if i == 0 {
-            tol = m.max(n) as f64 * f64::EPSILON * norm;
+            tol = rel_tol * norm;
         }
         if norm.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
             break;
@@ -112,7 +151,7 @@ pub fn min_norm_lstsq(a: DMatrix<f64>, rhs: &[f64]) -> Vec<f64> {
     for (k, &p) in perm.iter().enumerate() {
         x[p] = y[k];
     }
-    x
+    Solution { x, rank }
 }
 
 /// Turn `v` (a column below the diagonal) into a unit Householder vector `u` with

@@ -4,7 +4,8 @@
 //!   [`CheckedParams::fit`] trains a network with the `newrb` rule ([`train`]);
 //! - [`kernel`]: the radial basis function `exp(−(b·dist)²)`, `b = sqrt(−ln 0.5)/spread`;
 //! - [`scaling`]: raw or [−1, 1]-scaled inputs (u, T);
-//! - [`tune`]: spread and goal by cross-validation on the modelling set.
+//! - [`tune`]: spread, goal and regularisation by cross-validation on the modelling set;
+//! - [`single`]: the network in single precision, as float-only firmware runs it.
 
 mod basis;
 mod error;
@@ -16,6 +17,7 @@ mod params;
 mod product;
 pub mod scaling;
 mod select;
+pub mod single;
 pub mod train;
 pub mod tune;
 
@@ -26,5 +28,7 @@ pub use error::{FitError, ParamError};
 pub use model::{RbfModel, TrainingRecord};
 pub use params::{CheckedParams, MAX_SAMPLES, RbfParams, TrainProgress};
 pub use scaling::{Input, InputMode, InputScaling};
+pub use min_norm::RANK_TOL;
 pub use select::DEPENDENT_REL_NORM2;
+pub use single::{F32_SAFE_DPS, F32Network};
 pub use train::StopReason;

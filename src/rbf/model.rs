@@ -31,6 +31,29 @@ pub struct TrainingRecord {
     /// Whether the weights are the minimum-norm least-squares solution of a
     /// rank-deficient design (see [`min_norm`](super::min_norm)).
     pub min_norm: bool,
+    /// The ridge parameter λ (0: exact `newrb`; see
+    /// [`RbfParams::regularization`](super::RbfParams::regularization)).
+    #[serde(default)]
+    pub regularization: f64,
+    /// Exact `newrb` only: chosen neurons that were numerically dependent on those
+    /// before them (MATLAB's behaviour; they add no direction and force minimum-norm
+    /// weights).
+    #[serde(default)]
+    pub dependent_picks: usize,
+}
+
+impl TrainingRecord {
+    /// A warning for people when exact `newrb` made dependent picks, else `None`.
+    pub fn dependent_picks_warning(&self) -> Option<String> {
+        (self.dependent_picks > 0).then(|| {
+            format!(
+                "exact newrb added {} neuron(s) numerically dependent on those before \
+                 (MATLAB's behaviour); the weights are a minimum-norm solution. \
+                 A regularisation λ > 0 (--regularization) stops before such neurons",
+                self.dependent_picks
+            )
+        })
+    }
 }
 
 /// An immutable trained RBF network of two inputs (u, T) and one output.

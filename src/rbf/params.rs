@@ -27,16 +27,19 @@ use crate::progress::{CancelToken, Progress};
 /// Largest training set accepted: the kernel matrix holds `Q²` doubles (800 MB here).
 pub const MAX_SAMPLES: usize = 10_000;
 
-/// Settings of MATLAB's `newrb(P, T, goal, spread, MN)` plus fogcal's input scaling.
+/// Settings of MATLAB's `newrb(P, T, goal, spread, MN)` plus fogcal's input scaling
+/// and the ridge parameter of regularised selection.
 ///
 /// Defaults are MATLAB's: `spread = 1`, `goal = 0`, `MN = Q` (the number of samples),
-/// and fogcal's [`InputMode::Scaled`].
+/// regularisation 0 (exact `newrb`), and fogcal's [`InputMode::Scaled`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RbfParams {
     spread: f64,
     goal: f64,
     max_neurons: Option<usize>,
     inputs: InputMode,
+    #[serde(default)]
+    regularization: f64,
 }
 
 impl Default for RbfParams {
@@ -46,6 +49,7 @@ impl Default for RbfParams {
             goal: 0.0,
             max_neurons: None,
             inputs: InputMode::Scaled,
+            regularization: 0.0,
         }
     }
 }
@@ -85,6 +89,22 @@ impl RbfParams {
         self
     }
 
+    /// The ridge parameter `λ ≥ 0` of regularised orthogonal least squares (Chen, Chng
+    /// & Alkadhimi 1996), dimensionless: it is added to the squared norm of each
+    /// candidate's orthogonalised kernel column (a sum of squared neuron outputs over
+    /// the training inputs) in the selection score and in the weights (see
+    /// [`train`](super::train)).
+    ///
+    /// `0` (the default) is exact MATLAB `newrb`, the paper's method, dependent picks
+    /// included. Any `λ > 0` is fogcal's well-posed training: ridge in the score and
+    /// the weights, no neuron numerically dependent on those chosen
+    /// ([`StopReason::Rank`](super::StopReason::Rank)), and a goal stop only when the
+    /// final network's MSE is below the goal.
+    pub fn regularization(mut self, lambda: f64) -> Self {
+        self.regularization = lambda;
+        self
+    }
+
     /// Check every setting once; the result can train any number of networks.
     pub fn check(self) -> Result<CheckedParams, ParamError> {
         if !(self.spread.is_finite() && self.spread > 0.0) {
@@ -95,6 +115,9 @@ impl RbfParams {
         }
         if self.max_neurons == Some(0) {
             return Err(ParamError::MaxNeurons);
+        }
+        if !(self.regularization.is_finite() && self.regularization >= 0.0) {
+            return Err(ParamError::Regularization(self.regularization));
         }
         Ok(CheckedParams(self))
     }
@@ -144,6 +167,11 @@ impl CheckedParams {
     /// The input scaling mode.
     pub fn input_mode(&self) -> InputMode {
         self.0.inputs
+    }
+
+    /// The ridge parameter λ (0: exact `newrb`).
+    pub fn regularization(&self) -> f64 {
+        self.0.regularization
     }
 
     /// The settings as they were given.
@@ -206,6 +234,11 @@ mod tests {
             RbfParams::new().max_neurons(0).check(),
             Err(ParamError::MaxNeurons)
         );
+        assert_eq!(
+            RbfParams::new().regularization(-1e-3).check(),
+            Err(ParamError::Regularization(-1e-3))
+        );
+        assert!(RbfParams::new().regularization(f64::NAN).check().is_err());
     }
 
     #[test]
@@ -215,5 +248,6 @@ mod tests {
         assert_eq!(p.goal(), 0.0);
         assert_eq!(p.max_neurons(), None);
         assert_eq!(p.input_mode(), InputMode::Scaled);
+        assert_eq!(p.regularization(), 0.0);
     }
 }

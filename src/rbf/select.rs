@@ -33,8 +33,10 @@
 //! a second time has its products taken with its column from then on, whose errors
 //! scale with `‖g_j'‖` instead of `‖g_j‖`; the `z` stay `q_mᵀg_j` because `q_m` for
 //! later `m` is orthogonal to what was removed. A column counts as dependent only
-//! when its explicitly computed norm has fallen to rounding level
-//! ([`DEPENDENT_REL_NORM2`]).
+//! when its explicitly computed norm has fallen below the [`Rule`]'s threshold
+//! (exact `newrb`: rounding level, [`DEPENDENT_REL_NORM2`]; regularised: [`RANK_TOL`]).
+//!
+//! The score, for both rules, is [`Rule::score`]: the one place to change it.
 //!
 //! Refreshing on demand picks the same centres as refreshing every candidate the
 //! moment its score stops being trusted: a candidate left alone is one whose score,
@@ -43,6 +45,7 @@
 //! [`Basis::add`]: super::basis::Basis::add
 
 use super::basis::{Basis, Column};
+use super::min_norm::RANK_TOL;
 use super::kernel::{dot, kernel_matrix};
 use super::pages::PagedVec;
 use super::product::{Packed, SKIPPED_ERROR};
@@ -71,11 +74,68 @@ const COLUMN_FROM_REFRESH: u32 = 2;
 /// score (the estimate is a root-sum-square, so this is a three-sigma bound).
 const OPTIMISM: f64 = 3.0;
 
-/// Whether a column with remaining squared norm `norm2`, of original `norm2_0`, is
-/// numerically in the span of the chosen columns ([`DEPENDENT_REL_NORM2`]). NaN-safe:
-/// anything but a clearly positive remainder is dependent.
-pub fn numerically_dependent(norm2: f64, norm2_0: f64) -> bool {
-    norm2.partial_cmp(&(DEPENDENT_REL_NORM2 * norm2_0)) != Some(std::cmp::Ordering::Greater)
+/// The selection rule: exact `newrb` or regularised orthogonal least squares. The
+/// selection score and the dependence test are defined here and nowhere else.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rule {
+    /// Ridge parameter λ ≥ 0 (0: exact `newrb`).
+    pub lambda: f64,
+    /// A column whose remaining squared norm is at most this fraction of its original
+    /// is dependent: [`DEPENDENT_REL_NORM2`] for exact `newrb`, [`RANK_TOL`]² when
+    /// regularised.
+    pub dependent_rel_norm2: f64,
+}
+
+impl Rule {
+    /// MATLAB's `newrb`: no ridge, dependence only at rounding level.
+    pub fn exact() -> Self {
+        Self {
+            lambda: 0.0,
+            dependent_rel_norm2: DEPENDENT_REL_NORM2,
+        }
+    }
+
+    /// Regularised selection with ridge `lambda > 0` (Chen, Chng & Alkadhimi 1996)
+    /// and fogcal's rank tolerance; `lambda = 0` gives [`Rule::exact`].
+    pub fn with_regularization(lambda: f64) -> Self {
+        if lambda == 0.0 {
+            Self::exact()
+        } else {
+            Self {
+                lambda,
+                dependent_rel_norm2: RANK_TOL * RANK_TOL,
+            }
+        }
+    }
+
+    /// Whether this is exact `newrb` (dependent picks allowed, no rank stop).
+    pub fn is_exact(&self) -> bool {
+        self.lambda == 0.0
+    }
+
+    /// The selection score of a candidate with `num = g_j'ᵀd` and remaining squared
+    /// norm `norm2 = ‖g_j'‖²`, for a target with `dd = dᵀd`:
+    /// `(g_j'ᵀd)² / ((dᵀd)·(‖g_j'‖² + λ))`, MATLAB's error-reduction ratio for λ = 0
+    /// and Chen, Chng & Alkadhimi's regularised one (their Eq. 17) otherwise. Not
+    /// clamped: NaN and negative values are the caller's to treat.
+    #[inline]
+    pub fn score(&self, num: f64, dd: f64, norm2: f64) -> f64 {
+        let denominator = if self.lambda == 0.0 {
+            norm2
+        } else {
+            norm2 + self.lambda
+        };
+        num * num / (dd * denominator)
+    }
+
+    /// Whether a column with remaining squared norm `norm2`, of original `norm2_0`, is
+    /// numerically in the span of the chosen columns. NaN-safe: anything but a clearly
+    /// positive remainder is dependent.
+    #[inline]
+    pub fn dependent(&self, norm2: f64, norm2_0: f64) -> bool {
+        norm2.partial_cmp(&(self.dependent_rel_norm2 * norm2_0))
+            != Some(std::cmp::Ordering::Greater)
+    }
 }
 
 /// The candidate chosen by one selection step.
@@ -91,6 +151,7 @@ pub struct Pick {
 /// The kernel matrix, the not-yet-chosen candidates and their running scores.
 pub struct Candidates {
     q: usize,
+    rule: Rule,
     /// The kernel matrix, row-major `Q×Q`, bitwise symmetric.
     a: PagedVec<f64>,
     /// Its lower triangle, packed for the per-step product.
@@ -130,8 +191,8 @@ pub struct Candidates {
 
 impl Candidates {
     /// All `Q` training inputs `x` as candidates, with shared bias `b` and target `d`,
-    /// for a selection of at most `max_neurons`.
-    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64], max_neurons: usize) -> Self {
+    /// for a selection of at most `max_neurons` by `rule`.
+    pub fn new(x: &[[f64; 2]], b: f64, d: &[f64], max_neurons: usize, rule: Rule) -> Self {
         let q = d.len();
         debug_assert_eq!(x.len(), q);
         let a = kernel_matrix(x, b);
@@ -147,6 +208,7 @@ impl Candidates {
         let dot_err = 2.0 * f64::EPSILON;
         Self {
             q,
+            rule,
             a,
             packed,
             live: (0..q).collect(),
@@ -206,9 +268,9 @@ impl Candidates {
         self.refreshes[j] >= COLUMN_FROM_REFRESH
     }
 
-    /// The score `(g_j'ᵀd)² / ((dᵀd)(‖g_j'‖²))` of candidate `j`, NaN counted as 0.
+    /// The score ([`Rule::score`]) of candidate `j`, NaN counted as 0.
     fn score(&self, j: usize) -> f64 {
-        let s = self.num[j] * self.num[j] / (self.dd * self.norm2[j]);
+        let s = self.rule.score(self.num[j], self.dd, self.norm2[j]);
         if s > 0.0 { s } else { 0.0 }
     }
 
@@ -225,7 +287,9 @@ impl Candidates {
     fn optimistic_score(&self, j: usize) -> f64 {
         let low = self.norm2[j] - OPTIMISM * self.norm2_err2[j].sqrt();
         if low > 0.0 {
-            self.num[j] * self.num[j] / (self.dd * low)
+            self.rule.score(self.num[j], self.dd, low)
+        } else if !self.rule.is_exact() && low.is_finite() {
+            self.rule.score(self.num[j], self.dd, 0.0)
         } else {
             f64::INFINITY
         }
@@ -366,7 +430,7 @@ impl Candidates {
         // g_j' ⟂ Q, so g_j'ᵀd = g_j'ᵀr with r the target's residual.
         self.num[j] = dot(&column, basis.residual());
         self.from[j] = k;
-        if numerically_dependent(norm2, self.norm2_0[j]) {
+        if self.rule.dependent(norm2, self.norm2_0[j]) {
             return false;
         }
         self.refreshes[j] += 1;

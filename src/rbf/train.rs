@@ -33,7 +33,7 @@ use super::min_norm::min_norm_weights;
 use super::model::{RbfModel, TrainingRecord};
 use super::params::{CheckedParams, MAX_SAMPLES, TrainProgress};
 use super::scaling::{Input, InputScaling};
-use super::select::Candidates;
+use super::select::{Candidates, Rule};
 use crate::progress::CancelToken;
 
 /// Why training stopped.
@@ -44,6 +44,20 @@ pub enum StopReason {
     Goal,
     /// The neuron limit `min(MN, Q)` was reached first.
     MaxNeurons,
+    /// Regularised training only: every remaining candidate is numerically dependent
+    /// on the chosen neurons ([`RANK_TOL`](super::RANK_TOL)), so no further neuron was added.
+    Rank,
+}
+
+impl StopReason {
+    /// A phrase for people: why training stopped.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Goal => "the MSE fell below the goal",
+            Self::MaxNeurons => "the neuron limit was reached",
+            Self::Rank => "every remaining candidate was numerically dependent on the chosen neurons",
+        }
+    }
 }
 
 /// The outcome of the selection loop, before it becomes a model.
@@ -63,6 +77,9 @@ pub struct Run {
     pub stop: StopReason,
     /// Whether the weights are the minimum-norm solution of a rank-deficient design.
     pub min_norm: bool,
+    /// Exact `newrb` only: how many chosen neurons were numerically dependent on those
+    /// before them (MATLAB adds them; they add no direction).
+    pub dependent_picks: usize,
 }
 
 /// Run `newrb` on network inputs `x` (already scaled) and targets `t`, with shared
@@ -76,34 +93,61 @@ pub fn newrb(
     progress: &mut dyn FnMut(TrainProgress),
     cancel: &CancelToken,
 ) -> Result<Run, FitError> {
-    let mut runs = newrb_path(x, t, b, &[goal], mn, progress, cancel)?;
+    let mut runs = newrb_path(x, t, b, &[goal], mn, Rule::exact(), progress, cancel)?;
     // One goal in, one run out.
     runs.pop().ok_or(FitError::NoSamples)
 }
 
-/// [`newrb`] for several goals at once: `runs[i]` is bitwise the run that `goals[i]`
-/// alone gives. The centres chosen do not depend on the goal, only where training
-/// stops, so one selection serves every goal: each goal's weights are taken at the
-/// first neuron count (from two on) whose MSE is below it, and the selection goes on
-/// until every goal is met or `mn` is reached. This is what makes tuning cheap.
+/// Regularised OLS (ridge `lambda > 0`, see [`Rule`]) on network inputs `x`, as
+/// [`newrb`] otherwise.
+#[allow(clippy::too_many_arguments)]
+pub fn rols(
+    x: &[[f64; 2]],
+    t: &[f64],
+    b: f64,
+    lambda: f64,
+    goal: f64,
+    mn: usize,
+    progress: &mut dyn FnMut(TrainProgress),
+    cancel: &CancelToken,
+) -> Result<Run, FitError> {
+    let rule = Rule::with_regularization(lambda);
+    let mut runs = newrb_path(x, t, b, &[goal], mn, rule, progress, cancel)?;
+    runs.pop().ok_or(FitError::NoSamples)
+}
+
+/// [`newrb`] (or, with a ridge in `rule`, regularised OLS) for several goals at once:
+/// `runs[i]` is bitwise the run that `goals[i]` alone gives. The centres chosen do not
+/// depend on the goal, only where training stops, so one selection serves every goal:
+/// each goal's weights are taken at the first neuron count (from two on) whose MSE is
+/// below it, and the selection goes on until every goal is met or `mn` is reached.
+/// This is what makes tuning cheap.
+///
+/// Exact `newrb` ([`Rule::exact`]) stops on the running MSE, as MATLAB does, and adds
+/// dependent picks. Regularised selection stops on the final network's MSE (so a run
+/// that reports [`StopReason::Goal`] has `train_mse < goal`) and never adds a
+/// dependent neuron: it stops with [`StopReason::Rank`] instead.
+#[allow(clippy::too_many_arguments)]
 pub fn newrb_path(
     x: &[[f64; 2]],
     t: &[f64],
     b: f64,
     goals: &[f64],
     mn: usize,
+    rule: Rule,
     progress: &mut dyn FnMut(TrainProgress),
     cancel: &CancelToken,
 ) -> Result<Vec<Run>, FitError> {
     let q = t.len();
     let mean = t.iter().sum::<f64>() / q as f64;
     let mut mse_history = vec![t.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / q as f64];
-    let mut candidates = Candidates::new(x, b, t, mn);
-    let mut basis = Basis::new(t, mn);
+    let mut candidates = Candidates::new(x, b, t, mn, rule);
+    let mut basis = Basis::new(t, mn, rule);
     let mut picked = Vec::with_capacity(mn);
-    let mut any_dependent = false;
+    let mut dependent_picks = 0;
     let mut h = Vec::new();
     let mut runs: Vec<Option<Run>> = vec![None; goals.len()];
+    let mut end = StopReason::MaxNeurons;
     while picked.len() < mn && runs.iter().any(Option::is_none) {
         if cancel.is_cancelled() {
             return Err(FitError::Cancelled {
@@ -114,17 +158,25 @@ pub fn newrb_path(
         let Some(pick) = candidates.pick(&basis) else {
             break;
         };
-        picked.push(pick.index);
+        if pick.dependent && !rule.is_exact() {
+            end = StopReason::Rank;
+            break;
+        }
         let added = !pick.dependent && {
             candidates.coefficients(pick.index, basis.len(), &mut h);
             let column = candidates.column(pick.index);
             basis.add(column, &h, candidates.norm2_0(pick.index))
         };
+        if !added && !rule.is_exact() {
+            end = StopReason::Rank;
+            break;
+        }
+        picked.push(pick.index);
         candidates.take(pick);
         if added {
             candidates.project_out(&basis);
         } else {
-            any_dependent = true;
+            dependent_picks += 1;
         }
         let mse = basis.mse();
         mse_history.push(mse);
@@ -134,39 +186,55 @@ pub fn newrb_path(
             mse,
         });
         if picked.len() >= 2 {
+            let mut current: Option<Run> = None;
             for (run, &goal) in runs.iter_mut().zip(goals) {
                 if run.is_none() && mse < goal {
-                    *run = Some(snapshot(
-                        &candidates,
-                        &basis,
-                        any_dependent,
-                        &picked,
-                        &mse_history,
-                        t,
-                        StopReason::Goal,
-                    ));
+                    let snap = current.get_or_insert_with(|| {
+                        snapshot(
+                            &candidates,
+                            &basis,
+                            rule,
+                            dependent_picks,
+                            &picked,
+                            &mse_history,
+                            t,
+                            StopReason::Goal,
+                        )
+                    });
+                    // Regularised: the goal counts as met only by the network itself.
+                    if rule.is_exact() || snap.train_mse < goal {
+                        *run = Some(snap.clone());
+                    }
                 }
             }
         }
     }
     let mut out = Vec::with_capacity(goals.len());
     let mut last: Option<Run> = None;
-    for run in runs {
+    for (run, &goal) in runs.into_iter().zip(goals) {
         let run = match run {
             Some(run) => run,
-            None => last
-                .get_or_insert_with(|| {
-                    snapshot(
-                        &candidates,
-                        &basis,
-                        any_dependent,
-                        &picked,
-                        &mse_history,
-                        t,
-                        StopReason::MaxNeurons,
-                    )
-                })
-                .clone(),
+            None => {
+                let mut run = last
+                    .get_or_insert_with(|| {
+                        snapshot(
+                            &candidates,
+                            &basis,
+                            rule,
+                            dependent_picks,
+                            &picked,
+                            &mse_history,
+                            t,
+                            end,
+                        )
+                    })
+                    .clone();
+                // Regularised: the stop reason agrees with the network's MSE.
+                if !rule.is_exact() && run.train_mse < goal && picked.len() >= 2 {
+                    run.stop = StopReason::Goal;
+                }
+                run
+            }
         };
         out.push(run);
     }
@@ -175,20 +243,30 @@ pub fn newrb_path(
 
 /// The network as it stands: weights by back-substitution, or minimum norm when the
 /// design is rank deficient, and its training MSE.
+#[allow(clippy::too_many_arguments)]
 fn snapshot(
     candidates: &Candidates,
     basis: &Basis,
-    any_dependent: bool,
+    rule: Rule,
+    dependent_picks: usize,
     picked: &[usize],
     mse_history: &[f64],
     t: &[f64],
     stop: StopReason,
 ) -> Run {
     let q = t.len();
-    let solved = if any_dependent { None } else { basis.solve() };
+    let solved = if dependent_picks > 0 {
+        None
+    } else {
+        basis.solve()
+    };
     let rows: Vec<&[f64]> = picked.iter().map(|&c| candidates.row(c)).collect();
     let (weights, bias, min_norm) = match solved {
         Some((w, b2)) => (w, b2, false),
+        None if !rule.is_exact() => {
+            let (w, b2) = basis.solve_without_bias();
+            (w, b2, false)
+        }
         None => {
             let (w, b2) = min_norm_weights(&rows, t);
             (w, b2, true)
@@ -219,6 +297,7 @@ fn snapshot(
         train_mse,
         stop,
         min_norm,
+        dependent_picks,
     }
 }
 
@@ -276,7 +355,9 @@ pub(super) fn fit_goals(
     let q = inputs.len();
     let mn = params.max_neurons().unwrap_or(q).min(q);
     let b = bias_from_spread(params.spread());
-    let runs = newrb_path(&x, targets, b, goals, mn, progress, cancel)?;
+    let lambda = params.regularization();
+    let rule = Rule::with_regularization(lambda);
+    let runs = newrb_path(&x, targets, b, goals, mn, rule, progress, cancel)?;
     Ok(runs
         .into_iter()
         .zip(goals)
@@ -292,6 +373,8 @@ pub(super) fn fit_goals(
                 train_mse: run.train_mse,
                 stop: run.stop,
                 min_norm: run.min_norm,
+                regularization: lambda,
+                dependent_picks: run.dependent_picks,
             };
             RbfModel::new(scaling, b, centres, run.weights, run.bias, training)
         })

@@ -79,8 +79,8 @@ fn train_target(
         .iter()
         .map(|p| target_value_dps(target, &nominal, p))
         .collect();
-    let (spread, goal, tuning) = match (spec.spread, spec.goal) {
-        (Setting::Given(spread), Setting::Given(goal)) => (spread, goal, None),
+    let (spread, goal, regularization, tuning) = match (spec.spread, spec.goal) {
+        (Setting::Given(spread), Setting::Given(goal)) => (spread, goal, 0.0, None),
         (spread, goal) => {
             let xv = inputs_of(verification);
             let tv: Vec<f64> = verification
@@ -97,6 +97,7 @@ fn train_target(
                 folds: Some(spec.folds),
                 max_neurons: spec.max_neurons,
                 inputs: spec.inputs,
+                ..TuneParams::default()
             };
             let result = tune(
                 &params,
@@ -116,12 +117,13 @@ fn train_target(
                 source,
             })?;
             let best = *result.best_cell();
-            (best.spread, best.goal, Some(result))
+            (best.spread, best.goal, best.regularization, Some(result))
         }
     };
     let mut params = RbfParams::new()
         .spread(spread)
         .goal(goal)
+        .regularization(regularization)
         .inputs(spec.inputs);
     if let Some(n) = spec.max_neurons {
         params = params.max_neurons(n);

@@ -66,6 +66,33 @@ pub struct GyroThermal {
     pub sensor_resolution_c: f64,
 }
 
+/// Soft saturation of the output amplifier: `u_out = L·tanh(u_in/L)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SoftSaturation {
+    /// The level `L` the output approaches, V (> 0).
+    pub limit_v: f64,
+}
+
+/// A step of the electronics' bias with temperature:
+/// `Δu0(T) = step_v / (1 + exp(−(T − at_c)/width_c))`, a smoothed step of `step_v`
+/// at internal temperature `at_c`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BiasStep {
+    /// Height of the step, V.
+    pub step_v: f64,
+    /// Internal temperature of its middle, °C.
+    pub at_c: f64,
+    /// Width of the transition, °C (> 0).
+    pub width_c: f64,
+}
+
+impl BiasStep {
+    /// The bias added at internal temperature `temp_c`, V.
+    pub fn at(&self, temp_c: f64) -> f64 {
+        self.step_v / (1.0 + (-(temp_c - self.at_c) / self.width_c).exp())
+    }
+}
+
 /// A simulated open-loop fiber-optic gyro.
 ///
 /// Output voltage (paper Eq. 1): `u = u0(T) + kd(T)·sin(kg(T)·ω) + n`, with ω the true
@@ -90,6 +117,13 @@ pub struct GyroModel {
     pub repeatability_sigma_v: f64,
     /// Internal temperature and temperature sensor.
     pub thermal: GyroThermal,
+    /// Soft saturation of the output amplifier, applied to the noise-free output
+    /// (absent: a linear amplifier).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub saturation: Option<SoftSaturation>,
+    /// A step of the electronics' bias with temperature, added to u0 (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias_step: Option<BiasStep>,
 }
 
 /// The factory ("data sheet") calibration: the least-squares line through the
@@ -150,11 +184,31 @@ impl Default for GyroModel {
                 sensor_noise_c: 0.02,
                 sensor_resolution_c: 0.0625,
             },
+            saturation: None,
+            bias_step: None,
         }
     }
 }
 
 impl GyroModel {
+    /// The default gyro with rough electronics, whose rate error is far from a
+    /// low-order polynomial: the output amplifier saturates softly at 3 V
+    /// (`u = 3·tanh(u_lin/3)`, about 0.4 V short at 300 deg/s), and the bias steps
+    /// by 2 mV (0.24 deg/s) over about a degree at 15 °C internal temperature,
+    /// between the 10 and 20 °C set points.
+    pub fn rough() -> Self {
+        Self {
+            name: "rough".to_owned(),
+            saturation: Some(SoftSaturation { limit_v: 3.0 }),
+            bias_step: Some(BiasStep {
+                step_v: 2.0e-3,
+                at_c: 15.0,
+                width_c: 0.3,
+            }),
+            ..Self::default()
+        }
+    }
+
     /// A different gyro of the same kind, for showing that a method transfers:
     /// a shorter coil (kg = 1.8e-3 rad per deg/s), a stronger circuit gain (kd = 5 V),
     /// temperature coefficients about twice the default's, and twice the noise.
@@ -184,13 +238,50 @@ impl GyroModel {
                 sensor_noise_c: 0.03,
                 sensor_resolution_c: 0.0625,
             },
+            saturation: None,
+            bias_step: None,
         }
     }
 
     /// Noise-free output voltage (paper Eq. 1) at true rate `rate_dps` (deg/s) and
     /// internal temperature `temp_c` (°C), V.
     pub fn voltage_v(&self, rate_dps: f64, temp_c: f64) -> f64 {
-        self.u0.at(temp_c) + self.kd.at(temp_c) * (self.kg.at(temp_c) * rate_dps).sin()
+        let step = self.bias_step.map_or(0.0, |s| s.at(temp_c));
+        let u = self.u0.at(temp_c) + step + self.kd.at(temp_c) * (self.kg.at(temp_c) * rate_dps).sin();
+        match self.saturation {
+            Some(s) => s.limit_v * (u / s.limit_v).tanh(),
+            None => u,
+        }
+    }
+
+    /// The rate whose noise-free output at internal temperature `temp_c` is
+    /// `voltage_v`: the exact inverse of [`voltage_v`](Self::voltage_v), by bisection
+    /// within ±π/(2·kg) (where the output rises monotonically with the rate); `None`
+    /// when the voltage is outside the output's range there.
+    pub fn inverse_rate_dps(&self, voltage_v: f64, temp_c: f64) -> Option<f64> {
+        let kg = self.kg.at(temp_c);
+        let kd = self.kd.at(temp_c);
+        if !(kg.is_finite() && kg > 0.0 && kd > 0.0 && voltage_v.is_finite()) {
+            return None;
+        }
+        let reach = std::f64::consts::FRAC_PI_2 / kg;
+        let (mut lo, mut hi) = (-reach, reach);
+        let f = |w: f64| self.voltage_v(w, temp_c) - voltage_v;
+        if f(lo) > 0.0 || f(hi) < 0.0 {
+            return None;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if f(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
     }
 
     /// The factory calibration: least squares of the noise-free output against rate at
@@ -264,6 +355,27 @@ impl GyroModel {
                 out.push(format!("{name} = {v}: expected a finite number"));
             }
         }
+        if let Some(s) = self.saturation
+            && !(s.limit_v.is_finite() && s.limit_v > 0.0)
+        {
+            out.push(format!(
+                "saturation.limit_v = {}: expected a finite positive number",
+                s.limit_v
+            ));
+        }
+        if let Some(b) = self.bias_step {
+            if !(b.width_c.is_finite() && b.width_c > 0.0) {
+                out.push(format!(
+                    "bias_step.width_c = {}: expected a finite positive number",
+                    b.width_c
+                ));
+            }
+            for (name, v) in [("bias_step.step_v", b.step_v), ("bias_step.at_c", b.at_c)] {
+                if !v.is_finite() {
+                    out.push(format!("{name} = {v}: expected a finite number"));
+                }
+            }
+        }
         out
     }
 }
@@ -295,9 +407,33 @@ mod tests {
     }
 
     #[test]
+    fn the_rough_gyro_saturates_softly_and_steps_its_bias_at_15c() {
+        let r = GyroModel::rough();
+        let d = GyroModel::default();
+        // At zero rate the bias step is the only difference: half of it at 15 °C.
+        assert_abs_diff_eq!(r.voltage_v(0.0, 15.0), 3.0 * ((d.voltage_v(0.0, 15.0) + 1e-3) / 3.0).tanh(), epsilon = 1e-15);
+        assert_abs_diff_eq!(r.voltage_v(0.0, 25.0) - d.voltage_v(0.0, 25.0), 2e-3, epsilon = 5e-5);
+        // At 300 deg/s the amplifier is 3·tanh(u/3) of the linear output.
+        let lin = d.voltage_v(300.0, 20.0) + 2e-3 / (1.0 + (-5.0f64 / 0.3).exp());
+        assert_abs_diff_eq!(r.voltage_v(300.0, 20.0), 3.0 * (lin / 3.0).tanh(), epsilon = 1e-12);
+        assert!(lin - r.voltage_v(300.0, 20.0) > 0.3);
+    }
+
+    #[test]
+    fn the_inverse_rate_undoes_the_output_curve() {
+        for g in [GyroModel::default(), GyroModel::rough()] {
+            for (w, t) in [(-300.0, -20.0), (0.0, 15.0), (1.0, 40.0), (280.0, 10.0)] {
+                let u = g.voltage_v(w, t);
+                assert_abs_diff_eq!(g.inverse_rate_dps(u, t).unwrap(), w, epsilon = 1e-9);
+            }
+        }
+    }
+
+    #[test]
     fn presets_have_no_parameter_problems_and_a_nan_is_named() {
         assert!(GyroModel::default().problems().is_empty());
         assert!(GyroModel::alternate().problems().is_empty());
+        assert!(GyroModel::rough().problems().is_empty());
         let mut g = GyroModel::default();
         g.kg.at_20c = f64::NAN;
         let p = g.problems();

@@ -21,8 +21,8 @@ use std::io;
 use std::path::PathBuf;
 
 pub use gyro::{
-    BiasDrift, FACTORY_RANGE_DPS, FactoryCalibration, GyroModel, GyroThermal, REFERENCE_TEMP_C,
-    RelativeDrift,
+    BiasDrift, BiasStep, FACTORY_RANGE_DPS, FactoryCalibration, GyroModel, GyroThermal,
+    REFERENCE_TEMP_C, RelativeDrift, SoftSaturation,
 };
 pub use plan::{ChamberModel, ExperimentPlan, RunPlan, sweep_order};
 pub use run::{SimulatedRun, ThermostatRow, ThermostatRows, TurntableRow, TurntableRows};
@@ -105,10 +105,12 @@ pub fn simulate(gyro: &GyroModel, plan: &ExperimentPlan, seed: u64) -> Result<Se
     let factory = gyro.factory_calibration();
     let modelling = SimulatedRun::new(gyro, plan, &plan.modelling, 0, seed);
     let verification = SimulatedRun::new(gyro, plan, &plan.verification, 1, seed);
-    let runs = vec![
+    let mut runs = vec![
         truth::run_truth(&modelling, &factory),
         truth::run_truth(&verification, &factory),
     ];
+    truth::add_oracle(&modelling, &mut runs[0]);
+    truth::add_oracle(&verification, &mut runs[1]);
     Ok(Session {
         truth: SessionTruth {
             format: TRUTH_FORMAT.to_owned(),

@@ -51,6 +51,12 @@ pub struct RunTruth {
     pub setpoints: Vec<SetpointTruth>,
     /// One entry per commanded rate per set point, in time order.
     pub plateaus: Vec<PlateauTruth>,
+    /// The oracle floor, deg/s: the RMS over the plateaus of
+    /// `oracle_rate_dps − rate_cmd_dps`, the error of the exact inverse of the true
+    /// output curve at the measured voltages. No calibration model can do better on
+    /// average, since it sees only those voltages.
+    #[serde(default)]
+    pub oracle_rms_dps: Option<f64>,
 }
 
 /// One set point of a run.
@@ -97,6 +103,13 @@ pub struct PlateauTruth {
     /// Δω = ω − (u − u0)/K0 of `voltage_v` under the factory calibration (Eqs. 2–3),
     /// deg/s.
     pub rate_error_dps: f64,
+    /// Mean of the logged (noisy) output over the hold, V: what the plateau measures.
+    #[serde(default)]
+    pub measured_voltage_v: Option<f64>,
+    /// The exact inverse of the true output curve at `measured_voltage_v` and the mean
+    /// internal temperature `temp_gyro_c`, deg/s ([`GyroModel::inverse_rate_dps`]).
+    #[serde(default)]
+    pub oracle_rate_dps: Option<f64>,
 }
 
 impl SessionTruth {
@@ -168,6 +181,8 @@ pub(crate) fn run_truth(run: &SimulatedRun, factory: &FactoryCalibration) -> Run
                 repeatability_offset_v: step.offset_v,
                 noise_sigma_v: g.noise_sigma_v,
                 rate_error_dps: factory.rate_error_dps(step.rate_cmd_dps, voltage_v),
+                measured_voltage_v: None,
+                oracle_rate_dps: None,
             });
         }
     }
@@ -182,5 +197,41 @@ pub(crate) fn run_truth(run: &SimulatedRun, factory: &FactoryCalibration) -> Run
         thermostat_rows: spec.thermostat_rows,
         setpoints,
         plateaus,
+        oracle_rms_dps: None,
     }
+}
+
+/// Fill in the measured voltages, the oracle's rates and the oracle floor of `truth`,
+/// from the logged (noisy) rows of `run`: one pass over its turntable log.
+pub(crate) fn add_oracle(run: &SimulatedRun, truth: &mut RunTruth) {
+    let g = &run.spec.gyro;
+    let mut sums = vec![(0.0f64, 0u64); truth.plateaus.len()];
+    let mut p = 0;
+    for row in run.turntable_rows() {
+        while p < truth.plateaus.len() && row.time_s >= truth.plateaus[p].t_end_s {
+            p += 1;
+        }
+        let Some(plateau) = truth.plateaus.get(p) else {
+            break;
+        };
+        if row.time_s >= plateau.t_start_s {
+            sums[p].0 += row.voltage_v;
+            sums[p].1 += 1;
+        }
+    }
+    let mut sse = 0.0;
+    let mut n = 0usize;
+    for (plateau, (sum, count)) in truth.plateaus.iter_mut().zip(sums) {
+        if count == 0 {
+            continue;
+        }
+        let u = sum / count as f64;
+        plateau.measured_voltage_v = Some(u);
+        plateau.oracle_rate_dps = g.inverse_rate_dps(u, plateau.temp_gyro_c);
+        if let Some(w) = plateau.oracle_rate_dps {
+            sse += (w - plateau.rate_cmd_dps).powi(2);
+            n += 1;
+        }
+    }
+    truth.oracle_rms_dps = (n > 0).then(|| (sse / n as f64).sqrt());
 }

@@ -11,6 +11,7 @@ mod apply_cli;
 mod bad_input;
 mod export_c;
 mod export_cli;
+mod export_firmware;
 mod fit_cli;
 mod gui;
 mod import_dialects;

@@ -175,10 +175,7 @@ impl WorkbenchApp {
                     ))
                     .color(palette.ok),
                 );
-                let stop = match tr.stop {
-                    crate::rbf::StopReason::Goal => "the MSE fell below the goal",
-                    crate::rbf::StopReason::MaxNeurons => "the neuron limit was reached",
-                };
+                let stop = tr.stop.describe();
                 ui.label(format!("stopped: {stop}; job {:.0} ms", t.elapsed_ms))
                     .on_hover_text("Wall time of the training job: both targets' networks, the polynomial baseline, the table and the Δω map");
                 if let Some(ms) = self.model.latency_ms {

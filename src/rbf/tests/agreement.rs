@@ -3,11 +3,11 @@
 use proptest::prelude::*;
 
 use super::jittered_grid;
-use super::reference::reference_newrb;
+use super::reference::{reference_newrb, reference_rols};
 use crate::progress::CancelToken;
 use crate::rbf::kernel::bias_from_spread;
-use crate::rbf::train::newrb;
-use crate::rbf::{Input, InputMode, RbfParams};
+use crate::rbf::train::{newrb, rols};
+use crate::rbf::{Input, InputMode, RbfParams, StopReason};
 
 /// A jittered `nx × ny` grid of unit spacing (so no two inputs nearly coincide) and a
 /// target mixing a smooth surface with random values.
@@ -113,5 +113,40 @@ proptest! {
         for (a, r) in run.weights.iter().chain([run.bias].iter()).zip(reference.weights.iter().chain([reference.bias].iter())) {
             prop_assert!((a - r).abs() <= 1e-9 * scale, "{} vs reference {}", a, r);
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn regularised_selection_picks_and_weighs_like_a_literal_dense_rols(
+        (x, t) in problem(),
+        spread in 0.3f64..1.2,
+        goal_frac in -6.0f64..-0.3,
+        mn_frac in 0.0f64..1.0,
+        log_lambda in -6.0f64..0.0,
+    ) {
+        let q = x.len();
+        let mn = 1 + ((q - 2) as f64 * mn_frac).round() as usize;
+        let mean = t.iter().sum::<f64>() / q as f64;
+        let mse0 = t.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / q as f64;
+        let goal = mse0 * 10f64.powf(goal_frac);
+        let lambda = 10f64.powf(log_lambda);
+        let reference = reference_rols(&x, &t, goal, spread, mn, lambda);
+        let run = rols(&x, &t, bias_from_spread(spread), lambda, goal, mn, &mut |_| {}, &CancelToken::new())
+            .unwrap();
+        prop_assert_eq!(&run.picked, &reference.picked);
+        prop_assert_eq!(run.mse_history.len(), reference.mse_history.len());
+        for (a, r) in run.mse_history.iter().zip(&reference.mse_history) {
+            prop_assert!((a - r).abs() <= 1e-9 * mse0, "MSE {} vs reference {}", a, r);
+        }
+        let scale = max_abs(&reference.weights).max(reference.bias.abs());
+        for (a, r) in run.weights.iter().zip(&reference.weights) {
+            prop_assert!((a - r).abs() <= 1e-8 * scale, "weight {} vs reference {}", a, r);
+        }
+        prop_assert!((run.bias - reference.bias).abs() <= 1e-8 * scale);
+        // The stop reason agrees with the network's own MSE.
+        prop_assert_eq!(run.stop == StopReason::Goal, run.train_mse < goal && run.picked.len() >= 2);
     }
 }

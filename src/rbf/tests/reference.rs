@@ -111,3 +111,100 @@ pub fn reference_newrb(x: &[[f64; 2]], t: &[f64], goal: f64, spread: f64, mn: us
     }
     run
 }
+
+/// Regularised orthogonal least squares (Chen, Chng & Alkadhimi, Int. J. Control 64,
+/// 1996), transcribed literally on dense matrices, with fogcal's bias and rank rules.
+///
+/// Candidates are the kernel columns `p_j`. Each step orthogonalises the remaining
+/// columns against the last chosen `w` (classical Gram–Schmidt on the full matrix),
+/// and scores each by the regularised error reduction ratio
+/// `[rerr]_j = (w_jᵀd)² / ((w_jᵀw_j + λ)·dᵀd)`; a column whose remaining norm is at
+/// most `RANK_TOL` of its original is dependent and never chosen; when only such
+/// columns remain, selection stops. The orthogonal weights are
+/// `g_k = w_kᵀd/(w_kᵀw_k + λ)`; the bias column `1`, orthogonalised against the chosen
+/// `w`, is not penalised. The network's outputs at the training inputs are
+/// `f = Σ_k g_k·w_k + e·(eᵀd/eᵀe)`, and the weights and bias are the exact solution of
+/// `[P_chosen, 1]·[θ; b2] = f`, found by dense QR. The MSE is that of `f`; training
+/// stops at the first count from two on whose MSE is below the goal. Needs `mn < Q`.
+pub fn reference_rols(
+    x: &[[f64; 2]],
+    t: &[f64],
+    goal: f64,
+    spread: f64,
+    mn: usize,
+    lambda: f64,
+) -> RefRun {
+    use crate::rbf::min_norm::RANK_TOL;
+    let q = x.len();
+    let b = (-(0.5f64).ln()).sqrt() / spread;
+    let p0 = DMatrix::from_fn(q, q, |i, j| radbas_dist(b, x[i], x[j]));
+    let mut p = p0.clone();
+    let pp0: Vec<f64> = (0..q).map(|j| p.column(j).norm_squared()).collect();
+    let d = DVector::from_column_slice(t);
+    let dd = d.dot(&d);
+    let mut left: Vec<usize> = (0..q).collect();
+    let mut chosen_w: Vec<DVector<f64>> = Vec::new();
+    let mean = t.iter().sum::<f64>() / q as f64;
+    let mut run = RefRun {
+        picked: Vec::new(),
+        weights: Vec::new(),
+        bias: 0.0,
+        mse_history: vec![t.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / q as f64],
+    };
+    let mut left_pp0: Vec<f64> = pp0.clone();
+    for k in 1..=mn.min(q) {
+        if let Some(wj) = chosen_w.last() {
+            let a = (wj.transpose() * &p) / wj.dot(wj);
+            p -= wj * a;
+        }
+        let mut pick = None;
+        let mut best = f64::NEG_INFINITY;
+        for (j, &pp0_j) in left_pp0.iter().enumerate() {
+            let pp = p.column(j).norm_squared();
+            if pp <= RANK_TOL * RANK_TOL * pp0_j {
+                continue;
+            }
+            let mut e = p.column(j).dot(&d).powi(2) / ((pp + lambda) * dd);
+            if e.is_nan() {
+                e = 0.0;
+            }
+            if e > best {
+                best = e;
+                pick = Some(j);
+            }
+        }
+        let Some(pick) = pick else { break };
+        chosen_w.push(p.column(pick).clone_owned());
+        p = p.remove_column(pick);
+        left_pp0.remove(pick);
+        run.picked.push(left.remove(pick));
+        // f = Σ g_k w_k + e·(eᵀd/eᵀe), e = 1 orthogonalised against the chosen w.
+        let mut f = DVector::zeros(q);
+        let mut e = DVector::from_element(q, 1.0);
+        for w in &chosen_w {
+            let ww = w.dot(w);
+            f += w * (w.dot(&d) / (ww + lambda));
+            e -= w * (w.dot(&e) / ww);
+        }
+        let ee = e.dot(&e);
+        if ee > RANK_TOL * RANK_TOL * q as f64 {
+            f += &e * (e.dot(&d) / ee);
+        }
+        let centres: Vec<usize> = run.picked.clone();
+        let m = DMatrix::from_fn(q, k + 1, |i, j| if j < k { p0[(i, centres[j])] } else { 1.0 });
+        // f lies in the span of [P_chosen, 1] (k + 1 < Q columns here): QR solves it.
+        let qr = m.qr();
+        let sol = qr
+            .r()
+            .solve_upper_triangular(&(qr.q().transpose() * &f))
+            .unwrap();
+        run.weights = sol.rows(0, k).iter().copied().collect();
+        run.bias = sol[k];
+        let mse = (&d - &f).norm_squared() / q as f64;
+        run.mse_history.push(mse);
+        if k >= 2 && mse < goal {
+            break;
+        }
+    }
+    run
+}

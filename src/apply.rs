@@ -1,0 +1,355 @@
+//! Applying a calibration model to recorded data: every row of a points file or of a
+//! raw turntable log gets the model's ω_c, Δω̂, ω̂ and the residual ω − ω̂.
+//!
+//! A points file is copied row for row (cells as they are) with the four columns
+//! [`ADDED`] appended. A turntable log (any dialect the importer reads) is streamed
+//! row for row, in constant memory, into [`LOG_COLUMNS`] in base units followed by
+//! the same four columns (its measured rate is the true rate); numbers are written in
+//! their shortest round-trip form.
+//!
+//! The temperature the model learned on (its provenance's
+//! [`TemperatureInput`](crate::model_file::TemperatureInput)) decides which
+//! temperature a log is read with ([`temperature_plan`]); a log that cannot provide
+//! it is an error before anything is written.
+//!
+//! Rows outside the modelling range are counted. A raw log's readings scatter around
+//! each plateau's mean, and the range is made of plateau means, so the rows of the
+//! outermost plateaus fall partly outside it by their noise alone: only rows beyond
+//! the range by more than [`RANGE_MARGIN_FRACTION`] of its span count
+//! ([`RangeCounts`]).
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use crate::import::{
+    ImportError, LogSource, TempSource, ThermostatLog, TurntableMapping, stream_turntable,
+};
+use crate::model_file::{CalibrationModel, TemperatureKind};
+use crate::points::table::{PointsFileError, read_points_file};
+use crate::progress::CancelToken;
+
+/// The columns `apply` adds.
+pub const ADDED: [&str; 4] = [
+    "omega_c_dps",
+    "delta_omega_est_dps",
+    "rate_est_dps",
+    "residual_dps",
+];
+
+/// The base-unit columns a turntable log is written with, before [`ADDED`].
+pub const LOG_COLUMNS: [&str; 5] = ["time_s", "command_dps", "rate_dps", "voltage_v", "temp_c"];
+
+/// A row counts as outside the modelling range when u or T is beyond it by more than
+/// this fraction of the range's span (the scatter of raw readings around the
+/// outermost plateaus' means stays within it).
+pub const RANGE_MARGIN_FRACTION: f64 = 0.02;
+
+/// Why data could not be compensated.
+#[derive(Debug, thiserror::Error)]
+pub enum ApplyError {
+    /// The turntable or thermostat log could not be read.
+    #[error(transparent)]
+    Import(#[from] ImportError),
+    /// The points file could not be read.
+    #[error(transparent)]
+    Points(#[from] PointsFileError),
+    /// The points file could not be copied.
+    #[error("{file}: {source}")]
+    Csv {
+        /// The points file.
+        file: String,
+        /// The CSV error.
+        source: csv::Error,
+    },
+    /// Writing the output failed.
+    #[error("writing the compensated rows: {0}")]
+    Write(#[from] io::Error),
+    /// The model learned on the chamber temperature, and no thermostat log was given.
+    #[error(
+        "the model learned on the chamber temperature (thermostat column '{column}'), \
+         so the log needs its thermostat log: add --thermostat F"
+    )]
+    NeedsThermostat {
+        /// The thermostat column the model learned on.
+        column: String,
+    },
+    /// The log was read with another temperature than the model learned on.
+    #[error(
+        "the model learned on the {expected} temperature ('{expected_column}') but the log \
+         gave the {found} temperature ('{found_column}'); {remedy}"
+    )]
+    TemperatureMismatch {
+        /// `gyro` or `chamber`: what the model learned on.
+        expected: &'static str,
+        /// Its column.
+        expected_column: String,
+        /// What the log provided.
+        found: &'static str,
+        /// Its column.
+        found_column: String,
+        /// Which flag fixes it.
+        remedy: &'static str,
+    },
+}
+
+/// Rows compensated and how many lie outside the modelling range.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RangeCounts {
+    /// Rows written.
+    pub rows: u64,
+    /// Rows outside the modelling range at all.
+    pub outside: u64,
+    /// Rows outside it by more than [`RANGE_MARGIN_FRACTION`] of its span.
+    pub beyond_margin: u64,
+}
+
+impl RangeCounts {
+    /// A warning for people when rows lie beyond the margin, saying what to do; `None`
+    /// when none do.
+    pub fn warning(&self, model: &CalibrationModel) -> Option<String> {
+        if self.beyond_margin == 0 {
+            return None;
+        }
+        let [u, t] = &model.inputs().variables;
+        Some(format!(
+            "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C) by \
+             more than {:.0} % of its span; the model extrapolates there and its rates are \
+             not backed by calibration data. Calibrate over the rates and temperatures the \
+             log covers, or leave those rows out",
+            self.beyond_margin,
+            self.rows,
+            u.min,
+            u.max,
+            t.min,
+            t.max,
+            RANGE_MARGIN_FRACTION * 100.0
+        ))
+    }
+}
+
+/// The modelling range widened by the margin, `[u_lo, u_hi, t_lo, t_hi]`.
+struct Range {
+    inner: [f64; 4],
+    outer: [f64; 4],
+}
+
+impl Range {
+    fn of(model: &CalibrationModel) -> Self {
+        let [u, t] = &model.inputs().variables;
+        let mu = RANGE_MARGIN_FRACTION * (u.max - u.min);
+        let mt = RANGE_MARGIN_FRACTION * (t.max - t.min);
+        Self {
+            inner: [u.min, u.max, t.min, t.max],
+            outer: [u.min - mu, u.max + mu, t.min - mt, t.max + mt],
+        }
+    }
+
+    fn count(&self, counts: &mut RangeCounts, u: f64, t: f64) {
+        let inside = |r: &[f64; 4]| (r[0]..=r[1]).contains(&u) && (r[2]..=r[3]).contains(&t);
+        counts.rows += 1;
+        if !inside(&self.inner) {
+            counts.outside += 1;
+            if !inside(&self.outer) {
+                counts.beyond_margin += 1;
+            }
+        }
+    }
+}
+
+/// How a log's temperature must be read for `model`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TemperaturePlan {
+    /// The model does not say (an older file): the importer's usual choice.
+    AsFound,
+    /// The turntable log's own column (the gyro's sensor), by header.
+    Gyro(String),
+    /// The thermostat log's chamber temperature, by header.
+    Chamber(String),
+}
+
+/// The temperature `model` learned on, as a plan for reading a log; a chamber model
+/// without a thermostat log is an error. `mapping` gets the columns to use (a column
+/// the user named explicitly is kept).
+pub fn temperature_plan(
+    model: &CalibrationModel,
+    mapping: &mut TurntableMapping,
+    has_thermostat: bool,
+) -> Result<TemperaturePlan, ApplyError> {
+    let Some(t) = &model.provenance().temperature else {
+        return Ok(TemperaturePlan::AsFound);
+    };
+    Ok(match t.source {
+        TemperatureKind::Gyro => {
+            if mapping.temp.is_none() {
+                mapping.temp = Some(t.column.clone());
+            }
+            TemperaturePlan::Gyro(t.column.clone())
+        }
+        TemperatureKind::Chamber => {
+            if !has_thermostat {
+                return Err(ApplyError::NeedsThermostat {
+                    column: t.column.clone(),
+                });
+            }
+            TemperaturePlan::Chamber(t.column.clone())
+        }
+    })
+}
+
+/// Whether the temperature an import used is the one `plan` asks for.
+fn check_temperature(plan: &TemperaturePlan, used: &TempSource) -> Result<(), ApplyError> {
+    let (found, found_column) = match used {
+        TempSource::Column(c) => ("gyro", c.clone()),
+        TempSource::Thermostat { column, .. } => ("chamber", column.clone()),
+    };
+    match plan {
+        TemperaturePlan::AsFound => Ok(()),
+        TemperaturePlan::Gyro(c) if found == "gyro" => {
+            let _ = c;
+            Ok(())
+        }
+        TemperaturePlan::Chamber(_) if found == "chamber" => Ok(()),
+        TemperaturePlan::Gyro(c) => Err(ApplyError::TemperatureMismatch {
+            expected: "gyro",
+            expected_column: c.clone(),
+            found,
+            found_column,
+            remedy: "name the log's gyro temperature column with --temp-col",
+        }),
+        TemperaturePlan::Chamber(c) => Err(ApplyError::TemperatureMismatch {
+            expected: "chamber",
+            expected_column: c.clone(),
+            found,
+            found_column,
+            remedy: "give the thermostat log with --thermostat and read the chamber \
+                     temperature from it",
+        }),
+    }
+}
+
+/// Appends `x` in Rust's shortest round-trip form (as `{}` prints it).
+fn push_number(line: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    // Writing into a String cannot fail.
+    let _ = write!(line, "{x}");
+}
+
+/// Stream the turntable log `source` through `model` into `out` as CSV
+/// ([`LOG_COLUMNS`] then [`ADDED`]); see the module docs. Memory does not grow with
+/// the log. On error the output is incomplete and must be discarded.
+pub fn apply_log(
+    model: &CalibrationModel,
+    source: &LogSource,
+    mapping: &TurntableMapping,
+    thermostat: Option<&ThermostatLog>,
+    out: &mut dyn Write,
+    cancel: &CancelToken,
+) -> Result<RangeCounts, ApplyError> {
+    let mut mapping = mapping.clone();
+    let plan = temperature_plan(model, &mut mapping, thermostat.is_some())?;
+    // With a chamber model the thermostat log must win over any temperature column of
+    // the turntable log; the importer decides that by its own rule until it takes the
+    // source as a setting (then: `settings.temp_source = plan`, one line).
+    let mut out = io::BufWriter::with_capacity(1 << 16, out);
+    let mut header = LOG_COLUMNS.join(",");
+    for c in ADDED {
+        header.push(',');
+        header.push_str(c);
+    }
+    header.push('\n');
+    out.write_all(header.as_bytes())?;
+    let range = Range::of(model);
+    let mut counts = RangeCounts::default();
+    let mut line = String::with_capacity(256);
+    let mut write_error: Option<io::Error> = None;
+    let summary = stream_turntable(source, &mapping, thermostat, &mut |_| {}, cancel, &mut |s| {
+        if write_error.is_some() {
+            return;
+        }
+        range.count(&mut counts, s.voltage_v, s.temp_c);
+        let e = model.estimate(s.voltage_v, s.temp_c);
+        line.clear();
+        push_number(&mut line, s.time_s);
+        line.push(',');
+        if let Some(c) = s.command_dps {
+            push_number(&mut line, c);
+        }
+        for x in [
+            s.rate_dps,
+            s.voltage_v,
+            s.temp_c,
+            e.omega_c_dps,
+            e.delta_omega_est_dps,
+            e.rate_est_dps,
+            s.rate_dps - e.rate_est_dps,
+        ] {
+            line.push(',');
+            push_number(&mut line, x);
+        }
+        line.push('\n');
+        if let Err(err) = out.write_all(line.as_bytes()) {
+            write_error = Some(err);
+        }
+    })?;
+    if let Some(e) = write_error {
+        return Err(e.into());
+    }
+    check_temperature(&plan, &summary.temperature)?;
+    out.flush()?;
+    Ok(counts)
+}
+
+/// Copy the points file `input` through `model` into `out` (cells as they are, then
+/// [`ADDED`]).
+pub fn apply_points(
+    model: &CalibrationModel,
+    input: &Path,
+    out: &mut dyn Write,
+) -> Result<RangeCounts, ApplyError> {
+    let csv_err = |source| ApplyError::Csv {
+        file: input.display().to_string(),
+        source,
+    };
+    // Validated values for the computation; the raw cells for the copy.
+    let points = read_points_file(input)?;
+    let mut raw = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_path(input)
+        .map_err(csv_err)?;
+    let header = raw.headers().map_err(csv_err)?.clone();
+    let rows: Vec<csv::StringRecord> = raw
+        .records()
+        .filter(|r| r.as_ref().map_or(true, |r| r.iter().any(|c| !c.is_empty())))
+        .collect::<Result<_, _>>()
+        .map_err(csv_err)?;
+    if rows.len() != points.len() {
+        return Err(ApplyError::Write(io::Error::other(format!(
+            "{}: {} rows read as points but {} as CSV records",
+            input.display(),
+            points.len(),
+            rows.len()
+        ))));
+    }
+    let range = Range::of(model);
+    let mut counts = RangeCounts::default();
+    let mut csv = csv::Writer::from_writer(out);
+    csv.write_record(header.iter().chain(ADDED))
+        .map_err(csv_err)?;
+    for (rec, p) in rows.iter().zip(&points) {
+        range.count(&mut counts, p.voltage_v, p.temperature_c);
+        let e = model.estimate(p.voltage_v, p.temperature_c);
+        let extra = [
+            e.omega_c_dps,
+            e.delta_omega_est_dps,
+            e.rate_est_dps,
+            p.rate_dps - e.rate_est_dps,
+        ]
+        .map(|x| format!("{x}"));
+        csv.write_record(rec.iter().chain(extra.iter().map(String::as_str)))
+            .map_err(csv_err)?;
+    }
+    csv.flush()?;
+    Ok(counts)
+}

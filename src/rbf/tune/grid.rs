@@ -1,0 +1,206 @@
+//! The default grids of the search and how far it may widen them.
+//!
+//! - Spreads: [`DEFAULT_SPREADS`] values spaced logarithmically from 2 % to 200 % of
+//!   the diagonal of the modelling inputs' box in network coordinates (the same
+//!   fractions in raw and scaled mode); widened down to 0.2 % and up to 2,000 %.
+//! - Goals: `var(t)·10⁻ᵏ`, k = 2…8, `var(t)` the variance of the targets; widened up
+//!   to `var(t)·10⁻¹` and down to `var(t)·10⁻¹²`.
+//! - Regularisation λ: `10⁻¹⁰, 10⁻⁸, …, 10⁰`; widened down to `10⁻¹⁴` and up to
+//!   `10²`. λ = 0 (exact `newrb`) is never in the default grid.
+//!
+//! When the best cross-validated setting sits at the edge of a default grid, the grid
+//! grows there by [`WIDEN_STEPS`] of its own spacing, up to the limit, and the search
+//! goes on (see [`Widening`]).
+
+use serde::{Deserialize, Serialize};
+
+use crate::rbf::scaling::{Input, InputMode, InputScaling};
+
+/// Spreads in the default grid.
+pub const DEFAULT_SPREADS: usize = 16;
+
+/// Grid points added at an edge per widening.
+pub const WIDEN_STEPS: usize = 2;
+
+/// The default grids reach this factor short of their limits.
+pub const WIDEN_LIMIT_FACTOR: f64 = 10.0;
+
+/// The default spread grid for `inputs` in `mode` (see the module docs).
+pub fn default_spreads(inputs: &[Input], mode: InputMode) -> Vec<f64> {
+    let diag = box_diagonal(inputs, mode);
+    let n = DEFAULT_SPREADS;
+    (0..n)
+        .map(|i| diag * 0.02 * 100f64.powf(i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+fn box_diagonal(inputs: &[Input], mode: InputMode) -> f64 {
+    let s = InputScaling::fit(mode, inputs);
+    let lo = s.apply(Input::new(s.min[0], s.min[1]));
+    let hi = s.apply(Input::new(s.max[0], s.max[1]));
+    let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt();
+    if diag > 0.0 { diag } else { 1.0 }
+}
+
+/// The default goal grid for `targets`: `var(t)·10⁻ᵏ`, k = 2…8.
+pub fn default_goals(targets: &[f64]) -> Vec<f64> {
+    let var = variance(targets);
+    (2..=8).map(|k| var * 10f64.powi(-k)).collect()
+}
+
+fn variance(targets: &[f64]) -> f64 {
+    let n = targets.len().max(1) as f64;
+    let mean = targets.iter().sum::<f64>() / n;
+    let var = targets.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / n;
+    if var > 0.0 { var } else { 1.0 }
+}
+
+/// The default regularisation grid: `10⁻¹⁰, 10⁻⁸, …, 10⁰`.
+pub fn default_regularizations() -> Vec<f64> {
+    (0..=5).map(|k| 10f64.powi(2 * k - 10)).collect()
+}
+
+/// What the search did at the edges of one parameter's grid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "outcome")]
+pub enum Edge {
+    /// The grid was given; it was searched as it is.
+    #[default]
+    Given,
+    /// The best setting is inside the default grid.
+    Inside,
+    /// The best setting was at an edge; the grid grew by `steps` points until it was
+    /// inside.
+    Widened {
+        /// Points added.
+        steps: usize,
+    },
+    /// The best setting is at the grid's documented limit (see the module docs): the
+    /// optimum may lie beyond it.
+    AtLimit {
+        /// Points added before the limit was reached.
+        steps: usize,
+    },
+}
+
+/// What the search did at the edges of each parameter's grid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Widening {
+    /// The spread grid.
+    pub spread: Edge,
+    /// The goal grid.
+    pub goal: Edge,
+    /// The regularisation grid.
+    pub regularization: Edge,
+}
+
+impl Widening {
+    /// A sentence for people when a best setting is at a limit, else `None`.
+    pub fn warning(&self) -> Option<String> {
+        let at_limit: Vec<&str> = [
+            ("spread", self.spread),
+            ("goal", self.goal),
+            ("regularization", self.regularization),
+        ]
+        .iter()
+        .filter(|(_, e)| matches!(e, Edge::AtLimit { .. }))
+        .map(|(n, _)| *n)
+        .collect();
+        (!at_limit.is_empty()).then(|| {
+            format!(
+                "the best {} is at the limit of the search; the optimum may lie beyond it \
+                 (give a grid that reaches further)",
+                at_limit.join(" and ")
+            )
+        })
+    }
+}
+
+/// One axis of the search: its values (ascending), whether it may widen, its limits
+/// and how many points were added.
+#[derive(Clone, Debug)]
+pub(super) struct Axis {
+    pub values: Vec<f64>,
+    widen: bool,
+    limit: [f64; 2],
+    added: usize,
+}
+
+impl Axis {
+    /// A given grid (never widened).
+    pub fn given(mut values: Vec<f64>) -> Self {
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        Self {
+            values,
+            widen: false,
+            limit: [f64::NAN; 2],
+            added: 0,
+        }
+    }
+
+    /// A default grid that may widen to [`WIDEN_LIMIT_FACTOR`] beyond its ends.
+    pub fn default(mut values: Vec<f64>) -> Self {
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        let (lo, hi) = (values[0], values[values.len() - 1]);
+        Self {
+            values,
+            widen: true,
+            limit: [lo / WIDEN_LIMIT_FACTOR, hi * WIDEN_LIMIT_FACTOR],
+            added: 0,
+        }
+    }
+
+    /// A default goal grid, which may widen by 10 upwards and 10⁴ downwards.
+    pub fn default_goals(values: Vec<f64>) -> Self {
+        let mut a = Self::default(values);
+        a.limit[0] /= 1e3;
+        a
+    }
+
+    fn ratio(&self) -> f64 {
+        match self.values.as_slice() {
+            [a, b, ..] if *a > 0.0 && b > a => b / a,
+            _ => 10.0,
+        }
+    }
+
+    /// If `best` is at an end of a widening grid short of its limit, add
+    /// [`WIDEN_STEPS`] points beyond it (not past the limit) and return `true`.
+    pub fn widen_at(&mut self, best: f64) -> bool {
+        if !self.widen || self.values.len() < 2 {
+            return false;
+        }
+        let r = self.ratio();
+        let (first, last) = (self.values[0], self.values[self.values.len() - 1]);
+        let mut new = Vec::new();
+        if best == first && first > self.limit[0] * (1.0 + 1e-9) {
+            new.extend((1..=WIDEN_STEPS).map(|k| (first / r.powi(k as i32)).max(self.limit[0])));
+        } else if best == last && last < self.limit[1] * (1.0 - 1e-9) {
+            new.extend((1..=WIDEN_STEPS).map(|k| (last * r.powi(k as i32)).min(self.limit[1])));
+        }
+        let before = self.values.len();
+        self.values.extend(new);
+        self.values.sort_by(f64::total_cmp);
+        self.values.dedup();
+        self.added += self.values.len() - before;
+        self.values.len() > before
+    }
+
+    /// The outcome at the end of the search, `best` the best setting's value.
+    pub fn edge(&self, best: f64) -> Edge {
+        if !self.widen {
+            return Edge::Given;
+        }
+        let at_end = self.values.len() >= 2
+            && (best == self.values[0] || best == self.values[self.values.len() - 1]);
+        if at_end {
+            Edge::AtLimit { steps: self.added }
+        } else if self.added > 0 {
+            Edge::Widened { steps: self.added }
+        } else {
+            Edge::Inside
+        }
+    }
+}

@@ -1,0 +1,413 @@
+//! Choosing spread, goal and regularisation by k-fold cross-validation on the
+//! modelling set.
+//!
+//! Every (spread, λ, goal) of a grid is scored by the RMS of the held-out residuals of
+//! a `k`-fold cross-validation on the modelling set only ([`FoldGrouping`] says which
+//! sample goes into which fold). The verification set never influences the choice;
+//! its RMS error is computed for display only. One training per spread, λ and fold
+//! serves all goals ([`CheckedParams::fit_goals`]).
+//!
+//! The grids ([`grid`]) widen when the best CV RMS sits at an edge of a default grid,
+//! up to documented limits; [`TuneResult::widening`] says what happened.
+//!
+//! The chosen setting follows the one-standard-error rule: among the settings whose
+//! CV RMS is within one standard error of the smallest (the standard error of the
+//! per-fold RMS values of that best setting), the simplest, that is the fewest
+//! neurons, then the smallest weight norm `‖w‖₂`, then the smaller CV RMS; and of
+//! those, the first whose network is float32-safe ([`F32_SAFE_DPS`] on a
+//! [`F32_CHECK_GRID`]² grid over the modelling range), if any is.
+
+mod choose;
+pub mod folds;
+pub mod grid;
+
+#[cfg(test)]
+mod tests;
+
+use serde::{Deserialize, Serialize};
+
+use super::error::FitError;
+use super::params::{CheckedParams, RbfParams};
+use super::scaling::{Input, InputMode};
+use crate::progress::{CancelToken, Progress};
+
+pub use folds::FoldGrouping;
+pub use grid::{
+    DEFAULT_SPREADS, Edge, Widening, default_goals, default_regularizations, default_spreads,
+};
+
+/// Default number of folds.
+pub const DEFAULT_FOLDS: usize = 5;
+
+/// Points per input of the grid the float32 check of the chosen network uses.
+pub const F32_CHECK_GRID: usize = 24;
+
+pub use super::single::F32_SAFE_DPS;
+
+/// Settings of a search; unset grids get the defaults (see [`grid`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TuneParams {
+    /// Spreads to try, network input units (`None`: the default grid).
+    pub spreads: Option<Vec<f64>>,
+    /// Goals to try, target units squared (`None`: the default grid).
+    pub goals: Option<Vec<f64>>,
+    /// Ridge parameters λ to try (`None`: the default grid, "auto"; `Some(vec![0.0])`:
+    /// exact `newrb`).
+    #[serde(default)]
+    pub regularizations: Option<Vec<f64>>,
+    /// Number of folds, at least 2 (`None`: [`DEFAULT_FOLDS`]).
+    pub folds: Option<usize>,
+    /// Neuron limit of every fit (`None`: one per sample).
+    pub max_neurons: Option<usize>,
+    /// Input scaling of every fit.
+    pub inputs: InputMode,
+    /// How samples are grouped into folds.
+    #[serde(default)]
+    pub grouping: FoldGrouping,
+}
+
+/// Why a search could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TuneError {
+    /// The fold count does not fit the data.
+    #[error("{folds}-fold cross-validation on {samples} samples: expected 2 to {samples} folds")]
+    Folds {
+        /// Folds requested.
+        folds: usize,
+        /// Modelling samples.
+        samples: usize,
+    },
+    /// Grouped folds need at least as many groups as folds.
+    #[error(
+        "{folds}-fold cross-validation grouped by {grouping}: the modelling set has fewer \
+         than {folds} distinct {grouping} levels; use fewer folds or interleaved folds"
+    )]
+    Groups {
+        /// Folds requested.
+        folds: usize,
+        /// The grouping.
+        grouping: &'static str,
+    },
+    /// A grid is empty or holds an invalid value.
+    #[error("tuning grid: {0}")]
+    Grid(String),
+    /// A training failed (bad data, or cancelled).
+    #[error(transparent)]
+    Fit(#[from] FitError),
+}
+
+/// One setting of the grid and how it scored.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TuneCell {
+    /// Spread, network input units.
+    pub spread: f64,
+    /// Goal, target units squared.
+    pub goal: f64,
+    /// Ridge parameter λ (0: exact `newrb`).
+    #[serde(default)]
+    pub regularization: f64,
+    /// RMS of the held-out residuals over all folds, target units.
+    pub cv_rms: f64,
+    /// Standard error of the per-fold RMS values, target units.
+    #[serde(default)]
+    pub cv_se: f64,
+    /// Neurons of the network trained on the whole modelling set.
+    pub neurons: usize,
+    /// Training MSE of that network, target units squared.
+    pub train_mse: f64,
+    /// `‖w‖₂` of that network's weights, target units.
+    #[serde(default)]
+    pub weight_norm: f64,
+    /// RMS residual of that network on the verification set (display only), if given.
+    pub verification_rms: Option<f64>,
+}
+
+impl TuneCell {
+    /// The settings of this cell for training (on top of `base`'s input mode and
+    /// neuron limit).
+    pub fn params(&self, base: RbfParams) -> RbfParams {
+        base.spread(self.spread)
+            .goal(self.goal)
+            .regularization(self.regularization)
+    }
+}
+
+/// The outcome of a search: every cell, ordered by spread, then λ, then goal
+/// (descending), the cell chosen and the one with the smallest CV RMS.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TuneResult {
+    /// Folds used.
+    pub folds: usize,
+    /// How samples were grouped into folds.
+    #[serde(default)]
+    pub grouping: FoldGrouping,
+    /// Spreads tried, ascending.
+    pub spreads: Vec<f64>,
+    /// Goals tried, descending.
+    pub goals: Vec<f64>,
+    /// Ridge parameters tried, ascending.
+    #[serde(default)]
+    pub regularizations: Vec<f64>,
+    /// Every cell tried.
+    pub cells: Vec<TuneCell>,
+    /// Index of the chosen cell (the one-standard-error rule, see the module docs).
+    pub best: usize,
+    /// Index of the cell with the smallest CV RMS.
+    #[serde(default)]
+    pub min_cv: usize,
+    /// Whether the chosen network is float32-safe (checked on the chosen cell only).
+    #[serde(default)]
+    pub f32_safe: bool,
+    /// What the search did at the edges of its grids.
+    #[serde(default)]
+    pub widening: Widening,
+}
+
+impl TuneResult {
+    /// The chosen setting.
+    pub fn best_cell(&self) -> &TuneCell {
+        &self.cells[self.best]
+    }
+
+    /// The cells of goal index `g` at the chosen λ, in order of spread: one curve.
+    pub fn curve(&self, g: usize) -> impl Iterator<Item = &TuneCell> {
+        let goal = self.goals.get(g).copied().unwrap_or(f64::NAN);
+        let lambda = self.best_cell().regularization;
+        self.cells
+            .iter()
+            .filter(move |c| c.goal == goal && c.regularization == lambda)
+    }
+}
+
+/// A training set (or test set): inputs and targets.
+#[derive(Clone, Copy, Debug)]
+pub struct Samples<'a> {
+    /// Inputs (u, T).
+    pub inputs: &'a [Input],
+    /// Targets, one per input.
+    pub targets: &'a [f64],
+}
+
+fn rms_of(sum_sq: f64, n: usize) -> f64 {
+    (sum_sq / n.max(1) as f64).sqrt()
+}
+
+/// The scores of one (spread, λ) pair for each goal.
+struct PairScores {
+    cells: Vec<TuneCell>,
+}
+
+/// Train and score one (spread, λ) pair for every goal.
+#[allow(clippy::too_many_arguments)]
+fn score_pair(
+    p: &CheckedParams,
+    goals: &[f64],
+    folds_data: &[(Vec<Input>, Vec<f64>, Vec<usize>)],
+    modelling: Samples<'_>,
+    verification: Option<Samples<'_>>,
+    progress: &mut dyn FnMut(),
+    cancel: &CancelToken,
+) -> Result<PairScores, TuneError> {
+    let k = folds_data.len();
+    let mut sse = vec![0.0; goals.len()];
+    let mut fold_rms = vec![Vec::with_capacity(k); goals.len()];
+    for (x, y, held) in folds_data {
+        let models = p.fit_goals(goals, x, y, |_| {}, cancel)?;
+        for (g, m) in models.iter().enumerate() {
+            let s: f64 = held
+                .iter()
+                .map(|&i| (modelling.targets[i] - m.predict_input(modelling.inputs[i])).powi(2))
+                .sum();
+            sse[g] += s;
+            fold_rms[g].push(rms_of(s, held.len()));
+        }
+        progress();
+    }
+    let full = p.fit_goals(goals, modelling.inputs, modelling.targets, |_| {}, cancel)?;
+    progress();
+    let q = modelling.inputs.len();
+    let cells = full
+        .iter()
+        .enumerate()
+        .map(|(g, m)| {
+            let verification_rms = verification.map(|v| {
+                let s: f64 = v
+                    .inputs
+                    .iter()
+                    .zip(v.targets)
+                    .map(|(p, t)| (t - m.predict_input(*p)).powi(2))
+                    .sum();
+                rms_of(s, v.inputs.len())
+            });
+            TuneCell {
+                spread: p.spread(),
+                goal: goals[g],
+                regularization: p.regularization(),
+                cv_rms: rms_of(sse[g], q),
+                cv_se: standard_error(&fold_rms[g]),
+                neurons: m.neurons(),
+                train_mse: m.training().train_mse,
+                weight_norm: m.weights().iter().map(|w| w * w).sum::<f64>().sqrt(),
+                verification_rms,
+            }
+        })
+        .collect();
+    Ok(PairScores { cells })
+}
+
+/// `sd(x)/√n` with the `n − 1` denominator (0 for fewer than two values).
+fn standard_error(x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    (var / n as f64).sqrt()
+}
+
+/// Search the grid (see the module docs). `progress` counts trainings done of the
+/// total known so far (widening adds to it); `cancel` is checked between and inside
+/// trainings.
+pub fn tune(
+    params: &TuneParams,
+    modelling: Samples<'_>,
+    verification: Option<Samples<'_>>,
+    progress: &mut dyn FnMut(Progress),
+    cancel: &CancelToken,
+) -> Result<TuneResult, TuneError> {
+    let q = modelling.inputs.len();
+    let k = params.folds.unwrap_or(DEFAULT_FOLDS);
+    if k < 2 || k > q {
+        return Err(TuneError::Folds {
+            folds: k,
+            samples: q,
+        });
+    }
+    let axis = |given: &Option<Vec<f64>>, default: &dyn Fn() -> Vec<f64>, goals: bool| {
+        match given {
+            Some(v) => grid::Axis::given(v.clone()),
+            None if goals => grid::Axis::default_goals(default()),
+            None => grid::Axis::default(default()),
+        }
+    };
+    let mut spreads = axis(
+        &params.spreads,
+        &|| default_spreads(modelling.inputs, params.inputs),
+        false,
+    );
+    let mut goals = axis(&params.goals, &|| default_goals(modelling.targets), true);
+    let mut lambdas = axis(&params.regularizations, &default_regularizations, false);
+    if spreads.values.is_empty() || goals.values.is_empty() || lambdas.values.is_empty() {
+        return Err(TuneError::Grid(
+            "no spreads, goals or regularizations to try".into(),
+        ));
+    }
+    let fold_of = folds::assign(params.grouping, modelling.inputs, k).ok_or(TuneError::Groups {
+        folds: k,
+        grouping: params.grouping.as_str(),
+    })?;
+    let folds_data: Vec<(Vec<Input>, Vec<f64>, Vec<usize>)> = (0..k)
+        .map(|f| {
+            let (mut x, mut y, mut held) = (Vec::new(), Vec::new(), Vec::new());
+            for (i, (p, &t)) in modelling.inputs.iter().zip(modelling.targets).enumerate() {
+                if fold_of[i] == f {
+                    held.push(i);
+                } else {
+                    x.push(*p);
+                    y.push(t);
+                }
+            }
+            (x, y, held)
+        })
+        .collect();
+    if folds_data.iter().any(|(x, _, held)| x.is_empty() || held.is_empty()) {
+        return Err(TuneError::Folds {
+            folds: k,
+            samples: q,
+        });
+    }
+    let base = {
+        let p = RbfParams::new().inputs(params.inputs);
+        match params.max_neurons {
+            Some(n) => p.max_neurons(n),
+            None => p,
+        }
+    };
+    // Scores by (spread, λ), for the current goal grid.
+    let mut scored: Vec<((f64, f64), PairScores)> = Vec::new();
+    let mut done = 0u64;
+    loop {
+        let goal_values: Vec<f64> = goals.values.iter().rev().copied().collect();
+        let pairs: Vec<(f64, f64)> = spreads
+            .values
+            .iter()
+            .flat_map(|&s| lambdas.values.iter().map(move |&l| (s, l)))
+            .filter(|key| !scored.iter().any(|(k2, _)| k2 == key))
+            .collect();
+        let total = done + (pairs.len() * (k + 1)) as u64;
+        for (s, l) in pairs {
+            let p = base
+                .spread(s)
+                .regularization(l)
+                .check()
+                .map_err(|e| TuneError::Grid(e.to_string()))?;
+            let scores = score_pair(
+                &p,
+                &goal_values,
+                &folds_data,
+                modelling,
+                verification,
+                &mut || {
+                    done += 1;
+                    progress(Progress {
+                        done,
+                        total: Some(total),
+                    });
+                },
+                cancel,
+            )?;
+            scored.push(((s, l), scores));
+        }
+        let cells = ordered_cells(&scored);
+        let min = choose::min_cv(&cells);
+        let best = cells[min];
+        let mut widened = spreads.widen_at(best.spread) | lambdas.widen_at(best.regularization);
+        if goals.widen_at(best.goal) {
+            // Every pair is scored again for the new goals.
+            scored.clear();
+            widened = true;
+        }
+        if !widened {
+            let (chosen, f32_safe) = choose::one_standard_error(&cells, base, modelling, cancel)?;
+            return Ok(TuneResult {
+                folds: k,
+                grouping: params.grouping,
+                widening: Widening {
+                    spread: spreads.edge(best.spread),
+                    goal: goals.edge(best.goal),
+                    regularization: lambdas.edge(best.regularization),
+                },
+                spreads: spreads.values,
+                goals: goal_values,
+                regularizations: lambdas.values,
+                best: chosen,
+                min_cv: min,
+                f32_safe,
+                cells,
+            });
+        }
+    }
+}
+
+/// All scored cells ordered by spread, then λ, then goal descending.
+fn ordered_cells(scored: &[((f64, f64), PairScores)]) -> Vec<TuneCell> {
+    let mut cells: Vec<TuneCell> = scored.iter().flat_map(|(_, s)| s.cells.clone()).collect();
+    cells.sort_by(|a, b| {
+        a.spread
+            .total_cmp(&b.spread)
+            .then(a.regularization.total_cmp(&b.regularization))
+            .then(b.goal.total_cmp(&a.goal))
+    });
+    cells
+}

@@ -1,0 +1,206 @@
+use super::*;
+
+fn data() -> (Vec<Input>, Vec<f64>) {
+    let inputs: Vec<Input> = (0..60)
+        .map(|i| Input::new(-1.0 + (i % 12) as f64 / 5.5, -20.0 + 10.0 * (i / 12) as f64))
+        .collect();
+    // A smooth surface plus a deterministic ±0.05 "noise" pattern.
+    let t = inputs
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            5.0 * (1.3 * p.voltage_v).sin()
+                + 0.02 * p.temperature_c
+                + if i % 2 == 0 { 0.05 } else { -0.05 }
+        })
+        .collect();
+    (inputs, t)
+}
+
+fn run(params: &TuneParams, x: &[Input], t: &[f64]) -> TuneResult {
+    tune(
+        params,
+        Samples {
+            inputs: x,
+            targets: t,
+        },
+        None,
+        &mut |_| {},
+        &CancelToken::new(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_chosen_cell_is_the_simplest_within_one_standard_error_of_the_best() {
+    let (x, t) = data();
+    let r = run(&TuneParams::default(), &x, &t);
+    let min = r
+        .cells
+        .iter()
+        .map(|c| c.cv_rms)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(r.cells[r.min_cv].cv_rms, min);
+    // Held-out error can't beat the noise floor by much, nor be worse than the spread of t.
+    assert!(min > 0.02 && min < 1.0, "{min}");
+    let limit = min + r.cells[r.min_cv].cv_se;
+    let chosen = r.best_cell();
+    assert!(chosen.cv_rms <= limit);
+    assert!(r.f32_safe);
+    // No cell within one standard error has fewer neurons, or as many and a smaller
+    // weight norm, and is float32-safe (the rule's first key decides here).
+    for c in r.cells.iter().filter(|c| c.cv_rms <= limit) {
+        assert!(
+            c.neurons > chosen.neurons
+                || (c.neurons == chosen.neurons && c.weight_norm >= chosen.weight_norm)
+                || {
+                    let m = c
+                        .params(RbfParams::new())
+                        .check()
+                        .unwrap()
+                        .fit(&x, &t, |_| {}, &CancelToken::new())
+                        .unwrap();
+                    crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID) > F32_SAFE_DPS
+                },
+            "{c:?} is simpler than the chosen {chosen:?}"
+        );
+    }
+}
+
+#[test]
+fn a_cell_scores_exactly_the_folds_it_describes() {
+    let (x, t) = data();
+    let params = TuneParams {
+        spreads: Some(vec![0.7]),
+        goals: Some(vec![1e-2]),
+        regularizations: Some(vec![0.0]),
+        folds: Some(3),
+        ..TuneParams::default()
+    };
+    let r = tune(
+        &params,
+        Samples {
+            inputs: &x,
+            targets: &t,
+        },
+        Some(Samples {
+            inputs: &x,
+            targets: &t,
+        }),
+        &mut |_| {},
+        &CancelToken::new(),
+    )
+    .unwrap();
+    assert_eq!(r.widening, Widening::default());
+    let fit = RbfParams::new().spread(0.7).goal(1e-2).check().unwrap();
+    let mut sse = 0.0;
+    let mut fold_rms = Vec::new();
+    for f in 0..3 {
+        let keep: Vec<usize> = (0..x.len()).filter(|i| i % 3 != f).collect();
+        let xs: Vec<Input> = keep.iter().map(|&i| x[i]).collect();
+        let ts: Vec<f64> = keep.iter().map(|&i| t[i]).collect();
+        let m = fit.fit(&xs, &ts, |_| {}, &CancelToken::new()).unwrap();
+        let s = (f..x.len())
+            .step_by(3)
+            .map(|i| (t[i] - m.predict_input(x[i])).powi(2))
+            .sum::<f64>();
+        sse += s;
+        fold_rms.push((s / 20.0).sqrt());
+    }
+    let cell = r.best_cell();
+    approx::assert_relative_eq!(
+        cell.cv_rms,
+        (sse / x.len() as f64).sqrt(),
+        max_relative = 1e-12
+    );
+    let mean = fold_rms.iter().sum::<f64>() / 3.0;
+    let sd = (fold_rms.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    approx::assert_relative_eq!(cell.cv_se, sd / 3f64.sqrt(), max_relative = 1e-9);
+    let whole = fit.fit(&x, &t, |_| {}, &CancelToken::new()).unwrap();
+    assert_eq!(cell.neurons, whole.neurons());
+    approx::assert_relative_eq!(
+        cell.verification_rms.unwrap(),
+        whole.training().train_mse.sqrt(),
+        max_relative = 1e-9
+    );
+}
+
+#[test]
+fn a_grid_widens_at_the_edge_holding_the_best_up_to_its_limit() {
+    let mut a = grid::Axis::default(vec![1.0, 2.0, 4.0]);
+    // Best inside: nothing to do.
+    assert!(!a.widen_at(2.0));
+    assert_eq!(a.edge(2.0), Edge::Inside);
+    // Best at the top: two more points of the grid's own ratio.
+    assert!(a.widen_at(4.0));
+    assert_eq!(a.values, vec![1.0, 2.0, 4.0, 8.0, 16.0]);
+    assert_eq!(a.edge(8.0), Edge::Widened { steps: 2 });
+    // Up to the limit, ten times the default top, and no further.
+    assert!(a.widen_at(16.0));
+    assert_eq!(a.values.last(), Some(&40.0));
+    assert!(!a.widen_at(40.0));
+    assert_eq!(a.edge(40.0), Edge::AtLimit { steps: 4 });
+    // A given grid never widens.
+    let mut g = grid::Axis::given(vec![4.0, 1.0]);
+    assert!(!g.widen_at(4.0));
+    assert_eq!(g.edge(4.0), Edge::Given);
+}
+
+#[test]
+fn the_search_ends_with_the_best_inside_every_default_grid_or_at_its_limit() {
+    let (x, t) = data();
+    let r = run(&TuneParams::default(), &x, &t);
+    let best = r.cells[r.min_cv];
+    let default_spreads = default_spreads(&x, InputMode::Scaled);
+    for (edge, values, v, default_len) in [
+        (r.widening.spread, &r.spreads, best.spread, default_spreads.len()),
+        (
+            r.widening.regularization,
+            &r.regularizations,
+            best.regularization,
+            default_regularizations().len(),
+        ),
+    ] {
+        let at_end = v == values[0] || v == values[values.len() - 1];
+        match edge {
+            Edge::Inside => assert!(!at_end && values.len() == default_len),
+            Edge::Widened { steps } => {
+                assert!(!at_end && values.len() == default_len + steps)
+            }
+            Edge::AtLimit { .. } => assert!(at_end),
+            Edge::Given => panic!("a default grid is not given"),
+        }
+    }
+}
+
+#[test]
+fn rejects_impossible_fold_counts() {
+    let (x, t) = data();
+    let s = Samples {
+        inputs: &x[..4],
+        targets: &t[..4],
+    };
+    let params = TuneParams {
+        folds: Some(5),
+        ..TuneParams::default()
+    };
+    let err = tune(&params, s, None, &mut |_| {}, &CancelToken::new()).unwrap_err();
+    assert_eq!(
+        err,
+        TuneError::Folds {
+            folds: 5,
+            samples: 4
+        }
+    );
+}
+
+#[test]
+fn temperature_folds_hold_out_whole_temperatures() {
+    let (x, _) = data();
+    let f = folds::assign(FoldGrouping::Temperature, &x, 5).unwrap();
+    for (p, &fold) in x.iter().zip(&f) {
+        // Temperatures −20, −10, …, 20 °C are levels 0…4.
+        assert_eq!(fold, ((p.temperature_c + 20.0) / 10.0).round() as usize);
+    }
+    assert!(folds::assign(FoldGrouping::Temperature, &x, 6).is_none());
+}

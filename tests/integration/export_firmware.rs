@@ -1,0 +1,197 @@
+//! The single-precision C export and the lookup-table export, compiled with the system
+//! C compiler as float-only code, against the Rust model on a grid.
+
+use crate::model_support;
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::Command;
+
+use fogcal::fsio::Overwrite;
+use fogcal::model_file::export_c::{Precision, SOURCE_NAME, c_source_with, write_c_with};
+use fogcal::model_file::export_lut::{CSV_NAME, LutParams, lut, write_lut};
+use fogcal::model_file::{CalibrationModel, F32Model, InputMode, Target};
+
+fn c_compiler() -> Option<&'static str> {
+    let found = Command::new("cc").arg("--version").output();
+    if found.is_ok_and(|o| o.status.success()) {
+        Some("cc")
+    } else {
+        eprintln!("skipping the firmware export check: no C compiler `cc` on this machine");
+        None
+    }
+}
+
+/// A grid over the modelling range widened by 10 % on each side, as floats.
+fn grid(model: &CalibrationModel) -> Vec<(f32, f32)> {
+    let [u, t] = &model.inputs().variables;
+    let at = |lo: f64, hi: f64, i: u32, n: u32| {
+        let w = hi - lo;
+        (lo - 0.1 * w + 1.2 * w * f64::from(i) / f64::from(n)) as f32
+    };
+    let mut out = Vec::new();
+    for i in 0..=40 {
+        for k in 0..=12 {
+            out.push((at(u.min, u.max, i, 40), at(t.min, t.max, k, 12)));
+        }
+    }
+    out
+}
+
+/// A float-only driver printing Δω̂, ω̂ and the range flag at each grid point.
+fn driver(points: &[(f32, f32)]) -> String {
+    let mut s = String::from(
+        "#include <stdio.h>\n#include \"fogcal_model.h\"\n\nstatic const float grid[][2] = {\n",
+    );
+    for (u, t) in points {
+        writeln!(s, "    {{{u:e}f, {t:e}f}},").unwrap();
+    }
+    // printf promotes floats to double by the C rules; the cast says so explicitly.
+    s.push_str(
+        "};\n\nint main(void)\n{\n    size_t i;\n\
+         \x20   for (i = 0; i < sizeof grid / sizeof grid[0]; ++i) {\n\
+         \x20       const float u = grid[i][0], t = grid[i][1];\n\
+         \x20       printf(\"%.9g %.9g %d\\n\", (double)fogcal_delta_omega_dps(u, t),\n\
+         \x20              (double)fogcal_rate_dps(u, t), fogcal_in_range(u, t));\n    }\n\
+         \x20   return 0;\n}\n",
+    );
+    s
+}
+
+/// Compile the files in `dir` with `driver.c`, float-only warnings as errors, and run.
+fn compile_and_run(cc: &str, points: &[(f32, f32)], dir: &Path) -> Vec<(f64, f64, bool)> {
+    std::fs::write(dir.join("driver.c"), driver(points)).unwrap();
+    let exe = dir.join("driver");
+    let out = Command::new(cc)
+        .current_dir(dir)
+        .args([
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+            "-Wdouble-promotion",
+            "-Wfloat-conversion",
+            "-ffp-contract=off",
+            SOURCE_NAME,
+            "-c",
+            "-o",
+            "model.o",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "the exported float C does not compile cleanly:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = Command::new(cc)
+        .current_dir(dir)
+        .args(["-std=c99", "-O2", "driver.c", "model.o", "-o"])
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(&exe).output().unwrap();
+    assert!(run.status.success());
+    String::from_utf8(run.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let f: Vec<&str> = l.split(' ').collect();
+            (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2] == "1")
+        })
+        .collect()
+}
+
+#[test]
+fn the_float_export_uses_no_double_and_matches_the_single_precision_model() {
+    let Some(cc) = c_compiler() else { return };
+    for (target, mode) in [
+        (Target::Error, InputMode::Scaled),
+        (Target::Rate, InputMode::Scaled),
+    ] {
+        let model = model_support::trained(target, mode);
+        let code = c_source_with(&model, Precision::F32);
+        assert!(!code.source.contains("double") && !code.header.contains("double"));
+        assert!(code.source.contains("expf("));
+        let health = model.health().unwrap();
+        assert!(
+            code.header
+                .contains(&format!("{:.3e} deg/s", health.f32_max_deviation_dps)),
+            "the header states the measured deviation"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        write_c_with(&model, dir.path(), Precision::F32, Overwrite::Refuse).unwrap();
+        let points = grid(&model);
+        let got = compile_and_run(cc, &points, dir.path());
+        let single = F32Model::new(&model);
+        for ((delta, rate, in_range), &(u, t)) in got.iter().zip(&points) {
+            // The same float operations in the same order; only expf may differ by an ulp
+            // per neuron between libms.
+            let want = f64::from(single.rate_dps(u, t));
+            let tol = 1e-5 * want.abs().max(1.0);
+            assert!((rate - want).abs() <= tol, "rate at {u}, {t}: C {rate}, Rust f32 {want}");
+            let exact = model.rate_est_dps(f64::from(u), f64::from(t));
+            if !model.is_extrapolation(f64::from(u), f64::from(t)) {
+                assert!(
+                    (rate - exact).abs() <= health.f32_max_deviation_dps.max(1e-4) * 4.0 + tol,
+                    "float vs double at {u}, {t}: {rate} vs {exact}"
+                );
+                let _ = delta;
+            }
+            assert_eq!(*in_range, !model.is_extrapolation(f64::from(u), f64::from(t)));
+        }
+    }
+}
+
+#[test]
+fn the_lookup_table_stays_within_its_bound_in_c_and_clamps_outside_the_range() {
+    let Some(cc) = c_compiler() else { return };
+    let model = model_support::trained(Target::Error, InputMode::Scaled);
+    let e = 0.005;
+    let table = lut(&model, LutParams::new(e)).unwrap();
+    assert!(table.achieved_error_dps <= e);
+    assert!(table.cols >= 2 && table.rows >= 2);
+    let dir = tempfile::tempdir().unwrap();
+    write_lut(&model, &table, dir.path(), Overwrite::Refuse).unwrap();
+    let csv = std::fs::read_to_string(dir.path().join(CSV_NAME)).unwrap();
+    assert_eq!(csv.lines().count(), 1 + table.cols * table.rows);
+    let header = std::fs::read_to_string(dir.path().join("fogcal_model.h")).unwrap();
+    assert!(header.contains(&format!("#define FOGCAL_LUT_COLS {}", table.cols)));
+    let points = grid(&model);
+    let got = compile_and_run(cc, &points, dir.path());
+    let [uv, tv] = &model.inputs().variables;
+    for ((delta, rate, in_range), &(u, t)) in got.iter().zip(&points) {
+        let (uf, tf) = (f64::from(u), f64::from(t));
+        assert_eq!(*in_range, !model.is_extrapolation(uf, tf), "range at {u}, {t}");
+        // Outside the range the table answers for the nearest point of the range.
+        let (uc, tc) = (uf.clamp(uv.min, uv.max), tf.clamp(tv.min, tv.max));
+        let want = model.delta_omega_est_dps(uc, tc);
+        assert!(
+            (delta - want).abs() <= e + 1e-5,
+            "Δω at {u}, {t}: table {delta}, model {want}"
+        );
+        assert!((delta - f64::from(table.interpolate(u, t))).abs() <= 1e-5 * want.abs().max(1.0));
+        let omega_c = model.omega_c_dps(uf);
+        assert!((rate - (omega_c + delta)).abs() <= 1e-4 * omega_c.abs().max(1.0));
+    }
+}
+
+#[test]
+fn a_bound_that_needs_more_nodes_than_allowed_writes_nothing() {
+    let model = model_support::trained(Target::Error, InputMode::Scaled);
+    let err = lut(
+        &model,
+        LutParams {
+            max_error_dps: 1e-7,
+            max_nodes: 64,
+        },
+    )
+    .unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains("needs more than 64 nodes"), "{msg}");
+    assert!(msg.contains("--max-nodes"), "{msg}");
+}
