@@ -100,6 +100,12 @@ pub struct ModelArgs {
     #[arg(long, value_name = "G|auto", allow_negative_numbers = true,
           default_value_t = ModelSettings::default().goal)]
     pub goal: Setting,
+    /// The ridge parameter λ ≥ 0 of regularised selection (Chen, Chng & Alkadhimi
+    /// 1996), or `auto` to choose it by cross-validation with the other `auto`
+    /// settings. `0` trains exactly as MATLAB's newrb (the paper's method, dependent
+    /// neurons included).
+    #[arg(long, value_name = "λ|auto", default_value_t = ModelSettings::default().regularization)]
+    pub regularization: Setting,
     /// Most neurons to add [default: one per modelling point].
     #[arg(long, value_name = "N")]
     pub max_neurons: Option<usize>,
@@ -132,6 +138,7 @@ impl ModelArgs {
         ModelSettings {
             spread: self.spread,
             goal: self.goal,
+            regularization: self.regularization,
             max_neurons: self.max_neurons,
             inputs: self.inputs.map_or(d.inputs, Into::into),
             target: self.target.map_or(d.target, Into::into),

@@ -222,6 +222,9 @@ pub struct ReportProvenance {
     pub input_files: Vec<InputFile>,
     /// The split, when known.
     pub split: Option<SplitStrategy>,
+    /// The temperature the model learned on (source and column), when known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature: Option<crate::model_file::TemperatureInput>,
     /// fogcal's version.
     pub fogcal_version: String,
 }

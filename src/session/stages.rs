@@ -9,8 +9,9 @@ use crate::calib::{
     DEFAULT_GROUP_TOL_C, Nominal, NominalFit, NominalFitParams, ScaleFactorReport,
     scale_factor_report,
 };
+use crate::import::TempSource;
 use crate::import::TurntableSample;
-use crate::model_file::InputFile;
+use crate::model_file::{InputFile, TemperatureInput, TemperatureKind};
 use crate::points::{CalibrationPoint, PlateauDetector, PlateauParams, no_plateaus};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage, ModelSettings, NominalSource, Sources, fit_and_report};
@@ -426,7 +427,21 @@ impl Session {
             _ => false,
         };
         let split = (!same_file).then(|| self.settings.split.strategy.clone());
-        Sources { input_files, split }
+        let temperature = self.run(RunKind::Modelling).and_then(|r| match &r.content {
+            RunContent::Samples { summary, .. } => Some(TemperatureInput {
+                source: match summary.temperature.source() {
+                    TempSource::Chamber => TemperatureKind::Chamber,
+                    _ => TemperatureKind::Gyro,
+                },
+                column: summary.temperature.column().to_owned(),
+            }),
+            RunContent::Points(_) => None,
+        });
+        Sources {
+            input_files,
+            split,
+            temperature,
+        }
     }
 
     /// The model stage's job, when the cheap stages are fresh and succeeded.

@@ -54,6 +54,7 @@ fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &ModelSettings) -> 
     let sources = Sources {
         input_files: Vec::new(),
         split: Some(SplitStrategy::SeparateRuns),
+        temperature: None,
     };
     let nominal = NominalFitParams::new().fit(m).unwrap().nominal;
     let spec = ModelSettings {
