@@ -6,6 +6,10 @@ set -euo pipefail
 # The workbench's image snapshot tests (tests/integration/gui.rs) render with wgpu on the CPU:
 # EGL and Mesa's software OpenGL driver (llvmpipe), or Mesa's Vulkan driver (lavapipe).
 pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libvulkan1 mesa-vulkan-drivers)
+# The calibration report's print test (tests/integration/report_print.rs) prints the HTML
+# report to PDF with headless Chromium, then counts its pages (pdfinfo) and rasterises
+# page 1 (pdftoppm) to check that it is not blank.
+pkgs+=(chromium poppler-utils)
 if [ ${#pkgs[@]} -eq 0 ]; then exit 0; fi
 missing=()
 for p in "${pkgs[@]}"; do

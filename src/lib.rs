@@ -15,6 +15,8 @@
 //! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
 //! - [`report`]: fit, evaluate and compare (the paper's table), for CLI and workbench;
+//! - [`figure`]: the calibration figures as SVG (and, with the GUI, PNG), shared by
+//!   the printable report and the workbench's plot export;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`model_file`]: the JSON model file (save, validated load, predictions);
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
@@ -22,6 +24,7 @@
 //! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
 
 pub mod calib;
+pub mod figure;
 pub mod fsio;
 pub mod import;
 pub mod location;

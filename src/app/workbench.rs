@@ -51,7 +51,7 @@ pub struct WorkbenchApp {
     pub(crate) plots: PlotRegistry,
     /// The file dialog, while it is open.
     pub(crate) dialog: Option<DialogJob>,
-    /// The Export step: pending confirmation, screenshot in flight, files written.
+    /// The Export step: pending confirmation, plot image size, files written.
     pub(crate) export: ExportState,
 }
 
@@ -248,7 +248,6 @@ impl WorkbenchApp {
         self.poll_data();
         self.poll_dialog();
         self.poll_model();
-        self.poll_export();
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("steps").show(ui, |ui| self.steps_ui(ui));

@@ -8,6 +8,7 @@
 //! [`CalibrationModel`](crate::model_file::CalibrationModel) and a serialisable
 //! [`Report`]; [`render_table`] prints the paper's table.
 
+pub mod html;
 mod pipeline;
 mod spec;
 mod table;

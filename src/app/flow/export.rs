@@ -1,19 +1,16 @@
-//! Writing files: the session (to reopen), a plot as PNG (a crop of the window's own
-//! frame), and the model artefacts. Every write is atomic and never replaces a file
+//! Writing files: the session (to reopen), a plot as PNG and SVG (see
+//! [`plot_image`](super::plot_image)), and the model artefacts. Every write is atomic and never replaces a file
 //! without the user confirming it in a dialog.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::mpsc::{Receiver, channel};
 
-use egui::{ColorImage, Rect};
-
+use super::plot_image::{DEFAULT_PLOT_PX, plot_paths};
 use crate::app::session::RunKind;
 use crate::app::session::file::{FORMAT, RecordedRun, SessionFile, VERSION};
 use crate::app::session::settings::NominalChoice;
 use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
-use crate::fsio::{Overwrite, write_atomic};
+use crate::fsio::Overwrite;
 
 /// One file (or file pair) the Export step writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -28,7 +25,7 @@ pub enum Artifact {
     Report,
     /// The session file.
     Session,
-    /// A plot, by its figure id and title.
+    /// A plot, by its figure id: PNG and SVG.
     Plot(String),
 }
 
@@ -47,7 +44,7 @@ impl Artifact {
             Self::Residuals => vec![dir.join(format!("{base}_residuals.csv"))],
             Self::Report => vec![dir.join(format!("{base}_report.json"))],
             Self::Session => vec![dir.join(format!("{base}_session.json"))],
-            Self::Plot(id) => vec![dir.join(format!("{base}_{id}.png"))],
+            Self::Plot(id) => plot_paths(dir, base, id),
         }
     }
 }
@@ -61,27 +58,24 @@ pub struct Confirm {
     pub existing: Vec<PathBuf>,
 }
 
-/// A screenshot on its way from the renderer, to be cropped to a plot.
-pub struct PendingShot {
-    /// The plot's rectangle, points.
-    pub rect: Rect,
-    /// Where the PNG goes.
-    pub path: PathBuf,
-    /// Whether replacing an existing file was confirmed.
-    pub overwrite: Overwrite,
-    /// The frame, once rendered.
-    pub rx: Receiver<Arc<ColorImage>>,
-}
-
 /// State of the Export step.
-#[derive(Default)]
 pub struct ExportState {
     /// A write waiting for confirmation.
     pub confirm: Option<Confirm>,
-    /// A plot screenshot in flight.
-    pub shot: Option<PendingShot>,
+    /// Size of a plot's PNG, px (width, height); its SVG has the same layout.
+    pub plot_px: [u32; 2],
     /// Files written, newest last (shown in the Export step).
     pub written: Vec<PathBuf>,
+}
+
+impl Default for ExportState {
+    fn default() -> Self {
+        Self {
+            confirm: None,
+            plot_px: DEFAULT_PLOT_PX,
+            written: Vec::new(),
+        }
+    }
 }
 
 impl WorkbenchApp {
@@ -108,10 +102,9 @@ impl WorkbenchApp {
             Artifact::Residuals => self.write_residuals(&paths[0], overwrite),
             Artifact::Report => self.write_report(&paths[0], overwrite),
             Artifact::Session => self.session_file().save(&paths[0], overwrite),
-            Artifact::Plot(id) => self.request_plot_png(id, paths[0].clone(), overwrite),
+            Artifact::Plot(id) => self.write_plot(id, &paths, overwrite),
         };
         match result {
-            Ok(()) if matches!(artifact, Artifact::Plot(_)) => {}
             Ok(()) => self.wrote(paths),
             Err(e) => self.notices.error(Step::Export, format!("{e:#}")),
         }
@@ -179,63 +172,4 @@ impl WorkbenchApp {
             self.start_import(k);
         }
     }
-
-    /// Ask the renderer for the next frame and crop it to the plot `id`.
-    fn request_plot_png(
-        &mut self,
-        id: &str,
-        path: PathBuf,
-        overwrite: Overwrite,
-    ) -> anyhow::Result<()> {
-        let rect = self.plots.rect_of(id).ok_or_else(|| {
-            anyhow::anyhow!("the plot '{id}' is not on screen; show it, then export it")
-        })?;
-        let (tx, rx) = channel();
-        self.ctx.request_screenshot(move |image| {
-            // The app may have gone away before the frame arrived; nothing to do then.
-            let _ = tx.send(image);
-        });
-        self.ctx.request_repaint();
-        self.export.shot = Some(PendingShot {
-            rect,
-            path,
-            overwrite,
-            rx,
-        });
-        Ok(())
-    }
-
-    /// Write a screenshot that arrived.
-    pub(crate) fn poll_export(&mut self) {
-        let Some(shot) = &self.export.shot else {
-            return;
-        };
-        let Ok(image) = shot.rx.try_recv() else {
-            return;
-        };
-        let ppp = self.ctx.pixels_per_point();
-        let crop = image.region(&shot.rect, Some(ppp));
-        let (path, overwrite) = (shot.path.clone(), shot.overwrite);
-        self.export.shot = None;
-        match encode_png(&crop).and_then(|bytes| Ok(write_atomic(&path, &bytes, overwrite)?)) {
-            Ok(()) => self.wrote(vec![path]),
-            Err(e) => self
-                .notices
-                .error(Step::Export, format!("{}: {e:#}", path.display())),
-        }
-    }
-}
-
-/// PNG bytes of an RGBA image.
-pub fn encode_png(image: &ColorImage) -> anyhow::Result<Vec<u8>> {
-    let [w, h] = image.size;
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut writer = enc.write_header()?;
-    let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    writer.write_image_data(&rgba)?;
-    writer.finish()?;
-    Ok(out)
 }

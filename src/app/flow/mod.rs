@@ -6,4 +6,5 @@ pub mod data;
 pub mod dialog;
 pub mod export;
 pub mod model;
+pub mod plot_image;
 pub mod points;

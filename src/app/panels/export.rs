@@ -1,11 +1,13 @@
 //! The Export step: output folder and name, the files to write, the session to save
-//! or reopen; and the dialog that asks before a file is replaced.
+//! or reopen, the plot images and their size; and the dialog that asks before a file
+//! is replaced.
 
 use egui::{RichText, Ui};
 
 use crate::app::command::Command;
 use crate::app::flow::dialog::Purpose;
 use crate::app::flow::export::Artifact;
+use crate::app::flow::plot_image::{EXPORTABLE_PLOTS, PLOT_PX_RANGE};
 use crate::app::theme::Palette;
 use crate::app::workbench::{EXPORT, SAVE_SESSION, WorkbenchApp};
 
@@ -113,8 +115,41 @@ impl WorkbenchApp {
             ui.data_mut(|d| d.insert_temp(key, text));
         });
         ui.separator();
+        self.plot_export_ui(ui);
+    }
+
+    /// The plot images: their size, and one button per figure that has data.
+    fn plot_export_ui(&mut self, ui: &mut Ui) {
         ui.label(RichText::new("Plots").strong());
-        ui.label("Every plot has a PNG button above it: the image is the plot as shown, saved in the folder above.");
+        ui.horizontal(|ui| {
+            ui.label("PNG");
+            let [w, h] = &mut self.export.plot_px;
+            for (name, v) in [("width", w), ("height", h)] {
+                let label = ui.label(name);
+                ui.add(egui::DragValue::new(v).range(PLOT_PX_RANGE).suffix(" px"))
+                    .labelled_by(label.id)
+                    .on_hover_text(format!("{name} of the PNG image, pixels"));
+            }
+        });
+        ui.label(
+            RichText::new(
+                "Each plot is written as PNG (drawn off-screen at this size) and SVG, as <name>_<plot>.png and .svg; the PNG/SVG button above every plot does the same.",
+            )
+            .color(Palette::of(ui.ctx()).weak),
+        );
+        ui.horizontal_wrapped(|ui| {
+            for (id, label) in EXPORTABLE_PLOTS {
+                let enabled = self.plot_chart_available(id);
+                if ui
+                    .add_enabled(enabled, egui::Button::new(label))
+                    .on_hover_text(format!("Write {id} as PNG and SVG"))
+                    .on_disabled_hover_text("Nothing to draw yet")
+                    .clicked()
+                {
+                    self.push(Command::Export(Artifact::Plot(id.to_owned())));
+                }
+            }
+        });
     }
 
     /// Central view of the Export step: what each file holds and what was written.

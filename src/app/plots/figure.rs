@@ -1,7 +1,7 @@
 //! One figure: a title, a "Reset view" button and an egui_plot with labelled axes
 //! (units in every label), a legend, and a hover readout that names both axes.
 //! Every plot of the workbench goes through [`Figure::show`], which also records
-//! the plot's rectangle for "Export current plot as PNG".
+//! the plot's rectangle; its PNG/SVG button asks for the plot's image files.
 
 use egui::{Rect, RichText, Ui};
 use egui_plot::{AxisHints, Corner, HoverPosition, Legend, Plot, PlotUi};
@@ -15,7 +15,7 @@ pub struct PlotRegistry {
     current: Option<String>,
     /// Plots whose view should be reset on the next frame.
     pub reset: Vec<String>,
-    /// Plots the user asked to save as PNG this frame.
+    /// Plots the user asked to save as PNG and SVG this frame.
     png: Vec<String>,
 }
 
@@ -43,7 +43,7 @@ impl PlotRegistry {
             .map(|(_, _, r)| *r)
     }
 
-    /// Take the plots whose "PNG" button was clicked.
+    /// Take the plots whose "PNG/SVG" button was clicked.
     pub fn take_png_requests(&mut self) -> Vec<String> {
         std::mem::take(&mut self.png)
     }
@@ -112,7 +112,6 @@ impl Figure<'_> {
             }
             response.inner
         });
-        // The whole figure, title and axes included, is what a PNG of it shows.
         registry.shown.push((
             self.id.to_owned(),
             self.title.to_owned(),
@@ -121,14 +120,14 @@ impl Figure<'_> {
         inner.inner
     }
 
-    /// Title, "PNG" and "Reset view".
+    /// Title, "PNG/SVG" and "Reset view".
     fn header_ui(&self, ui: &mut Ui, registry: &mut PlotRegistry) {
         ui.horizontal(|ui| {
             ui.label(RichText::new(self.title).strong());
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if ui
-                    .small_button("PNG")
-                    .on_hover_text("Save this plot as a PNG image (in the Export step's folder)")
+                    .small_button("PNG/SVG")
+                    .on_hover_text("Save this plot as PNG and SVG, drawn at the Export step's image size, in its folder")
                     .clicked()
                 {
                     registry.png.push(self.id.to_owned());
