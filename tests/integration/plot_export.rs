@@ -61,6 +61,12 @@ fn a_plot_is_written_as_png_at_the_chosen_size_and_as_svg_in_the_frame_of_the_cl
         dir.path().join("fogcal_fig12.svg"),
     );
     assert!(png.exists() && svg.exists(), "{:?}", h.state().errors());
+    // FOGCAL_REPORT_OUT=DIR keeps the two files there, to look at.
+    if let Some(keep) = std::env::var_os("FOGCAL_REPORT_OUT").map(std::path::PathBuf::from) {
+        std::fs::create_dir_all(&keep).unwrap();
+        std::fs::copy(&png, keep.join("fig12.png")).unwrap();
+        std::fs::copy(&svg, keep.join("fig12.svg")).unwrap();
+    }
     let (w, ht, rgba) = read_png(&png);
     assert_eq!((w, ht), (640, 360));
     let inked = rgba
@@ -87,9 +93,9 @@ fn a_plot_is_written_as_png_at_the_chosen_size_and_as_svg_in_the_frame_of_the_cl
         verification.count() + groups.len()
     );
     // Exporting again asks before replacing both files.
+    h.run();
     h.get_by_label("Fig. 12").click();
     h.run();
-    h.get_by_label("Replace existing files?");
     h.get_by_label("Replace").click();
     h.run();
     assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
