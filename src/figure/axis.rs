@@ -99,7 +99,7 @@ impl Axis {
                 if at >= lo - 1e-9 && at <= hi + 1e-9 {
                     let v = m * 10f64.powf(d);
                     let decimals = (-d).max(0.0) as usize;
-                    let label = if v >= 1e5 || v < 1e-4 {
+                    let label = if !(1e-4..1e5).contains(&v) {
                         format!("{v:.0e}")
                     } else {
                         format_tick(v, decimals)

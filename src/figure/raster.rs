@@ -176,7 +176,7 @@ fn draw(pixmap: &mut Pixmap, s: &Shape, t: Transform, fonts: &[FontRef<'_>]) {
             bold,
             vertical,
         } => {
-            let Some(path) = text_path(text, *size as f32, fonts, *bold) else {
+            let Some(path) = text_path(text, *size as f32, fonts) else {
                 return;
             };
             let w = path.1;
@@ -224,12 +224,7 @@ fn polygon(points: &[[f64; 2]]) -> Option<tiny_skia::Path> {
 
 /// The outline of `text` at font size `size` px with its baseline at y = 0, starting
 /// at x = 0, and its advance width.
-fn text_path(
-    text: &str,
-    size: f32,
-    fonts: &[FontRef<'_>],
-    _bold: bool,
-) -> Option<(tiny_skia::Path, f32)> {
+fn text_path(text: &str, size: f32, fonts: &[FontRef<'_>]) -> Option<(tiny_skia::Path, f32)> {
     let mut pb = PathBuilder::new();
     let mut x = 0.0f32;
     let mut prev: Option<(usize, GlyphId)> = None;

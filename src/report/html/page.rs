@@ -72,14 +72,14 @@ pub fn document(i: &ReportInputs<'_>, d: &Derived, verdict: Option<&Verdict>) ->
         STYLE.replace("__FOOTER__", &css_string(&footer))
     );
     identification(&mut o, i, &id);
-    verdict_section(&mut o, i, verdict);
+    verdict_section(&mut o, verdict);
     summary(&mut o, i);
     sections::inputs(&mut o, i);
     sections::data_summary(&mut o, i);
     sections::nominal(&mut o, i);
     sections::scale_factor(&mut o, d);
     sections::results(&mut o, i, d);
-    sections::comparison(&mut o, i, d);
+    sections::comparison(&mut o, i);
     model::model(&mut o, i);
     sections::figures(&mut o, i, d);
     signatures(&mut o, i);
@@ -115,7 +115,7 @@ fn identification(o: &mut String, i: &ReportInputs<'_>, id: &str) {
     }
 }
 
-fn verdict_section(o: &mut String, i: &ReportInputs<'_>, verdict: Option<&Verdict>) {
+fn verdict_section(o: &mut String, verdict: Option<&Verdict>) {
     let Some(v) = verdict else {
         o.push_str("<div class=\"verdict\"><span class=\"word\">No verdict</span> — no acceptance limits were set, so this report states results only.</div>");
         return;
@@ -152,7 +152,6 @@ fn verdict_section(o: &mut String, i: &ReportInputs<'_>, verdict: Option<&Verdic
         "</tbody></table><p class=\"note\"><b>Decision rule.</b> {}</p></div>",
         esc(DECISION_RULE)
     );
-    let _ = i;
 }
 
 fn summary(o: &mut String, i: &ReportInputs<'_>) {

@@ -251,7 +251,7 @@ pub fn results(o: &mut String, i: &ReportInputs<'_>, d: &Derived) {
 }
 
 /// The models compared on the same split, and their verification residuals.
-pub fn comparison(o: &mut String, i: &ReportInputs<'_>, d: &Derived) {
+pub fn comparison(o: &mut String, i: &ReportInputs<'_>) {
     let rows = &i.report.comparison;
     if rows.len() < 2 && i.other.is_none() && i.baseline.is_none() {
         return;
@@ -334,7 +334,6 @@ pub fn comparison(o: &mut String, i: &ReportInputs<'_>, d: &Derived) {
             res(&|p| n.omega_c_dps(p.voltage_v) + poly.predict(p.voltage_v, p.temperature_c)),
         );
     }
-    let _ = d;
     let chart = Chart {
         id: "comparison".into(),
         title: "Residual after compensation of each model, verification set".into(),
