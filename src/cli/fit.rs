@@ -14,7 +14,7 @@ use anyhow::bail;
 use fogcal::fsio::Overwrite;
 use fogcal::progress::CancelToken;
 use fogcal::report::{FitStage, render_table};
-use fogcal::session::artefacts::{check_outputs, write_report_json};
+use fogcal::session::artefacts::{check_outputs, write_report_html, write_report_json};
 use fogcal::session::batch::compute_job;
 use fogcal::session::{RunContent, RunKind};
 
@@ -31,7 +31,11 @@ pub struct FitArgs {
     /// Where to write the JSON report.
     #[arg(long, value_name = "report.json")]
     pub report: Option<PathBuf>,
-    /// Replace existing --out and --report files.
+    /// Where to write the printable calibration report (one self-contained HTML
+    /// file: print it from a browser to A4 or Letter).
+    #[arg(long, value_name = "report.html")]
+    pub html: Option<PathBuf>,
+    /// Replace existing --out, --report and --html files.
     #[arg(long)]
     pub force: bool,
 }
@@ -56,6 +60,7 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     let overwrite = Overwrite::from_force(args.force);
     let mut outputs = vec![args.out.clone()];
     outputs.extend(args.report.clone());
+    outputs.extend(args.html.clone());
     if args.report.as_ref() == Some(&args.out) {
         bail!("--report and --out name the same file");
     }
@@ -81,6 +86,17 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     println!("wrote {}", args.out.display());
     if let Some(path) = &args.report {
         write_report_json(path, &outcome.report, overwrite)?;
+        println!("wrote {}", path.display());
+    }
+    if let (Some(path), Some(sets)) = (&args.html, session.sets()) {
+        write_report_html(
+            path,
+            &job.report_meta(),
+            &outcome,
+            &sets.modelling(),
+            &sets.verification(),
+            overwrite,
+        )?;
         println!("wrote {}", path.display());
     }
     Ok(())

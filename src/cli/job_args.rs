@@ -178,6 +178,10 @@ pub struct RecordArgs {
     /// deg/s.
     #[arg(long, value_name = "DPS")]
     pub accept_max_dps: Option<f64>,
+    /// Acceptance limit: smallest reduction of the verification RMS by the
+    /// compensation, %.
+    #[arg(long, value_name = "PCT")]
+    pub accept_min_reduction_pct: Option<f64>,
 }
 
 /// Everything that describes one calibration job on the command line.
@@ -222,6 +226,7 @@ impl JobArgs {
             acceptance: AcceptanceLimits {
                 verification_rms_dps: r.accept_rms_dps,
                 verification_max_abs_dps: r.accept_max_dps,
+                verification_min_rms_reduction_pct: r.accept_min_reduction_pct,
             },
             ..JobFile::new(modelling, verification, self.settings())
         }

@@ -279,6 +279,9 @@ pub fn fit_and_report(
             min_norm: tr.min_norm,
             spread_source: spec.spread.source().into(),
             goal_source: spec.goal.source().into(),
+            regularization: tr.regularization,
+            regularization_source: spec.regularization.source().into(),
+            health: main.model.health().copied(),
         },
         nominal: NominalSummary {
             k0_v_per_dps: nominal.k0_v_per_dps,

@@ -37,6 +37,32 @@ pub fn render_table(r: &Report) -> String {
         m.neurons,
         m.train_mse
     );
+    let _ = writeln!(
+        o,
+        "Regularisation λ = {:e} ({}); stop: {}",
+        m.regularization,
+        m.regularization_source,
+        m.stop.describe()
+    );
+    if let Some(h) = &m.health {
+        let _ = writeln!(
+            o,
+            "Numerical health: sum |w| {:.3e}, max |w| {:.3e} deg/s, condition {:.3e}, \
+             float32 deviation {:.3e} deg/s over the modelling range ({})",
+            h.weight_abs_sum,
+            h.weight_abs_max,
+            h.condition,
+            h.f32_max_deviation_dps,
+            if h.is_f32_safe() {
+                "float32-safe"
+            } else {
+                "NOT float32-safe"
+            }
+        );
+        if let Some(w) = h.warning() {
+            let _ = writeln!(o, "warning: {w}");
+        }
+    }
     let _ = writeln!(o);
     let _ = writeln!(
         o,

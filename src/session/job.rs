@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use super::inputs::{RunInputs, RunKind};
 use super::settings::Settings;
 use crate::fsio::{Overwrite, WriteError, write_atomic};
+pub use crate::report::html::{AcceptanceLimits, GyroInfo, LabInfo};
 
 /// The `format` field of a job file.
 pub const FORMAT: &str = "fogcal-job";
@@ -41,39 +42,6 @@ pub const FORMAT: &str = "fogcal-job";
 pub const VERSION: u32 = 1;
 /// Largest job file read, bytes (a job is a few kB; this guards against opening a log).
 pub const MAX_BYTES: u64 = 1 << 20;
-
-/// The gyro under calibration, for the report.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GyroInfo {
-    /// Serial number.
-    pub serial: String,
-    /// Gyro type (model designation).
-    #[serde(rename = "type")]
-    pub kind: String,
-    /// Free text.
-    pub notes: String,
-}
-
-/// Who calibrated it, where.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct LabInfo {
-    /// The operator's name.
-    pub operator: String,
-    /// The laboratory.
-    pub lab: String,
-}
-
-/// Limits a calibration must meet to pass (all optional; none set: no verdict).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct AcceptanceLimits {
-    /// Largest verification RMS after compensation, deg/s.
-    pub verification_rms_dps: Option<f64>,
-    /// Largest |error| on the verification set after compensation, deg/s.
-    pub verification_max_abs_dps: Option<f64>,
-}
 
 /// What a job writes, into `dir`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,6 +51,8 @@ pub struct Outputs {
     pub dir: PathBuf,
     /// Write the C99 source (`fogcal_model.h`, `fogcal_model.c`).
     pub c_source: bool,
+    /// Write the printable calibration report (`report.html`).
+    pub html: bool,
 }
 
 impl Default for Outputs {
@@ -90,6 +60,7 @@ impl Default for Outputs {
         Self {
             dir: PathBuf::from("out"),
             c_source: true,
+            html: true,
         }
     }
 }
@@ -192,6 +163,17 @@ pub struct Job {
     pub path: PathBuf,
     /// The content, with resolved paths.
     pub file: JobFile,
+}
+
+impl JobFile {
+    /// The report's identification and limits.
+    pub fn report_meta(&self) -> crate::report::html::ReportMeta {
+        crate::report::html::ReportMeta {
+            gyro: self.gyro.clone(),
+            lab: self.lab.clone(),
+            limits: self.acceptance,
+        }
+    }
 }
 
 impl Job {

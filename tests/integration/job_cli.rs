@@ -78,6 +78,7 @@ fn a_job_written_by_job_new_runs_and_gives_the_same_model_as_fit() {
         "residuals.csv",
         "fogcal_model.h",
         "fogcal_model.c",
+        "report.html",
     ] {
         assert!(out.join(name).exists(), "{name} not written");
     }
@@ -104,6 +105,11 @@ fn a_job_written_by_job_new_runs_and_gives_the_same_model_as_fit() {
         strip(out.join("report.json")),
         strip(dir.path().join("fit_report.json")),
         "run and fit write the same report keys and figures"
+    );
+    let html = fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("SN 0042") && html.contains("A. Tester"),
+        "the job's record is in the report"
     );
     let summary = fs::read_to_string(dir.path().join("summary.csv")).unwrap();
     let mut lines = summary.lines();
