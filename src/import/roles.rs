@@ -152,7 +152,13 @@ fn name_score(role: Role, h: &Header) -> u32 {
 fn ruled_out(role: Role, h: &Header) -> bool {
     let has = |set: &[&str]| h.words.iter().any(|x| set.contains(&x.as_str()));
     match role {
-        Role::Voltage => has(COMMAND_WORDS) || has(SUPPLY_WORDS),
+        // `T_gyro`, `temp_sensor`: a temperature, not the gyro's output.
+        Role::Voltage => {
+            has(COMMAND_WORDS)
+                || has(SUPPLY_WORDS)
+                || has(TEMP_WORDS)
+                || (h.words.len() > 1 && h.words[0] == "t")
+        }
         Role::Rate | Role::Temp | Role::ThermoTemp => has(COMMAND_WORDS),
         Role::Time | Role::ThermoTime | Role::Command => false,
     }

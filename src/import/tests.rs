@@ -192,10 +192,14 @@ fn joins_the_thermostat_by_time_when_the_log_has_no_temperature() {
 #[test]
 fn rejects_a_thermostat_log_that_ends_before_the_turntable_log() {
     let th = read_thermostat_from(
-        &LogSource::bytes("chamber.csv", &b"time,T\n0,20\n10,20\n"[..]),
+        &LogSource::bytes(
+            "chamber.csv",
+            &b"time,T\n0,20\n1,20\n2,20\n3,20\n4,20\n5,20\n6,20\n7,20\n8,20\n9,20\n10,20\n"[..],
+        ),
         &ImportSettings::default(),
     )
     .unwrap();
+    // One sample interval (1 s) past the end is still covered: 11 s is, 12 s is not.
     let err = read(
         "time,rate,u\n5,0,0\n11,0,0\n12,0,0\n",
         &TurntableMapping::default(),
@@ -205,7 +209,7 @@ fn rejects_a_thermostat_log_that_ends_before_the_turntable_log() {
     assert_eq!(
         err.to_string(),
         "thermostat log chamber.csv covers 0…10 s but turntable log table.csv spans 5…12 s \
-         (first sample outside at table.csv:3, column 'time'); expected the thermostat log \
+         (first sample outside at table.csv:4, column 'time'); expected the thermostat log \
          to cover the whole turntable log"
     );
 }

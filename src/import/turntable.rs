@@ -268,6 +268,7 @@ pub fn stream_turntable(
         skipped_lines: Vec::new(),
         unterminated: None,
         ratio: (0.0, 0.0),
+        step: None,
         varies: [false; 3],
         firsts: [f64::NAN; 3],
         bytes: data_start,
@@ -382,8 +383,10 @@ struct Stream<'h> {
     skipped: u64,
     skipped_lines: Vec<u64>,
     unterminated: Option<u64>,
-    /// `Σ ω·ω_cmd` and `Σ ω_cmd²`.
+    /// `Σ ω·ω_cmd` and `Σ ω_cmd²` over the ends of the command steps.
     ratio: (f64, f64),
+    /// The current command step's value and the last measured rate in it.
+    step: Option<(f64, f64)>,
     /// Whether time, rate and voltage changed, and their first values.
     varies: [bool; 3],
     firsts: [f64; 3],
@@ -475,8 +478,11 @@ impl Stream<'_> {
         }
         let command_dps = self.columns[0].map(|_| command);
         if let Some(c) = command_dps {
-            self.ratio.0 += rate_dps * c;
-            self.ratio.1 += c * c;
+            match self.step {
+                Some((c0, _)) if c0 == c => {}
+                _ => self.end_step(),
+            }
+            self.step = Some((c, rate_dps));
         }
         let temp_c = match (self.columns[3], self.cursor.as_mut()) {
             (Some(_), _) => Some(gyro_temp),
@@ -547,6 +553,15 @@ impl Stream<'_> {
         }
     }
 
+    /// Close the current command step: by its end the table has reached the commanded
+    /// rate, so the measured rate there is compared with it.
+    fn end_step(&mut self) {
+        if let Some((c, w)) = self.step.take() {
+            self.ratio.0 += w * c;
+            self.ratio.1 += c * c;
+        }
+    }
+
     fn cell(&self, line: u64, col: Found) -> Location {
         Location::cell(&self.name, line, self.headers[col.index].raw.clone())
     }
@@ -589,10 +604,12 @@ impl Stream<'_> {
                 first_outside,
             })));
         }
+        self.end_step();
         let (rc, cc) = self.ratio;
         if let Some(command_column) = &columns.command
             && cc > 0.0
         {
+            // Least squares over the step ends: `Σ ω·ω_cmd / Σ ω_cmd²`.
             let ratio = rc / cc;
             if !(0.5..=2.0).contains(&ratio) {
                 return Err(ImportError::RateMismatch {

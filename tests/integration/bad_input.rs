@@ -7,11 +7,17 @@ use predicates::str::contains;
 
 const HEADER: &str = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]\n";
 
-/// A valid log of 300 rows at 20 Hz (one plateau at 10 deg/s), then `tail`.
+/// A valid log of 300 rows at 20 Hz (one plateau at 10 deg/s, with a little noise
+/// on the measured rate and the voltage, as a real log has), then `tail`.
 fn log_with(tail: &str) -> Vec<u8> {
     let mut s = String::from(HEADER);
     for i in 0..300 {
-        s.push_str(&format!("{},10,10,0.1,20\n", f64::from(i) / 20.0));
+        s.push_str(&format!(
+            "{},10,{},{},20\n",
+            f64::from(i) / 20.0,
+            10.0 + 0.001 * f64::from(i % 5),
+            0.1 + 1e-5 * f64::from(i % 7)
+        ));
     }
     s.push_str(tail);
     s.into_bytes()
@@ -193,7 +199,9 @@ fn a_thermostat_log_that_does_not_cover_the_turntable_log() {
     let th = dir.path().join("chamber.csv");
     std::fs::write(
         &th,
-        "time [s],setpoint [°C],T_chamber [°C]\n2,20,20\n10,20,20\n",
+        (2..=10).fold(String::from("time [s],setpoint [°C],T_chamber [°C]\n"), |s, t| {
+            s + &format!("{t},20,20\n")
+        }),
     )
     .unwrap();
     let text = "time,cmd,rate,u\n0,1,1,0.1\n5,1,1,0.1\n14.95,1,1,0.1\n";

@@ -18,6 +18,7 @@ mod nominal_cli;
 mod paper_result;
 mod points_recovery;
 mod poly_baseline;
+mod real_logs;
 mod simulate;
 mod simulate_cli;
 mod split_cli;
