@@ -1,7 +1,11 @@
 //! Import and plateau extraction of a 1,000,000-row turntable log (the simulator's
-//! modelling run repeated, 20 Hz with soak gaps), throughput in rows/s.
+//! modelling run repeated, 20 Hz with soak gaps), throughput in rows/s. Rows are parsed
+//! in parallel chunks on every core.
 //!
 //! `cargo bench --no-default-features --bench import -- --warm-up-time 1 --measurement-time 3`
+//!
+//! With `FOGCAL_BENCH_LOG=path` the same extraction also runs on that file (e.g. a
+//! 10 M-row log, to compare with `polars.read_csv` on the same file and machine).
 
 // Benchmark code: a failed setup step should stop the run with its message.
 #![allow(clippy::expect_used)]
@@ -62,6 +66,29 @@ fn import(c: &mut Criterion) {
         b.iter(|| black_box(extract(&memory)))
     });
     group.finish();
+    if let Ok(path) = std::env::var("FOGCAL_BENCH_LOG") {
+        let big = LogSource::file(&path);
+        let mut group = c.benchmark_group("import_big");
+        group.sample_size(10);
+        group.bench_function("file_to_points", |b| b.iter(|| black_box(extract_any(&big))));
+        group.finish();
+    }
+}
+
+fn extract_any(source: &LogSource) -> usize {
+    extract_points(
+        &ExtractInput {
+            turntable: source,
+            thermostat: None,
+            settings: &ImportSettings::default(),
+        },
+        PlateauParams::default(),
+        &mut |_| {},
+        &CancelToken::new(),
+    )
+    .expect("the benchmark log imports")
+    .points
+    .len()
 }
 
 criterion_group!(benches, import);

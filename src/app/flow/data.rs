@@ -42,6 +42,8 @@ pub struct DataState {
     /// Column mappings the user chose, by log kind and exact header row: applied
     /// (and said so) to a newly chosen file with the same headers, never to another.
     pub remembered: HashMap<(LogKind, Vec<String>), RememberedMapping>,
+    /// A remembered mapping applied to each run's chosen logs, said when the import ends.
+    pub applied: [Option<String>; 2],
 }
 
 /// A column mapping remembered for files with one header row.
@@ -186,17 +188,12 @@ impl WorkbenchApp {
         }
         mapping.apply(&mut self.data.specs[slot.0.index()].settings);
         self.refresh_preview(slot);
-        self.notices.push(
-            Level::Info,
-            Step::Data,
-            format!(
-                "{} — {}: applied the column mapping remembered for files with these \
-                 headers: {}",
-                slot.0.label(),
-                slot.1.label(),
-                mapping.describe()
-            ),
-        );
+        self.data.applied[slot.0.index()] = Some(format!(
+            "{} — {}: applied the column mapping remembered for files with these headers: {}",
+            slot.0.label(),
+            slot.1.label(),
+            mapping.describe()
+        ));
     }
 
     /// Read the first rows of a slot's log for the mapping view.
@@ -354,6 +351,9 @@ impl WorkbenchApp {
                     self.data.imports[run.index()] = None;
                     self.data.failed[run.index()] = None;
                     self.notices.clear_step(Step::Data);
+                    if let Some(text) = self.data.applied[run.index()].take() {
+                        self.notices.push(Level::Info, Step::Data, text);
+                    }
                     for log in [LogKind::Turntable, LogKind::Thermostat] {
                         match self.data.previews.get(&(run, log)) {
                             Some(Ok(p)) => {
@@ -401,6 +401,9 @@ impl WorkbenchApp {
                         None => String::new(),
                     };
                     self.data.failed[run.index()] = Some(e.clone());
+                    if let Some(text) = self.data.applied[run.index()].take() {
+                        self.notices.push(Level::Info, Step::Data, text);
+                    }
                     self.notices
                         .error(Step::Data, format!("{}: {e}{still}", run.label()));
                 }
@@ -413,5 +416,65 @@ impl WorkbenchApp {
         for w in self.data.imports.iter().flatten() {
             w.cancel();
         }
+    }
+}
+
+/// What the Data step shows, for tests and scripts driving the workbench.
+impl WorkbenchApp {
+    /// The logs and import settings chosen for a run.
+    pub fn run_spec(&self, run: RunKind) -> &RunSpec {
+        &self.data.specs[run.index()]
+    }
+
+    /// The logs and settings of the run's last successful import.
+    pub fn imported_spec(&self, run: RunKind) -> Option<&RunSpec> {
+        self.data.run(run).map(|r| &r.spec)
+    }
+
+    /// What the last successful import read.
+    pub fn import_summary(&self, run: RunKind) -> Option<&crate::import::ImportSummary> {
+        self.data.run(run).map(|r| &r.summary)
+    }
+
+    /// The text of a log's path field.
+    pub fn path_field(&self, run: RunKind, log: LogKind) -> String {
+        self.data
+            .path_text
+            .get(&(run, log))
+            .cloned()
+            .unwrap_or_default()
+    }
+
+    /// The file whose preview the mapping view shows as in use for a log.
+    pub fn previewed_file(&self, run: RunKind, log: LogKind) -> Option<PathBuf> {
+        let slot = (run, log);
+        if self.data.failed[run.index()].is_some()
+            && let Some(p) = self.data.in_use_previews.get(&slot)
+        {
+            return Some(p.file.clone());
+        }
+        match self.data.previews.get(&slot) {
+            Some(Ok(p)) => Some(p.file.clone()),
+            _ => None,
+        }
+    }
+
+    /// The text of every notice of the Data step, oldest first.
+    pub fn data_notices(&self) -> Vec<String> {
+        self.notices
+            .for_step(Step::Data)
+            .map(|(_, n)| n.text.clone())
+            .collect()
+    }
+
+    /// Map a column of a log to a role (`None`: guess) and import the run again, as
+    /// the mapping view's menu does.
+    pub fn map_column(&mut self, run: RunKind, log: LogKind, role: Role, header: Option<String>) {
+        self.set_role((run, log), role, header);
+    }
+
+    /// Use a file for a log and import the run again, as the path field does.
+    pub fn choose_file(&mut self, run: RunKind, log: LogKind, path: PathBuf) {
+        self.set_source((run, log), Some(SourceSpec::File(path)));
     }
 }
