@@ -68,12 +68,13 @@ fn ticking_skip_bad_rows_imports_a_log_with_a_dropout() {
         "{:?}",
         h.state().errors()
     );
-    h.state_mut().show_step(Step::Data);
+    h.get_by_label("Data").click();
     h.run();
+    assert_eq!(h.state().step(), Step::Data);
     h.get_all_by_label("Import options").next().unwrap().click();
     h.run();
     h.get_all_by_label("Skip bad rows").next().unwrap().click();
-    h.run();
+    h.step();
     settle(&mut h);
     assert!(h.state().run_spec(RunKind::Modelling).settings.skip_bad_rows);
     let s = h.state().import_summary(RunKind::Modelling).unwrap();

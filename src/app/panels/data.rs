@@ -110,7 +110,7 @@ impl WorkbenchApp {
             .default_open(false)
             .show(ui, |ui| {
                 egui::Grid::new(("import options grid", run))
-                    .num_columns(2)
+                    .num_columns(1)
                     .show(ui, |ui| options_grid(ui, run, &mut s));
             });
         if s != before {
@@ -180,9 +180,7 @@ impl WorkbenchApp {
 
 /// The rows of the import options grid, editing `s`.
 fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
-    ui.label("Temperature")
-        .on_hover_text("Which temperature the points get");
-    egui::ComboBox::from_id_salt(("temp source", run))
+    egui::ComboBox::new(("temp source", run), "Temperature")
         .selected_text(temp_source_label(s.temp_source))
         .show_ui(ui, |ui| {
             for t in [TempSource::Auto, TempSource::Gyro, TempSource::Chamber] {
@@ -191,9 +189,7 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
             }
         });
     ui.end_row();
-    ui.label("Voltage unit")
-        .on_hover_text("Unit of the gyro voltage column; overrides the header");
-    egui::ComboBox::from_id_salt(("voltage unit", run))
+    egui::ComboBox::new(("voltage unit", run), "Voltage unit")
         .selected_text(s.voltage_unit.map_or("from the header", VoltageUnit::as_str))
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut s.voltage_unit, None, "from the header");
@@ -202,10 +198,7 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
             }
         });
     ui.end_row();
-    ui.label("Rate unit").on_hover_text(
-        "Unit of both the commanded and the measured rate; overrides the headers",
-    );
-    egui::ComboBox::from_id_salt(("rate unit", run))
+    egui::ComboBox::new(("rate unit", run), "Rate unit")
         .selected_text(s.rate_unit.map_or("from the headers", RateUnit::as_str))
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut s.rate_unit, None, "from the headers");
@@ -214,10 +207,7 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
             }
         });
     ui.end_row();
-    ui.label("Time stamps").on_hover_text(
-        "auto: numbers if the first time stamp is one, else ISO 8601 date-times",
-    );
-    egui::ComboBox::from_id_salt(("time format", run))
+    egui::ComboBox::new(("time format", run), "Time stamps")
         .selected_text(s.time_format.as_str().to_owned())
         .show_ui(ui, |ui| {
             for f in [TimeFormat::Auto, TimeFormat::Seconds, TimeFormat::Iso8601] {
@@ -226,16 +216,19 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
             }
         });
     ui.end_row();
-    ui.label("Thermostat clock offset").on_hover_text(
-        "Seconds added to every thermostat time stamp, to put it on the turntable log's clock",
-    );
-    ui.add(
-        egui::DragValue::new(&mut s.thermo_offset_s)
-            .speed(0.1)
-            .suffix(" s"),
-    );
+    ui.horizontal(|ui| {
+        let label = ui.label("Thermostat clock offset");
+        ui.add(
+            egui::DragValue::new(&mut s.thermo_offset_s)
+                .speed(0.1)
+                .suffix(" s"),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(
+            "Seconds added to every thermostat time stamp, to put it on the turntable log's clock",
+        );
+    });
     ui.end_row();
-    ui.label("Bad rows");
     ui.checkbox(&mut s.skip_bad_rows, "Skip bad rows").on_hover_text(
         "Skip rows with an empty, non-numeric or non-finite value in a used column (a \
          sensor dropout) instead of refusing the log; the summary counts them",
