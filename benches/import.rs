@@ -70,7 +70,9 @@ fn import(c: &mut Criterion) {
         let big = LogSource::file(&path);
         let mut group = c.benchmark_group("import_big");
         group.sample_size(10);
-        group.bench_function("file_to_points", |b| b.iter(|| black_box(extract_any(&big))));
+        group.bench_function("file_to_points", |b| {
+            b.iter(|| black_box(extract_any(&big)))
+        });
         group.finish();
     }
 }

@@ -6,12 +6,12 @@ use std::path::PathBuf;
 use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
-use super::session::{RunKind, SourceSpec};
 use super::session::settings::{ModelSettings, NominalChoice, SplitSettings};
-use crate::points::PlateauOptions;
+use super::session::{RunKind, SourceSpec};
 use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::{ImportSettings, Role};
+use crate::points::PlateauOptions;
 
 /// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,7 +32,7 @@ pub enum Command {
     SetRole(Slot, Role, Option<String>),
     /// New import settings for a run (units, temperature source, clock offset, bad
     /// rows, unused columns): import it again.
-    SetImport(RunKind, ImportSettings),
+    SetImport(RunKind, Box<ImportSettings>),
     /// Files dropped on the window.
     DropFiles(Vec<PathBuf>),
     /// Reload the bundled sample session.

@@ -186,7 +186,7 @@ impl WorkbenchApp {
             }
             Command::CancelOverwrite => self.export.confirm = None,
             Command::SetRole(slot, role, header) => self.set_role(slot, role, header),
-            Command::SetImport(run, settings) => self.set_import(run, settings),
+            Command::SetImport(run, settings) => self.set_import(run, *settings),
             Command::DropFiles(paths) => self.drop_files(paths),
             Command::LoadSample => self.load_sample(),
             Command::SetPlateau(s) => {

@@ -115,7 +115,11 @@ fn provenance(x: &Extraction, params: PlateauParams) -> Vec<String> {
             "skipped rows: {} (lines {}{})",
             s.import.skipped_rows,
             lines_list.join(", "),
-            if s.import.skipped_rows > s.import.skipped_lines.len() as u64 { ", …" } else { "" }
+            if s.import.skipped_rows > s.import.skipped_lines.len() as u64 {
+                ", …"
+            } else {
+                ""
+            }
         ));
     }
     lines.push(format!(

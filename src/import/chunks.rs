@@ -143,7 +143,9 @@ pub(crate) fn for_each_chunk<E>(
     if workers <= 1 {
         let mut file = None;
         for k in 0..n_chunks {
-            consume(parse_chunk(input, name, &mut file, data_start, total, k, spec))?;
+            consume(parse_chunk(
+                input, name, &mut file, data_start, total, k, spec,
+            ))?;
         }
         return Ok(());
     }
@@ -285,9 +287,7 @@ fn chunk_bytes<'a>(
                         break buf.len();
                     }
                     search = buf.len();
-                    f.by_ref()
-                        .take(PAD_BYTES as u64)
-                        .read_to_end(&mut buf)?;
+                    f.by_ref().take(PAD_BYTES as u64).read_to_end(&mut buf)?;
                     if buf.len() == search {
                         break buf.len();
                     }
@@ -352,10 +352,7 @@ fn parse_rows(bytes: &[u8], name: &Path, spec: &RowSpec, chunk: &mut Chunk) {
 /// The time and values of the current record, or the first bad cell (column and
 /// what it should hold).
 #[inline]
-fn parse_row(
-    r: &Records<&[u8]>,
-    spec: &RowSpec,
-) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
+fn parse_row(r: &Records<&[u8]>, spec: &RowSpec) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
     let t = spec.time;
     let time_s = spec
         .time_parser

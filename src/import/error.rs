@@ -308,24 +308,8 @@ pub enum ImportError {
     },
     /// The measured and commanded rates differ by a constant factor: one of them is in
     /// another unit.
-    #[error(
-        "{file}: the measured rate '{rate_column}' is {ratio:.4} times the commanded rate \
-         '{command_column}' on average{hint}; expected them to agree on the plateaus. Write \
-         each column's unit in its header (e.g. 'rate [rad/s]', 'rate_rad_s', 'rate [rpm]'), \
-         or set --rate-unit deg/s|rad/s|rpm for both"
-    )]
-    RateMismatch {
-        /// The turntable log.
-        file: Location,
-        /// The measured-rate column.
-        rate_column: String,
-        /// The commanded-rate column.
-        command_column: String,
-        /// Least-squares factor `Σ ω·ω_cmd / Σ ω_cmd²`.
-        ratio: f64,
-        /// What the factor suggests (with a leading `; `), or empty.
-        hint: String,
-    },
+    #[error("{0}")]
+    RateMismatch(Box<RateMismatch>),
     /// One log has time stamps in seconds and the other date-times.
     #[error(
         "turntable log {} has {turntable_kind} as time stamps but thermostat log {} has \
@@ -343,18 +327,6 @@ pub enum ImportError {
         thermostat: PathBuf,
         /// What its time stamps are.
         thermostat_kind: TimeKind,
-    },
-    /// A forced time format (`--time-format`) is not a valid pattern.
-    #[error("{at}: --time-format '{format}' cannot read '{found}': {reason}")]
-    TimeFormat {
-        /// The cell.
-        at: Location,
-        /// The format given.
-        format: String,
-        /// The cell's text.
-        found: String,
-        /// The parser's explanation.
-        reason: String,
     },
     /// The thermostat log does not cover the turntable log's time span.
     #[error("{0}")]
@@ -434,6 +406,27 @@ fn bad_rows_message(file: &Location, cells: &[BadCell], more: bool) -> String {
             s
         }
     }
+}
+
+/// Measured and commanded rates that differ by a constant factor.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "{file}: the measured rate '{rate_column}' is {ratio:.4} times the commanded rate \
+     '{command_column}' on average{hint}; expected them to agree on the plateaus. Write \
+     each column's unit in its header (e.g. 'rate [rad/s]', 'rate_rad_s', 'rate [rpm]'), \
+     or set --rate-unit deg/s|rad/s|rpm for both"
+)]
+pub struct RateMismatch {
+    /// The turntable log.
+    pub file: Location,
+    /// The measured-rate column.
+    pub rate_column: String,
+    /// The commanded-rate column.
+    pub command_column: String,
+    /// Least-squares factor `Σ ω·ω_cmd / Σ ω_cmd²` over the ends of the command steps.
+    pub ratio: f64,
+    /// What the factor suggests (with a leading `; `), or empty.
+    pub hint: String,
 }
 
 /// A thermostat log that does not cover the turntable log's time span.

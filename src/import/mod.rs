@@ -30,7 +30,8 @@ mod warning;
 
 pub use dialect::{Dialect, sniff};
 pub use error::{
-    BadCell, ImportError, MAX_LISTED, MAX_VOLTAGE_V, Role, Span, SpanMismatch, TimeKind,
+    BadCell, ImportError, MAX_LISTED, MAX_VOLTAGE_V, RateMismatch, Role, Span, SpanMismatch,
+    TimeKind,
 };
 pub use header::{Conversion, Header, Unit, UnitKind};
 pub use settings::{

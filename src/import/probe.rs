@@ -125,7 +125,10 @@ impl Seen {
     }
 
     fn constant(&self) -> Vec<bool> {
-        self.varies.iter().map(|&v| self.rows >= MIN_ROWS && !v).collect()
+        self.varies
+            .iter()
+            .map(|&v| self.rows >= MIN_ROWS && !v)
+            .collect()
     }
 }
 
@@ -142,10 +145,7 @@ mod tests {
             text.push_str(&format!("{i},2.5,{rate}\n"));
         }
         let source = LogSource::bytes("log.csv", text.into_bytes());
-        assert_eq!(
-            constant_columns(&source, b',', 2, 3),
-            [false, true, false]
-        );
+        assert_eq!(constant_columns(&source, b',', 2, 3), [false, true, false]);
     }
 
     #[test]

@@ -289,7 +289,6 @@ impl<R: Read> Records<R> {
         self.terminated
     }
 
-
     /// Bytes consumed so far (for progress).
     pub(crate) fn bytes_read(&self) -> u64 {
         self.bytes_read

@@ -59,8 +59,20 @@ const OUTPUT_WORDS: &[&str] = &["output", "out", "signal", "ausgang"];
 const TEMP_WORDS: &[&str] = &["temp", "temperature", "temperatur", "tgyro", "tchamber"];
 /// Words that mark a voltage other than the gyro's output (supply, battery, reference).
 const SUPPLY_WORDS: &[&str] = &[
-    "supply", "battery", "bat", "batt", "vbat", "vcc", "vdd", "vin", "power", "psu", "bus",
-    "ref", "reference", "excitation",
+    "supply",
+    "battery",
+    "bat",
+    "batt",
+    "vbat",
+    "vcc",
+    "vdd",
+    "vin",
+    "power",
+    "psu",
+    "bus",
+    "ref",
+    "reference",
+    "excitation",
 ];
 const GYRO_WORDS: &[&str] = &[
     "gyro", "sensor", "internal", "int", "fog", "ofog", "imu", "kreisel",

@@ -354,10 +354,7 @@ mod tests {
         assert_eq!("rpm".parse(), Ok(RateUnit::Rpm));
         assert_eq!("gyro".parse(), Ok(TempSource::Gyro));
         assert_eq!("iso8601".parse(), Ok(TimeFormat::Iso8601));
-        assert_eq!(
-            "%H:%M".parse(),
-            Ok(TimeFormat::Pattern("%H:%M".to_owned()))
-        );
+        assert_eq!("%H:%M".parse(), Ok(TimeFormat::Pattern("%H:%M".to_owned())));
         assert!("kV".parse::<VoltageUnit>().is_err());
     }
 }

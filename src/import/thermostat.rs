@@ -57,7 +57,9 @@ impl ThermostatLog {
     fn interpolate(&self, i: usize, t_s: f64) -> Option<f64> {
         let Some(&t1) = self.times_s.get(i) else {
             let last = *self.times_s.last()?;
-            return (t_s - last <= self.interval_s).then(|| self.temps_c.last().copied()).flatten();
+            return (t_s - last <= self.interval_s)
+                .then(|| self.temps_c.last().copied())
+                .flatten();
         };
         if t1 == t_s {
             // The last of equal time stamps.
@@ -133,7 +135,10 @@ impl<'a> Cursor<'a> {
 }
 
 /// Read a thermostat log from a file.
-pub fn read_thermostat(path: &Path, settings: &ImportSettings) -> Result<ThermostatLog, ImportError> {
+pub fn read_thermostat(
+    path: &Path,
+    settings: &ImportSettings,
+) -> Result<ThermostatLog, ImportError> {
     read_thermostat_from(&LogSource::file(path), settings)
 }
 
@@ -198,7 +203,10 @@ pub fn read_thermostat_from(
         rows.iter().take(100).map(|r| r.1.as_slice()),
         decimal_comma,
     );
-    let (mut times_s, mut temps_c) = (Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()));
+    let (mut times_s, mut temps_c) = (
+        Vec::with_capacity(rows.len()),
+        Vec::with_capacity(rows.len()),
+    );
     let mut previous: Option<(f64, u64)> = None;
     let (mut bad, mut skipped, mut skipped_lines) = (Vec::new(), 0u64, Vec::new());
     let time_header = log.headers[time.index].raw.clone();

@@ -14,7 +14,8 @@ use crate::progress::{CancelToken, Progress};
 use super::chunks::{self, Chunk, ChunkError, Row, RowSpec};
 use super::dialect::Dialect;
 use super::error::{
-    BadCell, ImportError, MAX_LISTED, MAX_VOLTAGE_V, Role, Span, SpanMismatch, TimeKind,
+    BadCell, ImportError, MAX_LISTED, MAX_VOLTAGE_V, RateMismatch, Role, Span, SpanMismatch,
+    TimeKind,
 };
 use super::header::Header;
 use super::probe::constant_columns;
@@ -252,9 +253,7 @@ pub fn stream_turntable(
         headers: &headers,
         header_line: log.header_line,
         skip_bad_rows: settings.skip_bad_rows,
-        cursor: thermostat
-            .filter(|_| temp.is_none())
-            .map(Cursor::new),
+        cursor: thermostat.filter(|_| temp.is_none()).map(Cursor::new),
         columns: [command, Some(rate), Some(voltage), temp],
         time,
         lines_before: log.header_line,
@@ -301,7 +300,14 @@ pub fn stream_turntable(
         stop.store(true, std::sync::atomic::Ordering::Relaxed);
         return Err(state.with_bad_rows(e));
     }
-    state.finish(thermostat, &columns, temperature, time_parser.kind(), log.dialect, warnings)
+    state.finish(
+        thermostat,
+        &columns,
+        temperature,
+        time_parser.kind(),
+        log.dialect,
+        warnings,
+    )
 }
 
 /// The temperature source to use, with the gyro column when that is it.
@@ -612,13 +618,13 @@ impl Stream<'_> {
             // Least squares over the step ends: `Σ ω·ω_cmd / Σ ω_cmd²`.
             let ratio = rc / cc;
             if !(0.5..=2.0).contains(&ratio) {
-                return Err(ImportError::RateMismatch {
+                return Err(ImportError::RateMismatch(Box::new(RateMismatch {
                     file: Location::file(&self.name),
                     rate_column: columns.rate.clone(),
                     command_column: command_column.clone(),
                     ratio,
                     hint: ratio_hint(ratio),
-                });
+                })));
             }
         }
         if self.skipped > 0 {
@@ -655,8 +661,14 @@ impl Stream<'_> {
 fn ratio_hint(ratio: f64) -> String {
     let deg_per_rad = 180.0 / std::f64::consts::PI;
     let known = [
-        (deg_per_rad, "the commanded rate looks like rad/s read as deg/s, or the measured rate deg/s read as rad/s"),
-        (1.0 / deg_per_rad, "the measured rate looks like rad/s read as deg/s"),
+        (
+            deg_per_rad,
+            "the commanded rate looks like rad/s read as deg/s, or the measured rate deg/s read as rad/s",
+        ),
+        (
+            1.0 / deg_per_rad,
+            "the measured rate looks like rad/s read as deg/s",
+        ),
         (6.0, "the commanded rate looks like rpm read as deg/s"),
         (1.0 / 6.0, "the measured rate looks like rpm read as deg/s"),
         (-1.0, "one of the rates has the opposite sign"),

@@ -77,7 +77,11 @@ impl fmt::Display for ImportWarning {
             ),
             Self::SkippedRows { file, count, lines } => {
                 let list: Vec<String> = lines.iter().map(u64::to_string).collect();
-                let more = if *count > lines.len() as u64 { ", …" } else { "" };
+                let more = if *count > lines.len() as u64 {
+                    ", …"
+                } else {
+                    ""
+                };
                 write!(
                     f,
                     "{}: skipped {count} rows with a bad value (--skip-bad-rows): lines {}{more}",

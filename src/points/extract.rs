@@ -72,24 +72,29 @@ pub enum ExtractError {
     #[error(transparent)]
     Import(#[from] ImportError),
     /// The log was read but holds no plateau long enough.
-    #[error(
-        "{file}: no rate plateaus found in {rows} rows ({rejected_short} too short) using \
-         {columns}{constant}; expected the table to dwell at each rate for the settle time \
-         plus the minimum dwell (check --settle-s, --min-dwell-s and --rate-tol-dps)"
-    )]
-    NoPlateaus {
-        /// The turntable log.
-        file: Location,
-        /// Rows read.
-        rows: u64,
-        /// Plateaus dropped as too short.
-        rejected_short: u64,
-        /// The columns used, e.g. `time 't', command 'cmd', rate 'w', voltage 'u'`.
-        columns: String,
-        /// `; column 'x' never changes (name another with --rate-col)` for each used
-        /// column that is constant, or empty.
-        constant: String,
-    },
+    #[error("{0}")]
+    NoPlateaus(Box<NoPlateaus>),
+}
+
+/// A log that was read but holds no plateau long enough.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "{file}: no rate plateaus found in {rows} rows ({rejected_short} too short) using \
+     {columns}{constant}; expected the table to dwell at each rate for the settle time \
+     plus the minimum dwell (check --settle-s, --min-dwell-s and --rate-tol-dps)"
+)]
+pub struct NoPlateaus {
+    /// The turntable log.
+    pub file: Location,
+    /// Rows read.
+    pub rows: u64,
+    /// Plateaus dropped as too short.
+    pub rejected_short: u64,
+    /// The columns used, e.g. `time 't', command 'cmd', rate 'w', voltage 'u'`.
+    pub columns: String,
+    /// `; column 'x' never changes (name another with --rate-col)` for each used
+    /// column that is constant, or empty.
+    pub constant: String,
 }
 
 /// Import `input` and return one calibration point per plateau (see
@@ -179,11 +184,11 @@ pub(crate) fn no_plateaus(import: &ImportSummary, rejected_short: u64) -> Extrac
             )
         })
         .collect::<String>();
-    ExtractError::NoPlateaus {
+    ExtractError::NoPlateaus(Box::new(NoPlateaus {
         file: Location::file(&import.file),
         rows: import.rows,
         rejected_short,
         columns,
         constant,
-    }
+    }))
 }

@@ -13,7 +13,8 @@ mod point;
 pub mod table;
 
 pub use extract::{
-    ExtractError, ExtractInput, ExtractSummary, Extraction, ThermostatSummary, extract_points,
+    ExtractError, ExtractInput, ExtractSummary, Extraction, NoPlateaus, ThermostatSummary,
+    extract_points,
 };
 pub use plateau::{PlateauDetector, PlateauOptions, PlateauOptionsError, PlateauParams};
 pub use point::{CalibrationPoint, SetRole};

@@ -177,7 +177,11 @@ fn fmt_f64(x: f64) -> String {
 
 /// Like [`fmt_f64`], but an unknown value (NaN) is an empty cell.
 fn fmt_known(x: f64) -> String {
-    if x.is_nan() { String::new() } else { fmt_f64(x) }
+    if x.is_nan() {
+        String::new()
+    } else {
+        fmt_f64(x)
+    }
 }
 
 /// Whether the file at `path` starts (after blank and `#` comment lines) with a points
@@ -442,9 +446,15 @@ mod tests {
         let got = read_points(text.as_bytes(), Path::new("p.csv")).unwrap();
         assert_eq!(got.len(), 2);
         let p = &got[1];
-        assert_eq!((p.temperature_c, p.rate_dps, p.voltage_v), (-10.0, -100.0, -0.7));
+        assert_eq!(
+            (p.temperature_c, p.rate_dps, p.voltage_v),
+            (-10.0, -100.0, -0.7)
+        );
         assert!(p.voltage_std_v.is_nan() && p.t_start_s.is_nan() && p.t_end_s.is_nan());
-        assert_eq!((p.samples, p.command_dps, p.temp_stable, p.set), (0, None, true, None));
+        assert_eq!(
+            (p.samples, p.command_dps, p.temp_stable, p.set),
+            (0, None, true, None)
+        );
         // Unknown values are written back as empty cells and read back the same.
         let mut buf = Vec::new();
         write_points(&mut buf, &got, &[]).unwrap();

@@ -199,9 +199,10 @@ fn a_thermostat_log_that_does_not_cover_the_turntable_log() {
     let th = dir.path().join("chamber.csv");
     std::fs::write(
         &th,
-        (2..=10).fold(String::from("time [s],setpoint [°C],T_chamber [°C]\n"), |s, t| {
-            s + &format!("{t},20,20\n")
-        }),
+        (2..=10).fold(
+            String::from("time [s],setpoint [°C],T_chamber [°C]\n"),
+            |s, t| s + &format!("{t},20,20\n"),
+        ),
     )
     .unwrap();
     let text = "time,cmd,rate,u\n0,1,1,0.1\n5,1,1,0.1\n14.95,1,1,0.1\n";

@@ -165,7 +165,9 @@ fn settings_variants() -> impl Strategy<Value = ImportSettings> {
     (any::<bool>(), 0u8..3, 0u8..3).prop_map(|(skip, temp, time)| ImportSettings {
         skip_bad_rows: skip,
         temp_source: ["auto", "gyro", "chamber"][temp as usize].parse().unwrap(),
-        time_format: ["auto", "seconds", "iso8601"][time as usize].parse().unwrap(),
+        time_format: ["auto", "seconds", "iso8601"][time as usize]
+            .parse()
+            .unwrap(),
         ..ImportSettings::default()
     })
 }

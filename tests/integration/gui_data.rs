@@ -61,10 +61,9 @@ fn ticking_skip_bad_rows_imports_a_log_with_a_dropout() {
         .choose_file(RunKind::Modelling, LogKind::Turntable, bad.clone());
     settle(&mut h);
     assert!(
-        h.state()
-            .errors()
-            .iter()
-            .any(|e| e.contains("dropout.csv:1002, column 'u [V]'") && e.contains("--skip-bad-rows")),
+        h.state().errors().iter().any(
+            |e| e.contains("dropout.csv:1002, column 'u [V]'") && e.contains("--skip-bad-rows")
+        ),
         "{:?}",
         h.state().errors()
     );
@@ -76,7 +75,12 @@ fn ticking_skip_bad_rows_imports_a_log_with_a_dropout() {
     h.get_all_by_label("Skip bad rows").next().unwrap().click();
     h.step();
     settle(&mut h);
-    assert!(h.state().run_spec(RunKind::Modelling).settings.skip_bad_rows);
+    assert!(
+        h.state()
+            .run_spec(RunKind::Modelling)
+            .settings
+            .skip_bad_rows
+    );
     let s = h.state().import_summary(RunKind::Modelling).unwrap();
     assert_eq!(s.file, bad);
     assert_eq!((s.rows, s.skipped_rows), (2999, 1));
@@ -111,7 +115,8 @@ fn a_mapping_is_remembered_for_the_same_headers_only_and_said_so() {
         h.state()
             .data_notices()
             .iter()
-            .any(|n| n.contains("applied the column mapping remembered") && n.contains("voltage 'u [V]'")),
+            .any(|n| n.contains("applied the column mapping remembered")
+                && n.contains("voltage 'u [V]'")),
         "{:?}",
         h.state().data_notices()
     );
@@ -120,7 +125,14 @@ fn a_mapping_is_remembered_for_the_same_headers_only_and_said_so() {
     h.state_mut()
         .choose_file(RunKind::Modelling, LogKind::Turntable, other);
     settle(&mut h);
-    assert_eq!(h.state().run_spec(RunKind::Modelling).settings.turntable.voltage, None);
+    assert_eq!(
+        h.state()
+            .run_spec(RunKind::Modelling)
+            .settings
+            .turntable
+            .voltage,
+        None
+    );
 }
 
 #[test]
@@ -143,7 +155,8 @@ fn after_a_failed_import_the_path_field_and_preview_show_the_file_in_use() {
         in_use.display()
     );
     assert_eq!(
-        h.state().previewed_file(RunKind::Modelling, LogKind::Turntable),
+        h.state()
+            .previewed_file(RunKind::Modelling, LogKind::Turntable),
         Some(PathBuf::from("sample_data/modelling_turntable.csv"))
     );
 }

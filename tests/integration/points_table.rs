@@ -9,7 +9,10 @@ use crate::common;
 
 #[test]
 fn help_documents_every_import_flag() {
-    let mut a = cargo_bin_cmd!("fogcal").args(["points", "--help"]).assert().success();
+    let mut a = cargo_bin_cmd!("fogcal")
+        .args(["points", "--help"])
+        .assert()
+        .success();
     for flag in [
         "--time-format",
         "--thermo-offset-s",
@@ -65,8 +68,8 @@ fn auto_says_which_temperature_it_used_and_the_file_records_it() {
 #[test]
 fn skipped_rows_and_a_dropped_last_line_are_reported_on_stderr() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(format!("{}/modelling_turntable.csv", common::SAMPLE))
-        .unwrap();
+    let text =
+        std::fs::read_to_string(format!("{}/modelling_turntable.csv", common::SAMPLE)).unwrap();
     let mut lines: Vec<String> = text.lines().take(4001).map(str::to_owned).collect();
     for i in [100, 2000] {
         let mut c: Vec<&str> = lines[i].split(',').collect();
@@ -87,7 +90,10 @@ fn skipped_rows_and_a_dropped_last_line_are_reported_on_stderr() {
             "fogcal: warning: t.csv: skipped 2 rows with a bad value (--skip-bad-rows): lines 101, 2001",
         ));
     let points = std::fs::read_to_string(dir.path().join("p.csv")).unwrap();
-    assert!(points.contains("# skipped rows: 2 (lines 101, 2001)"), "{points}");
+    assert!(
+        points.contains("# skipped rows: 2 (lines 101, 2001)"),
+        "{points}"
+    );
 }
 
 /// The `network`, `nominal` and `inputs` of a model file (what predicts).
@@ -106,7 +112,10 @@ fn minimal(path: &std::path::Path, out: &std::path::Path) -> std::path::PathBuf 
     let points = fogcal::points::table::read_points_file(path).unwrap();
     let mut text = String::from("temperature_c,rate_dps,voltage_v\n");
     for p in points {
-        text.push_str(&format!("{},{},{}\n", p.temperature_c, p.rate_dps, p.voltage_v));
+        text.push_str(&format!(
+            "{},{},{}\n",
+            p.temperature_c, p.rate_dps, p.voltage_v
+        ));
     }
     std::fs::write(out, text).unwrap();
     out.to_path_buf()

@@ -5,8 +5,8 @@
 //! the issue names) or stops with the exact error.
 
 use fogcal::import::{
-    ImportSettings, ImportWarning, LogSource, RateUnit, TempSource, TimeFormat,
-    TurntableMapping, VoltageUnit,
+    ImportSettings, ImportWarning, LogSource, RateUnit, TempSource, TimeFormat, TurntableMapping,
+    VoltageUnit,
 };
 use fogcal::points::{
     CalibrationPoint, ExtractError, ExtractInput, Extraction, PlateauParams, extract_points,
@@ -109,20 +109,34 @@ fn cells(r: &Row, w_scale: f64, u_scale: f64) -> Vec<String> {
     }
     if u_scale == 1000.0 {
         let micro_v = (tidy[3].parse::<f64>().unwrap() * 1e6).round() as i64;
-        c[3] = format!("{}{}.{:03}", if micro_v < 0 { "-" } else { "" }, micro_v.abs() / 1000, micro_v.abs() % 1000);
+        c[3] = format!(
+            "{}{}.{:03}",
+            if micro_v < 0 { "-" } else { "" },
+            micro_v.abs() / 1000,
+            micro_v.abs() % 1000
+        );
     }
     c
 }
 
 #[test]
 fn a_millivolt_unit_in_the_name_is_converted() {
-    let heads = ["time_s", "rate_cmd_dps", "rate_dps", "gyro_mV", "T_gyro_degC"];
+    let heads = [
+        "time_s",
+        "rate_cmd_dps",
+        "rate_dps",
+        "gyro_mV",
+        "T_gyro_degC",
+    ];
     let text = table(&heads, &rows(), |r| cells(r, 1.0, 1000.0));
     let got = ok(&text, None, &ImportSettings::default());
     assert_eq!(got.summary.import.columns.voltage, "gyro_mV");
-    let tidy = table(&heads, &rows(), |r| cells(r, 1.0, 1.0))
-        .replace("gyro_mV", "gyro_v");
-    assert_same(&got.points, &ok(&tidy, None, &ImportSettings::default()).points, 0.0);
+    let tidy = table(&heads, &rows(), |r| cells(r, 1.0, 1.0)).replace("gyro_mV", "gyro_v");
+    assert_same(
+        &got.points,
+        &ok(&tidy, None, &ImportSettings::default()).points,
+        0.0,
+    );
 }
 
 #[test]
@@ -238,7 +252,10 @@ fn a_constant_column_is_never_the_rate_or_the_time() {
     });
     let got = ok(&text, None, &ImportSettings::default());
     let c = &got.summary.import.columns;
-    assert_eq!((c.time.as_str(), c.rate.as_str()), ("time [s]", "rate [deg/s]"));
+    assert_eq!(
+        (c.time.as_str(), c.rate.as_str()),
+        ("time [s]", "rate [deg/s]")
+    );
     assert_same(&got.points, &reference(), 0.0);
 }
 
@@ -294,11 +311,15 @@ fn the_temperature_source_can_be_chosen_and_auto_says_which_it_used() {
     let th = common::thermostat_text(&rows, Style::Plain);
     let auto = ok(&t, Some(&th), &ImportSettings::default());
     assert_same(&auto.points, &reference(), 0.0);
-    assert!(auto.summary.warnings.contains(&ImportWarning::BothTemperatures {
-        gyro_column: "T_gyro [°C]".into(),
-        thermostat: "chamber.csv".into(),
-        chamber_column: "T_chamber [°C]".into(),
-    }));
+    assert!(
+        auto.summary
+            .warnings
+            .contains(&ImportWarning::BothTemperatures {
+                gyro_column: "T_gyro [°C]".into(),
+                thermostat: "chamber.csv".into(),
+                chamber_column: "T_chamber [°C]".into(),
+            })
+    );
     let chamber = ImportSettings {
         temp_source: TempSource::Chamber,
         ..ImportSettings::default()
@@ -367,9 +388,11 @@ fn iso_8601_time_stamps_give_the_points_of_the_seconds_log() {
         .map(|s| s as f64)
         .collect();
     let chamber = |t: f64| 20.0 + 0.05 * (t * 0.01).sin();
-    let th_seconds: String = th_rows.iter().fold("time [s],T_chamber [°C]\n".into(), |s, &t| {
-        s + &format!("{},{}\n", f(t), f(chamber(t)))
-    });
+    let th_seconds: String = th_rows
+        .iter()
+        .fold("time [s],T_chamber [°C]\n".into(), |s, &t| {
+            s + &format!("{},{}\n", f(t), f(chamber(t)))
+        });
     let chamber_settings = ImportSettings {
         temp_source: TempSource::Chamber,
         ..ImportSettings::default()
@@ -389,13 +412,19 @@ fn iso_8601_time_stamps_give_the_points_of_the_seconds_log() {
         assert_same(&got.points, &want, MORNING_S);
     }
     // A German-locale logger: semicolons, decimal commas, a space and a comma fraction.
-    let t = rows.iter().fold(String::from("Zeit;Soll;Ist;Ausgang;Kreisel\n"), |s, r| {
-        let c = cells(r, 1.0, 1.0);
-        let c: Vec<String> = c.iter().skip(1).map(|x| x.replace('.', ",")).collect();
-        s + &format!("{};{}\n", iso(r.time_s, ' ', ',', ""), c.join(";"))
-    });
+    let t = rows
+        .iter()
+        .fold(String::from("Zeit;Soll;Ist;Ausgang;Kreisel\n"), |s, r| {
+            let c = cells(r, 1.0, 1.0);
+            let c: Vec<String> = c.iter().skip(1).map(|x| x.replace('.', ",")).collect();
+            s + &format!("{};{}\n", iso(r.time_s, ' ', ',', ""), c.join(";"))
+        });
     let th: String = th_rows.iter().fold("Zeit;Kammer\n".into(), |s, &t| {
-        s + &format!("{};{}\n", iso(t, ' ', ',', ""), f(chamber(t)).replace('.', ","))
+        s + &format!(
+            "{};{}\n",
+            iso(t, ' ', ',', ""),
+            f(chamber(t)).replace('.', ",")
+        )
     });
     let got = ok(&t, Some(&th), &chamber_settings);
     assert_same(&got.points, &want, MORNING_S);
@@ -451,7 +480,10 @@ fn a_thermostat_clock_offset_is_added_to_every_thermostat_time() {
     // The chamber's clock is 3600 s ahead.
     let ahead = thermostat(end, 3600.0);
     let e = err(&t, Some(&ahead), &ImportSettings::default());
-    assert!(e.starts_with("thermostat log chamber.csv covers 3599…"), "{e}");
+    assert!(
+        e.starts_with("thermostat log chamber.csv covers 3599…"),
+        "{e}"
+    );
     let shifted = ImportSettings {
         thermo_offset_s: -3600.0,
         ..ImportSettings::default()

@@ -372,8 +372,11 @@ impl WorkbenchApp {
                         .map(ToString::to_string)
                         .collect::<Vec<_>>();
                     for w in warnings {
-                        self.notices
-                            .push(Level::Warning, Step::Data, format!("{}: {w}", run.label()));
+                        self.notices.push(
+                            Level::Warning,
+                            Step::Data,
+                            format!("{}: {w}", run.label()),
+                        );
                     }
                     self.check_hashes(run, &imported);
                     self.data.runs[run.index()] = Some(imported);
@@ -387,8 +390,10 @@ impl WorkbenchApp {
                         Some(spec) => {
                             // The path fields show the logs still in use.
                             for log in [LogKind::Turntable, LogKind::Thermostat] {
-                                let text =
-                                    spec.source(log).map(SourceSpec::display).unwrap_or_default();
+                                let text = spec
+                                    .source(log)
+                                    .map(SourceSpec::display)
+                                    .unwrap_or_default();
                                 self.data.path_text.insert((run, log), text);
                             }
                             let name = spec

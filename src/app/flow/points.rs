@@ -6,7 +6,6 @@
 
 use crate::app::session::RunKind;
 use crate::app::session::settings::{NominalChoice, SplitSettings};
-use crate::points::PlateauOptions;
 use crate::app::workbench::WorkbenchApp;
 use crate::calib::split::{self, Split, SplitStrategy};
 use crate::calib::{
@@ -14,6 +13,7 @@ use crate::calib::{
     scale_factor_report,
 };
 use crate::import::TurntableSample;
+use crate::points::PlateauOptions;
 use crate::points::{CalibrationPoint, PlateauDetector, PlateauParams};
 
 /// The calibration points of one run.

@@ -114,7 +114,7 @@ impl WorkbenchApp {
                     .show(ui, |ui| options_grid(ui, run, &mut s));
             });
         if s != before {
-            self.push(Command::SetImport(run, s));
+            self.push(Command::SetImport(run, Box::new(s)));
         }
     }
 
@@ -190,7 +190,10 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
         });
     ui.end_row();
     egui::ComboBox::new(("voltage unit", run), "Voltage unit")
-        .selected_text(s.voltage_unit.map_or("from the header", VoltageUnit::as_str))
+        .selected_text(
+            s.voltage_unit
+                .map_or("from the header", VoltageUnit::as_str),
+        )
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut s.voltage_unit, None, "from the header");
             for u in VoltageUnit::ALL {
@@ -229,10 +232,11 @@ fn options_grid(ui: &mut Ui, run: RunKind, s: &mut ImportSettings) {
         );
     });
     ui.end_row();
-    ui.checkbox(&mut s.skip_bad_rows, "Skip bad rows").on_hover_text(
-        "Skip rows with an empty, non-numeric or non-finite value in a used column (a \
+    ui.checkbox(&mut s.skip_bad_rows, "Skip bad rows")
+        .on_hover_text(
+            "Skip rows with an empty, non-numeric or non-finite value in a used column (a \
          sensor dropout) instead of refusing the log; the summary counts them",
-    );
+        );
     ui.end_row();
 }
 

@@ -152,7 +152,7 @@ impl WorkbenchApp {
                                 let mut run = self.data.specs[slot.0.index()].clone();
                                 run.set_unused(slot.1, &h.raw, !is_unused);
                                 self.commands
-                                    .push(Command::SetImport(slot.0, run.settings));
+                                    .push(Command::SetImport(slot.0, Box::new(run.settings)));
                             }
                             if let Some(role) = current
                                 && ui.selectable_label(false, "— guess again").clicked()
@@ -196,7 +196,9 @@ fn role_hint(role: Option<Role>) -> &'static str {
         Some(Role::Rate) => {
             "Measured table rate ω, the true input rate (unit: header or the rate unit setting)"
         }
-        Some(Role::Voltage) => "Gyro output voltage u (unit: header, e.g. [mV], or the voltage unit setting)",
+        Some(Role::Voltage) => {
+            "Gyro output voltage u (unit: header, e.g. [mV], or the voltage unit setting)"
+        }
         Some(Role::Temp) => "Gyro temperature sensor, °C (used as the temperature source allows)",
         Some(Role::ThermoTemp) => "Measured chamber temperature, °C (not the set point)",
         None => "This column is not used",

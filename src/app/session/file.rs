@@ -7,9 +7,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::settings::{ModelSettings, NominalChoice, SplitSettings};
-use crate::points::PlateauOptions;
 use super::spec::{RunSpec, SourceSpec};
 use crate::fsio::{Overwrite, write_atomic};
+use crate::points::PlateauOptions;
 
 /// The `format` field of a session file.
 pub const FORMAT: &str = "fogcal-session";
