@@ -32,7 +32,7 @@ pub enum Command {
     SetRole(Slot, Role, Option<String>),
     /// New import settings for a run (units, temperature source, clock offset, bad
     /// rows, unused columns): import it again.
-    SetImport(RunKind, ImportSettings),
+    SetImport(RunKind, Box<ImportSettings>),
     /// Files dropped on the window.
     DropFiles(Vec<PathBuf>),
     /// Reload the bundled sample session.
