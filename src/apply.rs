@@ -99,7 +99,8 @@ pub struct RangeCounts {
     pub rows: u64,
     /// Rows outside the modelling range at all.
     pub outside: u64,
-    /// Rows outside it by more than [`RANGE_MARGIN_FRACTION`] of its span.
+    /// Rows outside it by more than [`RANGE_MARGIN_FRACTION`] of its span (raw log
+    /// rows), or outside it at all (points rows, which are plateau means).
     pub beyond_margin: u64,
 }
 
@@ -112,10 +113,10 @@ impl RangeCounts {
         }
         let [u, t] = &model.inputs().variables;
         Some(format!(
-            "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C) by \
-             more than {:.0} % of its span; the model extrapolates there and its rates are \
-             not backed by calibration data. Calibrate over the rates and temperatures the \
-             log covers, or leave those rows out",
+            "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C; raw \
+             readings by more than {:.0} % of its span); the model extrapolates there and \
+             its rates are not backed by calibration data. Calibrate over the rates and \
+             temperatures the data covers, or leave those rows out",
             self.beyond_margin,
             self.rows,
             u.min,
@@ -144,12 +145,14 @@ impl Range {
         }
     }
 
-    fn count(&self, counts: &mut RangeCounts, u: f64, t: f64) {
+    /// Count a reading: a raw one (`noisy`) is judged with the margin, a plateau mean
+    /// (a points row) without.
+    fn count(&self, counts: &mut RangeCounts, u: f64, t: f64, noisy: bool) {
         let inside = |r: &[f64; 4]| (r[0]..=r[1]).contains(&u) && (r[2]..=r[3]).contains(&t);
         counts.rows += 1;
         if !inside(&self.inner) {
             counts.outside += 1;
-            if !inside(&self.outer) {
+            if !noisy || !inside(&self.outer) {
                 counts.beyond_margin += 1;
             }
         }
@@ -262,35 +265,42 @@ pub fn apply_log(
     let mut counts = RangeCounts::default();
     let mut line = String::with_capacity(256);
     let mut write_error: Option<io::Error> = None;
-    let summary = stream_turntable(source, &mapping, thermostat, &mut |_| {}, cancel, &mut |s| {
-        if write_error.is_some() {
-            return;
-        }
-        range.count(&mut counts, s.voltage_v, s.temp_c);
-        let e = model.estimate(s.voltage_v, s.temp_c);
-        line.clear();
-        push_number(&mut line, s.time_s);
-        line.push(',');
-        if let Some(c) = s.command_dps {
-            push_number(&mut line, c);
-        }
-        for x in [
-            s.rate_dps,
-            s.voltage_v,
-            s.temp_c,
-            e.omega_c_dps,
-            e.delta_omega_est_dps,
-            e.rate_est_dps,
-            s.rate_dps - e.rate_est_dps,
-        ] {
+    let summary = stream_turntable(
+        source,
+        &mapping,
+        thermostat,
+        &mut |_| {},
+        cancel,
+        &mut |s| {
+            if write_error.is_some() {
+                return;
+            }
+            range.count(&mut counts, s.voltage_v, s.temp_c, true);
+            let e = model.estimate(s.voltage_v, s.temp_c);
+            line.clear();
+            push_number(&mut line, s.time_s);
             line.push(',');
-            push_number(&mut line, x);
-        }
-        line.push('\n');
-        if let Err(err) = out.write_all(line.as_bytes()) {
-            write_error = Some(err);
-        }
-    })?;
+            if let Some(c) = s.command_dps {
+                push_number(&mut line, c);
+            }
+            for x in [
+                s.rate_dps,
+                s.voltage_v,
+                s.temp_c,
+                e.omega_c_dps,
+                e.delta_omega_est_dps,
+                e.rate_est_dps,
+                s.rate_dps - e.rate_est_dps,
+            ] {
+                line.push(',');
+                push_number(&mut line, x);
+            }
+            line.push('\n');
+            if let Err(err) = out.write_all(line.as_bytes()) {
+                write_error = Some(err);
+            }
+        },
+    )?;
     if let Some(e) = write_error {
         return Err(e.into());
     }
@@ -338,7 +348,7 @@ pub fn apply_points(
     csv.write_record(header.iter().chain(ADDED))
         .map_err(csv_err)?;
     for (rec, p) in rows.iter().zip(&points) {
-        range.count(&mut counts, p.voltage_v, p.temperature_c);
+        range.count(&mut counts, p.voltage_v, p.temperature_c, false);
         let e = model.estimate(p.voltage_v, p.temperature_c);
         let extra = [
             e.omega_c_dps,

@@ -189,9 +189,9 @@ fn banner(model: &CalibrationModel, what: &str, precision: Precision) -> String 
             let h = model.health_or_measure();
             let _ = write!(
                 s,
-                " *\n * C99, single precision only (float, expf, no double anywhere), no\n \
-                 * allocation; needs only libm. Largest deviation from the double-precision\n \
-                 * model over the modelling range: {:.3e} deg/s (measured on a {n}x{n} grid).\n */\n",
+                " *\n * C99, single precision only (float and expf throughout), no allocation;\n \
+                 * needs only libm. Largest deviation from the 64-bit model over the\n \
+                 * modelling range: {:.3e} deg/s (measured on a {n}x{n} grid).\n */\n",
                 h.f32_max_deviation_dps,
                 n = h.grid
             );

@@ -68,7 +68,11 @@ impl Health {
             let single = f64::from(f32_model.rate_dps(u as f32, t as f32));
             let d = (single - exact).abs();
             // A NaN deviation is the worst one.
-            deviation = if d.is_nan() { f64::MAX } else { deviation.max(d) };
+            deviation = if d.is_nan() {
+                f64::MAX
+            } else {
+                deviation.max(d)
+            };
         }
         let condition = if sum_max > 0.0 {
             abs_terms_max / sum_max

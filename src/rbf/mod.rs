@@ -25,10 +25,10 @@ pub mod tune;
 mod tests;
 
 pub use error::{FitError, ParamError};
+pub use min_norm::RANK_TOL;
 pub use model::{RbfModel, TrainingRecord};
 pub use params::{CheckedParams, MAX_SAMPLES, RbfParams, TrainProgress};
 pub use scaling::{Input, InputMode, InputScaling};
-pub use min_norm::RANK_TOL;
 pub use select::DEPENDENT_REL_NORM2;
 pub use single::{F32_SAFE_DPS, F32Network};
 pub use train::StopReason;

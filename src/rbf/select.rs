@@ -45,8 +45,8 @@
 //! [`Basis::add`]: super::basis::Basis::add
 
 use super::basis::{Basis, Column};
-use super::min_norm::RANK_TOL;
 use super::kernel::{dot, kernel_matrix};
+use super::min_norm::RANK_TOL;
 use super::pages::PagedVec;
 use super::product::{Packed, SKIPPED_ERROR};
 

@@ -55,7 +55,9 @@ impl StopReason {
         match self {
             Self::Goal => "the MSE fell below the goal",
             Self::MaxNeurons => "the neuron limit was reached",
-            Self::Rank => "every remaining candidate was numerically dependent on the chosen neurons",
+            Self::Rank => {
+                "every remaining candidate was numerically dependent on the chosen neurons"
+            }
         }
     }
 }

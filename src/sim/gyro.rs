@@ -247,7 +247,8 @@ impl GyroModel {
     /// internal temperature `temp_c` (°C), V.
     pub fn voltage_v(&self, rate_dps: f64, temp_c: f64) -> f64 {
         let step = self.bias_step.map_or(0.0, |s| s.at(temp_c));
-        let u = self.u0.at(temp_c) + step + self.kd.at(temp_c) * (self.kg.at(temp_c) * rate_dps).sin();
+        let u =
+            self.u0.at(temp_c) + step + self.kd.at(temp_c) * (self.kg.at(temp_c) * rate_dps).sin();
         match self.saturation {
             Some(s) => s.limit_v * (u / s.limit_v).tanh(),
             None => u,
@@ -411,11 +412,23 @@ mod tests {
         let r = GyroModel::rough();
         let d = GyroModel::default();
         // At zero rate the bias step is the only difference: half of it at 15 °C.
-        assert_abs_diff_eq!(r.voltage_v(0.0, 15.0), 3.0 * ((d.voltage_v(0.0, 15.0) + 1e-3) / 3.0).tanh(), epsilon = 1e-15);
-        assert_abs_diff_eq!(r.voltage_v(0.0, 25.0) - d.voltage_v(0.0, 25.0), 2e-3, epsilon = 5e-5);
+        assert_abs_diff_eq!(
+            r.voltage_v(0.0, 15.0),
+            3.0 * ((d.voltage_v(0.0, 15.0) + 1e-3) / 3.0).tanh(),
+            epsilon = 1e-15
+        );
+        assert_abs_diff_eq!(
+            r.voltage_v(0.0, 25.0) - d.voltage_v(0.0, 25.0),
+            2e-3,
+            epsilon = 5e-5
+        );
         // At 300 deg/s the amplifier is 3·tanh(u/3) of the linear output.
         let lin = d.voltage_v(300.0, 20.0) + 2e-3 / (1.0 + (-5.0f64 / 0.3).exp());
-        assert_abs_diff_eq!(r.voltage_v(300.0, 20.0), 3.0 * (lin / 3.0).tanh(), epsilon = 1e-12);
+        assert_abs_diff_eq!(
+            r.voltage_v(300.0, 20.0),
+            3.0 * (lin / 3.0).tanh(),
+            epsilon = 1e-12
+        );
         assert!(lin - r.voltage_v(300.0, 20.0) > 0.3);
     }
 

@@ -93,7 +93,11 @@ fn compile_and_run(cc: &str, points: &[(f32, f32)], dir: &Path) -> Vec<(f64, f64
         .arg("-lm")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let run = Command::new(&exe).output().unwrap();
     assert!(run.status.success());
     String::from_utf8(run.stdout)
@@ -133,7 +137,10 @@ fn the_float_export_uses_no_double_and_matches_the_single_precision_model() {
             // per neuron between libms.
             let want = f64::from(single.rate_dps(u, t));
             let tol = 1e-5 * want.abs().max(1.0);
-            assert!((rate - want).abs() <= tol, "rate at {u}, {t}: C {rate}, Rust f32 {want}");
+            assert!(
+                (rate - want).abs() <= tol,
+                "rate at {u}, {t}: C {rate}, Rust f32 {want}"
+            );
             let exact = model.rate_est_dps(f64::from(u), f64::from(t));
             if !model.is_extrapolation(f64::from(u), f64::from(t)) {
                 assert!(
@@ -142,7 +149,10 @@ fn the_float_export_uses_no_double_and_matches_the_single_precision_model() {
                 );
                 let _ = delta;
             }
-            assert_eq!(*in_range, !model.is_extrapolation(f64::from(u), f64::from(t)));
+            assert_eq!(
+                *in_range,
+                !model.is_extrapolation(f64::from(u), f64::from(t))
+            );
         }
     }
 }
@@ -166,7 +176,11 @@ fn the_lookup_table_stays_within_its_bound_in_c_and_clamps_outside_the_range() {
     let [uv, tv] = &model.inputs().variables;
     for ((delta, rate, in_range), &(u, t)) in got.iter().zip(&points) {
         let (uf, tf) = (f64::from(u), f64::from(t));
-        assert_eq!(*in_range, !model.is_extrapolation(uf, tf), "range at {u}, {t}");
+        assert_eq!(
+            *in_range,
+            !model.is_extrapolation(uf, tf),
+            "range at {u}, {t}"
+        );
         // Outside the range the table answers for the nearest point of the range.
         let (uc, tc) = (uf.clamp(uv.min, uv.max), tf.clamp(tv.min, tv.max));
         let want = model.delta_omega_est_dps(uc, tc);

@@ -213,7 +213,9 @@ fn tune_prints_the_grid_and_its_choice() {
         .stdout(predicate::str::contains("<- best"))
         .stdout(predicate::str::contains("best: spread"));
     let t: Value = serde_json::from_str(&fs::read_to_string(json).unwrap()).unwrap();
-    assert_eq!(t["cells"].as_array().unwrap().len(), 6);
+    // Three spreads by two goals, at every regularisation the search tried.
+    let lambdas = t["regularizations"].as_array().unwrap().len();
+    assert_eq!(t["cells"].as_array().unwrap().len(), 6 * lambdas);
     assert_eq!(t["folds"], 5);
 }
 

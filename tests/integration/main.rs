@@ -22,3 +22,4 @@ mod poly_baseline;
 mod simulate;
 mod simulate_cli;
 mod split_cli;
+mod tuning_study;

@@ -191,7 +191,11 @@ pub fn reference_rols(
             f += &e * (e.dot(&d) / ee);
         }
         let centres: Vec<usize> = run.picked.clone();
-        let m = DMatrix::from_fn(q, k + 1, |i, j| if j < k { p0[(i, centres[j])] } else { 1.0 });
+        let m = DMatrix::from_fn(
+            q,
+            k + 1,
+            |i, j| if j < k { p0[(i, centres[j])] } else { 1.0 },
+        );
         // f lies in the span of [P_chosen, 1] (k + 1 < Q columns here): QR solves it.
         let qr = m.qr();
         let sol = qr

@@ -10,6 +10,10 @@
 //! The grids ([`grid`]) widen when the best CV RMS sits at an edge of a default grid,
 //! up to documented limits; [`TuneResult::widening`] says what happened.
 //!
+//! Held-out samples outside the box of their fold's training inputs are trained on
+//! instead of scored (unless [`TuneParams::score_extrapolation`]): verification points
+//! inside the modelling range test interpolation, and so does the CV score then.
+//!
 //! The chosen setting follows the one-standard-error rule: among the settings whose
 //! CV RMS is within one standard error of the smallest (the standard error of the
 //! per-fold RMS values of that best setting), the simplest, that is the fewest
@@ -64,6 +68,12 @@ pub struct TuneParams {
     /// How samples are grouped into folds.
     #[serde(default)]
     pub grouping: FoldGrouping,
+    /// Also score held-out samples outside the box of their fold's training inputs
+    /// (default `false`: a held-out sample outside that box is trained on instead, so
+    /// that cross-validation scores interpolation, as verification inside the
+    /// modelling range does).
+    #[serde(default)]
+    pub score_extrapolation: bool,
 }
 
 /// Why a search could not run.
@@ -225,7 +235,7 @@ fn score_pair(
     }
     let full = p.fit_goals(goals, modelling.inputs, modelling.targets, |_| {}, cancel)?;
     progress();
-    let q = modelling.inputs.len();
+    let q: usize = folds_data.iter().map(|(_, _, held)| held.len()).sum();
     let cells = full
         .iter()
         .enumerate()
@@ -284,12 +294,10 @@ pub fn tune(
             samples: q,
         });
     }
-    let axis = |given: &Option<Vec<f64>>, default: &dyn Fn() -> Vec<f64>, goals: bool| {
-        match given {
-            Some(v) => grid::Axis::given(v.clone()),
-            None if goals => grid::Axis::default_goals(default()),
-            None => grid::Axis::default(default()),
-        }
+    let axis = |given: &Option<Vec<f64>>, default: &dyn Fn() -> Vec<f64>, goals: bool| match given {
+        Some(v) => grid::Axis::given(v.clone()),
+        None if goals => grid::Axis::default_goals(default()),
+        None => grid::Axis::default(default()),
     };
     let mut spreads = axis(
         &params.spreads,
@@ -321,7 +329,15 @@ pub fn tune(
             (x, y, held)
         })
         .collect();
-    if folds_data.iter().any(|(x, _, held)| x.is_empty() || held.is_empty()) {
+    let folds_data = if params.score_extrapolation {
+        folds_data
+    } else {
+        interpolation_folds(folds_data, modelling)
+    };
+    if folds_data
+        .iter()
+        .any(|(x, _, held)| x.is_empty() || held.is_empty())
+    {
         return Err(TuneError::Folds {
             folds: k,
             samples: q,
@@ -398,6 +414,40 @@ pub fn tune(
             });
         }
     }
+}
+
+/// Folds whose held-out samples all lie inside the box (in u and T) of their training
+/// inputs: a held-out sample outside it joins the training set instead.
+fn interpolation_folds(
+    folds: Vec<(Vec<Input>, Vec<f64>, Vec<usize>)>,
+    modelling: Samples<'_>,
+) -> Vec<(Vec<Input>, Vec<f64>, Vec<usize>)> {
+    folds
+        .into_iter()
+        .map(|(mut x, mut y, held)| {
+            let lo_hi = |f: fn(&Input) -> f64| {
+                x.iter()
+                    .map(f)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            };
+            let (u_lo, u_hi) = lo_hi(|p| p.voltage_v);
+            let (t_lo, t_hi) = lo_hi(|p| p.temperature_c);
+            let mut kept = Vec::with_capacity(held.len());
+            for i in held {
+                let p = modelling.inputs[i];
+                if (u_lo..=u_hi).contains(&p.voltage_v) && (t_lo..=t_hi).contains(&p.temperature_c)
+                {
+                    kept.push(i);
+                } else {
+                    x.push(p);
+                    y.push(modelling.targets[i]);
+                }
+            }
+            (x, y, kept)
+        })
+        .collect()
 }
 
 /// All scored cells ordered by spread, then λ, then goal descending.

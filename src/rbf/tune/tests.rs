@@ -75,6 +75,7 @@ fn a_cell_scores_exactly_the_folds_it_describes() {
         goals: Some(vec![1e-2]),
         regularizations: Some(vec![0.0]),
         folds: Some(3),
+        score_extrapolation: true,
         ..TuneParams::default()
     };
     let r = tune(
@@ -153,7 +154,12 @@ fn the_search_ends_with_the_best_inside_every_default_grid_or_at_its_limit() {
     let best = r.cells[r.min_cv];
     let default_spreads = default_spreads(&x, InputMode::Scaled);
     for (edge, values, v, default_len) in [
-        (r.widening.spread, &r.spreads, best.spread, default_spreads.len()),
+        (
+            r.widening.spread,
+            &r.spreads,
+            best.spread,
+            default_spreads.len(),
+        ),
         (
             r.widening.regularization,
             &r.regularizations,
