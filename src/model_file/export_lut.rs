@@ -162,7 +162,7 @@ fn inverse_step([lo, hi]: [f64; 2], n: usize) -> f32 {
 fn index_coordinate(v: f32, range: [f64; 2], n: usize) -> f32 {
     let x = (v - range[0] as f32) * inverse_step(range, n);
     let top = (n - 1) as f32;
-    if !(x > 0.0) {
+    if x.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         0.0
     } else if x > top {
         top
@@ -399,8 +399,8 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          const float fogcal_lut[FOGCAL_LUT_ROWS * FOGCAL_LUT_COLS] = {{\n",
         k0 = c_float(nominal.k0_v_per_dps),
         u0 = c_float(nominal.u0_v),
-        idu = format!("{:e}f", inverse_step(lut.u_range_v, lut.cols)),
-        idt = format!("{:e}f", inverse_step(lut.t_range_c, lut.rows)),
+        idu = c_float(f64::from(inverse_step(lut.u_range_v, lut.cols))),
+        idt = c_float(f64::from(inverse_step(lut.t_range_c, lut.rows))),
     );
     for r in 0..lut.rows {
         let row: Vec<String> = lut.values[r * lut.cols..(r + 1) * lut.cols]
@@ -446,8 +446,8 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          int fogcal_in_range(float u_v, float t_c)\n{{\n\
          \x20   return u_v >= FOGCAL_U_MIN_V && u_v <= FOGCAL_U_MAX_V\n\
          \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C;\n}}\n",
-        xtop = format!("{:e}f", (lut.cols - 1) as f32),
-        ytop = format!("{:e}f", (lut.rows - 1) as f32),
+        xtop = c_float((lut.cols - 1) as f64),
+        ytop = c_float((lut.rows - 1) as f64),
     );
     let mut csv = String::from("row,col,voltage_v,temperature_c,delta_omega_dps\n");
     for r in 0..lut.rows {

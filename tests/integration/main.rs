@@ -29,3 +29,4 @@ mod real_logs;
 mod simulate;
 mod simulate_cli;
 mod split_cli;
+mod tuning_study;

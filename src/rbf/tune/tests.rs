@@ -75,6 +75,7 @@ fn a_cell_scores_exactly_the_folds_it_describes() {
         goals: Some(vec![1e-2]),
         regularizations: Some(vec![0.0]),
         folds: Some(3),
+        score_extrapolation: true,
         ..TuneParams::default()
     };
     let r = tune(
