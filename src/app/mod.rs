@@ -20,7 +20,8 @@ pub mod widgets;
 mod workbench;
 pub mod worker;
 
-pub use state::{PersistedState, Settings, Step};
+pub use state::{PersistedState, RecentKind, Settings, Step};
+pub use view::Ask;
 pub use theme::ThemeChoice;
 pub use workbench::WorkbenchApp;
 

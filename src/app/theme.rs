@@ -97,7 +97,7 @@ impl Palette {
                 model: Color32::from_rgb(120, 220, 140),
                 polynomial: Color32::from_rgb(210, 130, 230),
                 rate_model: Color32::from_rgb(240, 200, 80),
-                plateau: Color32::from_rgba_unmultiplied(120, 220, 140, 40),
+                plateau: Color32::from_rgba_unmultiplied(120, 220, 140, 80),
                 rate_trace: Color32::from_rgb(100, 170, 255),
                 voltage_trace: Color32::from_rgb(255, 160, 60),
                 error: Color32::from_rgb(255, 110, 100),
@@ -111,7 +111,7 @@ impl Palette {
                 model: Color32::from_rgb(20, 140, 60),
                 polynomial: Color32::from_rgb(150, 50, 170),
                 rate_model: Color32::from_rgb(160, 120, 0),
-                plateau: Color32::from_rgba_unmultiplied(20, 140, 60, 40),
+                plateau: Color32::from_rgba_unmultiplied(20, 140, 60, 70),
                 rate_trace: Color32::from_rgb(20, 90, 200),
                 voltage_trace: Color32::from_rgb(210, 100, 0),
                 error: Color32::from_rgb(190, 30, 30),
@@ -176,6 +176,40 @@ pub fn temperature_colour(temp_c: f64, lo_c: f64, hi_c: f64) -> Color32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// WCAG relative luminance of an sRGB colour.
+    fn luminance(c: Color32) -> f64 {
+        let lin = |v: u8| {
+            let v = v as f64 / 255.0;
+            if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        0.2126 * lin(c.r()) + 0.7152 * lin(c.g()) + 0.0722 * lin(c.b())
+    }
+
+    /// `fill` (premultiplied) painted over the opaque `bg`.
+    fn over(fill: Color32, bg: Color32) -> Color32 {
+        let a = fill.a() as f64 / 255.0;
+        let mix = |f: u8, b: u8| (f as f64 + b as f64 * (1.0 - a)).round() as u8;
+        Color32::from_rgb(mix(fill.r(), bg.r()), mix(fill.g(), bg.g()), mix(fill.b(), bg.b()))
+    }
+
+    #[test]
+    fn the_plateau_shading_stands_out_from_the_plot_background_in_both_themes() {
+        for (theme, visuals) in [
+            (Theme::Dark, egui::Visuals::dark()),
+            (Theme::Light, egui::Visuals::light()),
+        ] {
+            let bg = visuals.extreme_bg_color;
+            let shaded = over(Palette::for_theme(theme).plateau, bg);
+            let (a, b) = (luminance(shaded), luminance(bg));
+            let contrast = (a.max(b) + 0.05) / (a.min(b) + 0.05);
+            assert!(contrast >= 1.35, "{theme:?}: contrast {contrast:.2}");
+        }
+    }
 
     #[test]
     fn the_temperature_ramp_runs_from_blue_to_red() {

@@ -1,8 +1,11 @@
 //! Choices that only change what is shown, not any result: which run the raw-log plot
-//! shows, which temperature the per-temperature figures show.
+//! shows, which temperature the per-temperature figures show, a question waiting for
+//! an answer, and what the views were last fitted to (so that they refresh when the
+//! data under them changes).
 
 use super::plots::decimate::EnvelopeCache;
-use super::session::RunKind;
+use super::plots::figure::Scale;
+use super::session::{ImportedRun, RunKind};
 
 /// View-only selections of the workbench.
 pub struct ViewState {
@@ -16,6 +19,43 @@ pub struct ViewState {
     pub figure: ResultsFigure,
     /// The temperature group of Figs. 6–7.
     pub group: usize,
+    /// The rate axis of the error figures (Figs. 8–10, 12).
+    pub rate_scale: Scale,
+    /// A question asked before replacing the user's data, while it waits for an answer.
+    pub ask: Option<Ask>,
+    /// The imported data each run's raw-log plots were last fitted to.
+    pub raw_log_data: [Option<DataStamp>; 2],
+    /// The generation of the sets the last spread/goal search ran on.
+    pub tuned_generation: Option<u64>,
+}
+
+/// A question that must be answered before data is replaced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ask {
+    /// Replace the logs in use by the bundled sample session.
+    LoadSample,
+}
+
+/// Which import a view shows: a new import (another file, or the same file with
+/// another mapping) has another stamp.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DataStamp {
+    sha256: String,
+    rows: usize,
+    samples_at: usize,
+}
+
+impl DataStamp {
+    /// The stamp of an imported run.
+    pub fn of(run: &ImportedRun) -> Self {
+        Self {
+            sha256: run.turntable_sha256.clone(),
+            rows: run.samples.len(),
+            // Every import allocates its own samples: the address tells two imports of
+            // the same file apart.
+            samples_at: run.samples.as_ptr() as usize,
+        }
+    }
 }
 
 impl Default for ViewState {
@@ -26,6 +66,10 @@ impl Default for ViewState {
             sweep: Some(5),
             figure: ResultsFigure::Error,
             group: 5,
+            rate_scale: Scale::SymLog,
+            ask: None,
+            raw_log_data: [None, None],
+            tuned_generation: None,
         }
     }
 }

@@ -14,10 +14,12 @@ use super::flow::points::PointsState;
 use super::frame_time::FrameTimes;
 use super::notice::Notices;
 use super::plots::figure::PlotRegistry;
-use super::session::{LogKind, RunKind};
+use super::notice::{Level, Notice};
+use super::plots::figure::ShownPlot;
+use super::session::{LogKind, RunKind, SourceSpec};
 use super::state::{PersistedState, STORAGE_KEY, Step};
 use super::theme;
-use super::view::ViewState;
+use super::view::{Ask, ViewState};
 use crate::fsio::Overwrite;
 
 /// Ctrl+O: open (import) a log.
@@ -26,6 +28,8 @@ pub const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key
 pub const SAVE_SESSION: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
 /// Ctrl+E: export the model file.
 pub const EXPORT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::E);
+/// Ctrl+Q: quit.
+pub const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
 
 /// The calibration workbench: one persisted state struct plus runtime-only fields.
 pub struct WorkbenchApp {
@@ -150,9 +154,60 @@ impl WorkbenchApp {
         Step::ALL
             .iter()
             .flat_map(|&s| self.notices.for_step(s))
-            .filter(|(_, n)| n.level == super::notice::Level::Error)
+            .filter(|(_, n)| n.level == Level::Error)
             .map(|(_, n)| n.text.clone())
             .collect()
+    }
+
+    /// What survives a restart (recent files, settings).
+    pub fn persisted(&self) -> &PersistedState {
+        &self.state
+    }
+
+    /// Whether the file dialog is open (or being asked for).
+    pub fn dialog_open(&self) -> bool {
+        self.dialog.is_some()
+    }
+
+    /// Every notice (error, warning, confirmation), oldest first.
+    pub fn notices(&self) -> impl Iterator<Item = &Notice> {
+        self.notices.iter()
+    }
+
+    /// The runs whose data in use is the bundled, simulated sample session.
+    pub fn sample_runs(&self) -> Vec<RunKind> {
+        RunKind::ALL
+            .into_iter()
+            .filter(|&k| {
+                self.data
+                    .run(k)
+                    .is_some_and(|r| matches!(r.spec.turntable, Some(SourceSpec::Sample(_))))
+            })
+            .collect()
+    }
+
+    /// A plot drawn in the last frame, by id (its rectangles and visible x range).
+    pub fn shown_plot(&self, id: &str) -> Option<&ShownPlot> {
+        self.plots.shown(id)
+    }
+
+    /// Whether the last spread/goal search ran on the sets the current model was
+    /// trained on (the Model step shows it only then).
+    pub fn tuning_is_current(&self) -> bool {
+        self.model.tuning.is_some()
+            && self.view.tuned_generation.is_some()
+            && self.view.tuned_generation == self.model.trained.as_ref().map(|t| t.sets_generation)
+    }
+
+    /// The question waiting for an answer, if one is asked.
+    pub fn asking(&self) -> Option<Ask> {
+        self.view.ask
+    }
+
+    /// Ask before replacing the logs in use by the bundled sample session (what the
+    /// Data step's button does); the sample is loaded once the user confirms.
+    pub fn ask_load_sample(&mut self) {
+        self.view.ask = Some(Ask::LoadSample);
     }
 
     /// Queue a command for after this frame's layout.
@@ -206,13 +261,17 @@ impl WorkbenchApp {
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        let (open, save, export) = ctx.input_mut(|i| {
+        let (open, save, export, quit) = ctx.input_mut(|i| {
             (
                 i.consume_shortcut(&OPEN),
                 i.consume_shortcut(&SAVE_SESSION),
                 i.consume_shortcut(&EXPORT),
+                i.consume_shortcut(&QUIT),
             )
         });
+        if quit {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
         if open {
             self.push(Command::Show(Step::Data));
             self.push(Command::Browse(Purpose::Log((
@@ -245,9 +304,12 @@ impl WorkbenchApp {
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.plots.begin_frame();
+        let importing = self.data.imports.each_ref().map(Option::is_some);
         self.poll_data();
+        self.forget_failed_imports(importing);
         self.poll_dialog();
         self.poll_model();
+        self.note_tuning();
         self.poll_export();
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
@@ -263,6 +325,8 @@ impl WorkbenchApp {
             });
         egui::CentralPanel::default_margins().show(ui, |ui| self.step_view_ui(ui));
         self.confirm_ui(&ctx);
+        self.ask_ui(&ctx);
+        self.toasts_ui(&ctx);
         for id in self.plots.take_png_requests() {
             self.push(Command::Export(Artifact::Plot(id)));
         }
@@ -273,15 +337,50 @@ impl WorkbenchApp {
 
     /// The active step's controls, in the side panel.
     fn step_controls_ui(&mut self, ui: &mut egui::Ui) {
-        let step = self.state.step;
-        self.notices_ui(ui, step);
-        match step {
+        match self.state.step {
             Step::Data => self.data_ui(ui),
             Step::Points => self.points_ui(ui),
             Step::Split => self.split_ui(ui),
             Step::Model => self.model_ui(ui),
             Step::Results => self.results_ui(ui),
             Step::Export => self.export_ui(ui),
+        }
+    }
+
+    /// Take the files of a run's failed (or cancelled) import out of the recent files:
+    /// an import that ended without becoming the run's data did not load. `importing`
+    /// says which runs were importing before this frame's poll.
+    fn forget_failed_imports(&mut self, importing: [bool; 2]) {
+        for run in RunKind::ALL {
+            if !importing[run.index()] || self.data.imports[run.index()].is_some() {
+                continue;
+            }
+            let chosen = &self.data.specs[run.index()];
+            let loaded = self.data.run(run).map(|r| &r.spec);
+            if loaded == Some(chosen) {
+                continue;
+            }
+            let mut failed = Vec::new();
+            for log in [LogKind::Turntable, LogKind::Thermostat] {
+                if let Some(SourceSpec::File(p)) = chosen.source(log)
+                    && loaded.and_then(|l| l.source(log)) != chosen.source(log)
+                {
+                    failed.push(p.clone());
+                }
+            }
+            for p in failed {
+                self.state.forget(&p);
+            }
+        }
+    }
+
+    /// Remember which sets the last spread/goal search ran on: a trained model with a
+    /// search in its report is the one the search chose.
+    fn note_tuning(&mut self) {
+        if let Some(t) = &self.model.trained
+            && !t.outcome.report.tuning.is_empty()
+        {
+            self.view.tuned_generation = Some(t.sets_generation);
         }
     }
 

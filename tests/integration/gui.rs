@@ -8,9 +8,10 @@ use std::time::{Duration, Instant};
 
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
+use fogcal::app::notice::Level;
 use fogcal::app::session::RunKind;
-use fogcal::app::{PersistedState, Step, ThemeChoice, WorkbenchApp};
+use fogcal::app::{Ask, PersistedState, RecentKind, Step, ThemeChoice, WorkbenchApp};
 use fogcal::model_file::CalibrationModel;
 use fogcal::report::Method;
 
@@ -74,6 +75,25 @@ fn drop_files(h: &mut Harness<'static, WorkbenchApp>, paths: &[PathBuf]) {
     }
     h.step();
     settle(h);
+}
+
+/// The text of a reduction cell of the results table.
+fn reduction_cell(pct: f64) -> String {
+    if pct < 0.0 {
+        format!("{:.1} % worse", -pct)
+    } else {
+        format!("{pct:.1} %")
+    }
+}
+
+/// A sample modelling log whose first line had its commanded rate replaced by a word.
+fn broken_log(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string("sample_data/modelling_turntable.csv").unwrap();
+    let mut lines: Vec<String> = text.lines().take(100).map(str::to_owned).collect();
+    lines[4] = lines[4].replacen(",0.000,", ",zero,", 1);
+    let bad = dir.join("table_broken.csv");
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    bad
 }
 
 /// The first `lines` lines of a sample log, written to `dir/name`.
@@ -197,7 +217,7 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     let after = (t.network().neurons(), rbf.stats.rms_dps);
     let cells = [
         format!("{:.4}", rbf.stats.rms_dps),
-        format!("{:.1}%", rbf.reduction.rms_pct),
+        reduction_cell(rbf.reduction.rms_pct),
     ];
     assert_ne!(after.0, before.0, "neurons {after:?} vs {before:?}");
     assert_ne!(after.1, before.1);
@@ -381,4 +401,355 @@ fn an_exported_model_loads_and_predicts_what_the_workbench_shows() {
         (rms - expected).abs() <= 1e-12 * expected,
         "{rms} vs {expected}"
     );
+}
+
+#[test]
+fn an_error_notice_does_not_move_the_controls_of_the_side_panel() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Data").click();
+    h.run();
+    let button = "Load the bundled sample session";
+    let before = h.get_by_label(button).rect();
+    drop_files(&mut h, &[broken_log(dir.path())]);
+    h.run();
+    assert!(!h.state().errors().is_empty());
+    // The error is on screen, headed "Error", and the button has not moved.
+    h.get_by_label("Error");
+    assert!(h.query_all_by_label_contains("table_broken.csv:5").count() >= 1);
+    assert_eq!(h.get_by_label(button).rect(), before);
+}
+
+#[test]
+fn no_file_dialog_on_the_desktop_is_a_warning_not_a_confirmation() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Data").click();
+    h.run();
+    h.get_all_by_label("Browse…").next().unwrap().click();
+    h.run();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while h.state().dialog_open() {
+        assert!(Instant::now() < deadline, "the file dialog never returned");
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+    h.run();
+    let about_dialog: Vec<_> = h
+        .state()
+        .notices()
+        .filter(|n| n.text.contains("No file dialog"))
+        .map(|n| n.level)
+        .collect();
+    // Where a desktop has a dialog service, nothing is said; where it has none, a
+    // warning says what to do instead.
+    assert!(about_dialog.iter().all(|&l| l == Level::Warning), "{about_dialog:?}");
+    if !about_dialog.is_empty() {
+        h.get_by_label("Warning");
+        assert_eq!(h.query_all_by_label("Done").count(), 0);
+    }
+}
+
+#[test]
+fn loading_the_sample_session_asks_first_and_keeps_the_data_when_declined() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    drop_files(&mut h, &[log]);
+    assert_eq!(h.state().imported_rows(RunKind::Modelling), Some(5000));
+    h.get_by_label("Data").click();
+    h.run();
+    h.get_by_label("Load the bundled sample session").click();
+    h.run();
+    assert_eq!(h.state().asking(), Some(Ask::LoadSample));
+    h.get_by_label_contains("table_run2.csv");
+    h.get_by_label("Keep my data").click();
+    settle(&mut h);
+    assert_eq!(h.state().asking(), None);
+    assert_eq!(h.state().imported_rows(RunKind::Modelling), Some(5000));
+    h.get_by_label("Load the bundled sample session").click();
+    h.run();
+    h.get_by_label("Replace with the sample").click();
+    settle(&mut h);
+    assert!(
+        h.state()
+            .imported_rows(RunKind::Modelling)
+            .is_some_and(|r| r > 30_000)
+    );
+    assert_eq!(h.state().sample_runs(), RunKind::ALL.to_vec());
+}
+
+#[test]
+fn a_new_import_refits_the_raw_log_plots_to_its_time_span() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Points").click();
+    h.run();
+    let old = h.state().shown_plot("raw_rate").unwrap().x_range;
+    // The first 5000 rows (250 s at 20 Hz) begin before the sweep shown at start.
+    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let first = 34_200.0;
+    let last = first + 4999.0 * 0.05;
+    assert!(old.0 > last, "the view at start shows a later sweep: {old:?}");
+    drop_files(&mut h, &[log]);
+    h.get_by_label("Points").click();
+    h.run();
+    let (lo, hi) = h.state().shown_plot("raw_rate").unwrap().x_range;
+    assert!(lo <= first + 1.0 && hi >= last - 1.0, "{lo}..{hi} shows the new log");
+    assert!(hi - lo < 1.2 * (last - first), "{lo}..{hi} fits the new log");
+}
+
+#[test]
+fn the_auto_tune_chart_is_not_shown_for_data_it_did_not_see() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Model").click();
+    h.run();
+    assert!(h.state().tuning_is_current());
+    assert!(h.state().shown_plot("tuning").is_some());
+    h.get_by_label_contains("Chosen by cross-validation");
+    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    drop_files(&mut h, &[log]);
+    h.get_by_label("Model").click();
+    h.run();
+    assert!(!h.state().tuning_is_current());
+    assert!(h.state().shown_plot("tuning").is_none());
+    assert_eq!(h.query_all_by_label_contains("Chosen by cross-validation").count(), 0);
+    h.get_by_label_contains("the last search was on other data");
+    // Searching again on the new sets shows the chart again.
+    h.get_by_label("Auto-tune").click();
+    settle(&mut h);
+    assert!(h.state().tuning_is_current());
+}
+
+#[test]
+fn the_model_step_shows_the_live_verification_rms_and_a_place_for_health() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Model").click();
+    h.run();
+    let shown = |h: &Harness<'static, WorkbenchApp>| {
+        let t = h.state().trained().unwrap();
+        let rms = t.table.verification.of(t.primary()).unwrap().stats.rms_dps;
+        format!("verification RMS {rms:.4} deg/s")
+    };
+    let first = shown(&h);
+    h.get_by_label(&first);
+    h.get_by_label("Numerical health");
+    let mut s = h.state().model_settings();
+    s.spread *= 3.0;
+    s.goal = 1e-3;
+    h.state_mut().set_model_settings(s, true);
+    settle(&mut h);
+    let second = shown(&h);
+    assert_ne!(first, second);
+    h.get_by_label(&second);
+    assert_eq!(h.query_all_by_label(&first).count(), 0);
+}
+
+#[test]
+fn quit_in_the_file_menu_closes_the_window() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Quit").click();
+    h.step();
+    let closes = h
+        .output()
+        .viewport_output
+        .values()
+        .flat_map(|v| &v.commands)
+        .any(|c| matches!(c, egui::ViewportCommand::Close));
+    assert!(closes);
+}
+
+#[test]
+fn the_results_table_labels_each_reduction_and_marks_a_worsening() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    // Two temperatures of the modelling run: the model extrapolates over the
+    // verification run's seven others and makes some figures worse.
+    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    drop_files(&mut h, &[log]);
+    h.get_by_label("Results").click();
+    h.run();
+    let t = h.state().trained().unwrap();
+    let mut worse = 0;
+    let mut cells = Vec::new();
+    for set in [&t.table.modelling, &t.table.verification] {
+        for a in &set.after {
+            for pct in [a.reduction.max_pct, a.reduction.min_pct, a.reduction.rms_pct] {
+                worse += usize::from(pct < 0.0);
+                cells.push(reduction_cell(pct));
+            }
+        }
+    }
+    assert!(worse > 0, "this model makes some figure worse");
+    let rows = t.table.modelling.after.len() + t.table.verification.after.len();
+    assert_eq!(h.query_all_by_label("  reduction").count(), rows);
+    for c in &cells {
+        assert!(h.query_all_by_label(c).count() >= 1, "{c} is shown");
+    }
+    assert!(
+        h.query_all_by_label_contains("% worse").count() >= 1,
+        "a worsening is marked"
+    );
+}
+
+#[test]
+fn recent_files_are_grouped_by_role_without_the_file_that_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    let good = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let chamber = head_of_sample(dir.path(), "modelling_thermostat.csv", "chamber.csv", 3001);
+    drop_files(&mut h, &[good.clone(), chamber.clone()]);
+    drop_files(&mut h, &[broken_log(dir.path())]);
+    assert!(!h.state().errors().is_empty());
+    let recent = |kind| -> Vec<PathBuf> {
+        h.state()
+            .persisted()
+            .recent(kind)
+            .map(Path::to_path_buf)
+            .collect()
+    };
+    assert_eq!(recent(RecentKind::Turntable), [good]);
+    assert_eq!(recent(RecentKind::Thermostat), [chamber]);
+    assert!(recent(RecentKind::Session).is_empty());
+}
+
+#[test]
+fn the_keys_of_fig_12_and_of_the_auto_tune_chart_lie_outside_their_data() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Fig. 12: residual after compensation").click();
+    h.run();
+    let fig = h.state().shown_plot("fig12").unwrap().clone();
+    let t = h.state().trained().unwrap();
+    let temps: Vec<String> = t.points.temps_c.iter().map(|t| format!("{t:.1} °C")).collect();
+    let outside = |h: &Harness<'static, WorkbenchApp>, label: &str, fig: &fogcal::app::plots::figure::ShownPlot| {
+        let in_figure: Vec<egui::Rect> = h
+            .get_all_by_label(label)
+            .map(|n| n.rect())
+            .filter(|r| fig.rect.contains_rect(*r))
+            .collect();
+        assert!(!in_figure.is_empty(), "{label} is in the key of {}", fig.id);
+        for r in in_figure {
+            assert!(!r.intersects(fig.plot_rect), "{label} at {r:?} is over the data of {}", fig.id);
+        }
+    };
+    for label in &temps {
+        outside(&h, label, &fig);
+    }
+    h.get_by_label("Model").click();
+    h.run();
+    let fig = h.state().shown_plot("tuning").unwrap().clone();
+    let goals: Vec<String> = h
+        .state()
+        .tuning()
+        .unwrap()
+        .goals
+        .iter()
+        .map(|g| format!("verification, goal {g:.1e}"))
+        .collect();
+    for label in &goals {
+        outside(&h, label, &fig);
+    }
+}
+
+#[test]
+fn fig_12_spreads_the_verification_rates_near_zero_apart() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Fig. 12: residual after compensation").click();
+    h.run();
+    let fig = h.state().shown_plot("fig12").unwrap().clone();
+    let mut rates: Vec<f64> = h
+        .state()
+        .trained()
+        .unwrap()
+        .points
+        .points
+        .iter()
+        .filter(|p| p.set == fogcal::points::SetRole::Verification)
+        .map(|p| p.rate_dps.round())
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    rates.dedup();
+    assert!(rates.contains(&1.0) && rates.contains(&5.0) && rates.contains(&280.0));
+    let px_per_unit = fig.plot_rect.width() as f64 / (fig.x_range.1 - fig.x_range.0);
+    let gaps: Vec<f64> = rates
+        .windows(2)
+        .map(|w| (fig.x_scale.to_plot(w[1]) - fig.x_scale.to_plot(w[0])) * px_per_unit)
+        .collect();
+    let closest = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+    // On a linear ±300 deg/s axis, 1 and 5 deg/s are a few pixels apart.
+    assert!(closest >= 20.0, "neighbouring rates {closest:.1} px apart: {gaps:?}");
+}
+
+#[test]
+fn a_slider_tooltip_does_not_cover_the_limit_neurons_checkbox() {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Model").click();
+    h.run();
+    h.ctx.all_styles_mut(|s| s.interaction.tooltip_delay = 0.0);
+    let hint = "Training stops when the mean squared error on the modelling set falls below this, (deg/s)²";
+    h.get_by_role_and_label(Role::Slider, "goal").hover();
+    h.run();
+    let tooltip = h.get_by_label(hint).rect();
+    let checkbox = h.get_by_label("limit neurons").rect();
+    assert!(!tooltip.intersects(checkbox), "{tooltip:?} covers {checkbox:?}");
+}
+
+#[test]
+fn the_overwrite_dialog_keeps_each_path_on_one_line() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root
+        .path()
+        .join("a rather long folder name for the lab")
+        .join("gyro_SN1234_calibration_run_2026-03-05");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "folder")
+        .set_text_value_accesskit(&dir.display().to_string());
+    h.run();
+    for _ in 0..2 {
+        h.get_by_label_contains("Save session").click();
+        h.run();
+    }
+    let heading = h.get_by_label("Replace existing files?").rect();
+    let path = h
+        .get_all_by_label_contains("fogcal_session.json")
+        .find(|n| n.rect().top() > heading.top())
+        .expect("the dialog names the file");
+    let line = h.get_by_label("These files exist already. Replace them?").rect();
+    assert!(path.rect().height() <= line.height() + 1.0, "one line: {:?}", path.rect());
+    let text = path.accesskit_node().label().unwrap_or_default();
+    assert!(text.ends_with("/fogcal_session.json"), "{text}");
+    assert!(text == dir.join("fogcal_session.json").display().to_string() || text.contains('…'));
+    h.get_by_label("Keep the existing files").click();
+    h.run();
+}
+
+#[test]
+fn the_sample_data_is_labelled_as_simulated_until_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    assert_eq!(h.state().sample_runs(), RunKind::ALL.to_vec());
+    h.get_by_label_contains("Simulated sample data");
+    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    drop_files(&mut h, &[log]);
+    assert_eq!(h.state().sample_runs(), [RunKind::Verification]);
+    h.get_by_label_contains("Verification run: simulated sample data");
 }

@@ -50,7 +50,7 @@ impl WorkbenchApp {
     pub(crate) fn set_source(&mut self, slot: Slot, source: Option<SourceSpec>) {
         let (run, log) = slot;
         if let Some(SourceSpec::File(p)) = &source {
-            self.state.remember(p);
+            self.state.remember(log.into(), p);
         }
         self.data.specs[run.index()].set_source(log, source);
         self.refresh_preview(slot);
@@ -195,7 +195,7 @@ impl WorkbenchApp {
             if kind == LogKind::Turntable {
                 turntables += 1;
             }
-            self.state.remember(&path);
+            self.state.remember(kind.into(), &path);
             self.data.specs[run.index()].set_source(kind, Some(SourceSpec::File(path)));
             self.refresh_preview((run, kind));
             if !touched.contains(&run) {

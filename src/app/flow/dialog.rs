@@ -44,8 +44,7 @@ impl WorkbenchApp {
         }
         let start = self
             .state
-            .recent_files
-            .first()
+            .newest_recent()
             .and_then(|p| p.parent())
             .map(PathBuf::from);
         let title = match purpose {
@@ -107,7 +106,7 @@ impl WorkbenchApp {
             (Some(p), Purpose::ExportFolder) => {
                 self.state.settings.export_dir = p.display().to_string()
             }
-            (None, _) if quick => self.notices.info(
+            (None, _) if quick => self.notices.warning(
                 step,
                 "No file dialog is available on this desktop. Drop files on the window, or type \
                  a path in the field and press Enter.",

@@ -11,7 +11,7 @@ use egui::{ColorImage, Rect};
 use crate::app::session::RunKind;
 use crate::app::session::file::{FORMAT, RecordedRun, SessionFile, VERSION};
 use crate::app::session::settings::NominalChoice;
-use crate::app::state::Step;
+use crate::app::state::{RecentKind, Step};
 use crate::app::workbench::WorkbenchApp;
 use crate::fsio::{Overwrite, write_atomic};
 
@@ -155,12 +155,13 @@ impl WorkbenchApp {
             Ok(s) => s,
             Err(e) => {
                 self.notices.error(Step::Data, format!("{e:#}"));
+                self.state.forget(path);
                 return;
             }
         };
         self.apply_session(s);
         self.state.last_session = Some(path.to_path_buf());
-        self.state.remember(path);
+        self.state.remember(RecentKind::Session, path);
         self.notices
             .info(Step::Data, format!("opened session {}", path.display()));
     }

@@ -1,5 +1,6 @@
-//! The frame around the steps: menu bar, step tabs, notices and the status bar with
-//! the background job's progress and the frame-time readout.
+//! The frame around the steps: menu bar, step tabs (with a badge while the data in use
+//! is the simulated sample), the notices as toasts, and the status bar with the
+//! background job's progress and the frame-time readout.
 
 use egui::{RichText, Ui};
 
@@ -10,10 +11,16 @@ use crate::app::notice::Level;
 use crate::app::session::{LogKind, RunKind};
 use crate::app::state::Step;
 use crate::app::theme::{Palette, ThemeChoice};
-use crate::app::workbench::{EXPORT, OPEN, SAVE_SESSION, WorkbenchApp};
+use crate::app::workbench::{EXPORT, OPEN, QUIT, SAVE_SESSION, WorkbenchApp};
+
+/// Width of a toast, points.
+const TOAST_WIDTH: f32 = 440.0;
+/// At most this many toasts are stacked (the newest); older ones stay listed in the
+/// step until dismissed.
+const MAX_TOASTS: usize = 4;
 
 impl WorkbenchApp {
-    /// The menu bar: File (open, save session, export) and View (theme).
+    /// The menu bar: File (open, save session, export, quit) and View (theme).
     pub(crate) fn menu_ui(&mut self, ui: &mut Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
@@ -21,6 +28,7 @@ impl WorkbenchApp {
                 let open = egui::Button::new("Open log…").shortcut_text(sc(OPEN));
                 let save = egui::Button::new("Save session…").shortcut_text(sc(SAVE_SESSION));
                 let export = egui::Button::new("Export model").shortcut_text(sc(EXPORT));
+                let quit = egui::Button::new("Quit").shortcut_text(sc(QUIT));
                 if ui.add(open).clicked() {
                     self.push(Command::Show(Step::Data));
                     self.push(Command::Browse(Purpose::Log((
@@ -34,6 +42,15 @@ impl WorkbenchApp {
                 if ui.add(export).clicked() {
                     self.push(Command::Show(Step::Export));
                     self.push(Command::Export(Artifact::Model));
+                }
+                ui.separator();
+                if ui
+                    .add(quit)
+                    .on_hover_text("Close the workbench (the session is kept for next time)")
+                    .clicked()
+                {
+                    // A viewport command is applied after the frame, like a Command.
+                    ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             });
             ui.menu_button("View", |ui| {
@@ -72,31 +89,83 @@ impl WorkbenchApp {
                     self.push(Command::Show(step));
                 }
             }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                self.sample_badge_ui(ui, palette);
+            });
         });
     }
 
-    /// The notices of one step, each with a dismiss button.
-    pub(crate) fn notices_ui(&mut self, ui: &mut Ui, step: Step) {
-        let palette = Palette::of(ui.ctx());
-        let mut dismiss = None;
-        for (i, n) in self.notices.for_step(step) {
-            let (colour, tag) = match n.level {
-                Level::Error => (palette.error, "Error"),
-                Level::Warning => (palette.warning, "Warning"),
-                Level::Info => (palette.ok, "Done"),
-            };
-            egui::Frame::group(ui.style())
-                .stroke((1.0, colour))
-                .show(ui, |ui| {
-                    ui.horizontal(|ui| {
-                        if ui.small_button("×").on_hover_text("Dismiss").clicked() {
-                            dismiss = Some(i);
-                        }
-                        ui.label(RichText::new(tag).color(colour).strong());
-                    });
-                    ui.label(&n.text);
-                });
+    /// "Simulated sample data" while a run in use comes from the bundled sample session.
+    fn sample_badge_ui(&mut self, ui: &mut Ui, palette: Palette) {
+        let runs = self.sample_runs();
+        let text = match runs.as_slice() {
+            [] => return,
+            [_, _] => "Simulated sample data".to_owned(),
+            [run] => format!("{}: simulated sample data", run.label()),
+            _ => return,
+        };
+        let badge = egui::Button::new(RichText::new(format!("⚠ {text}")).color(palette.warning))
+            .stroke((1.0, palette.warning))
+            .frame(true);
+        if ui
+            .add(badge)
+            .on_hover_text(
+                "The logs in use are fogcal's simulation of the paper's experiment \
+                 (sample_data/), not a measurement. Import your own logs in the Data step.",
+            )
+            .clicked()
+        {
+            self.push(Command::Show(Step::Data));
         }
+    }
+
+    /// The notices of the shown step as toasts over the bottom right of the window,
+    /// newest at the bottom, each with a dismiss button. They float above the panels,
+    /// so a new one never moves a control.
+    pub(crate) fn toasts_ui(&mut self, ctx: &egui::Context) {
+        let step = self.state.step;
+        if let Some(next_s) = self.notices.age(step, ctx.input(|i| i.time)) {
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(next_s.max(0.0)));
+        }
+        let shown: Vec<_> = self.notices.for_step(step).collect();
+        if shown.is_empty() {
+            return;
+        }
+        let palette = Palette::of(ctx);
+        let skip = shown.len().saturating_sub(MAX_TOASTS);
+        let mut dismiss = None;
+        egui::Area::new(egui::Id::unique("toasts"))
+            .order(egui::Order::Foreground)
+            .anchor(egui::Align2::RIGHT_BOTTOM, [-12.0, -40.0])
+            .show(ctx, |ui| {
+                ui.set_max_width(TOAST_WIDTH);
+                for &(i, n) in shown.iter().skip(skip) {
+                    let colour = match n.level {
+                        Level::Error => palette.error,
+                        Level::Warning => palette.warning,
+                        Level::Info => palette.ok,
+                    };
+                    egui::Frame::popup(ui.style())
+                        .stroke((1.5, colour))
+                        .show(ui, |ui| {
+                            ui.set_width(TOAST_WIDTH);
+                            ui.horizontal(|ui| {
+                                ui.label(RichText::new(n.level.heading()).color(colour).strong());
+                                ui.with_layout(
+                                    egui::Layout::right_to_left(egui::Align::Center),
+                                    |ui| {
+                                        if ui.small_button("×").on_hover_text("Dismiss").clicked()
+                                        {
+                                            dismiss = Some(i);
+                                        }
+                                    },
+                                );
+                            });
+                            ui.label(&n.text);
+                        });
+                    ui.add_space(4.0);
+                }
+            });
         if let Some(i) = dismiss {
             self.push(Command::Dismiss(i));
         }
@@ -139,7 +208,8 @@ impl WorkbenchApp {
                     Level::Info => palette.weak,
                 };
                 let first_line = n.text.lines().next().unwrap_or_default();
-                ui.label(RichText::new(first_line).color(colour));
+                ui.add(egui::Label::new(RichText::new(first_line).color(colour)).truncate())
+                    .on_hover_text(&n.text);
             }
         });
     }

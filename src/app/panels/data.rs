@@ -1,6 +1,8 @@
 //! The Data step's controls: for each run, the turntable and thermostat logs (path
 //! field, Browse…, recent files), the import's progress and cancel, and what was read.
 
+use std::path::Path;
+
 use egui::{RichText, Ui};
 
 use crate::app::command::Command;
@@ -23,7 +25,7 @@ impl WorkbenchApp {
             .on_hover_text("The simulated session of the paper's experiment (sample_data/)")
             .clicked()
         {
-            self.push(Command::LoadSample);
+            self.ask_load_sample();
         }
         for run in RunKind::ALL {
             ui.add_space(6.0);
@@ -61,10 +63,11 @@ impl WorkbenchApp {
                     self.push(Command::SetSource(slot, None));
                 }
                 ui.menu_button("Recent", |ui| {
-                    if self.state.recent_files.is_empty() {
+                    let recent: Vec<_> = self.state.recent(log.into()).map(Path::to_path_buf).collect();
+                    if recent.is_empty() {
                         ui.label("No recent files");
                     }
-                    for p in self.state.recent_files.clone() {
+                    for p in recent {
                         if ui.button(p.display().to_string()).clicked() {
                             self.push(Command::SetSource(slot, Some(SourceSpec::File(p))));
                         }

@@ -6,8 +6,13 @@ use egui::{RichText, Ui};
 use crate::app::command::Command;
 use crate::app::flow::dialog::Purpose;
 use crate::app::flow::export::Artifact;
+use crate::app::state::RecentKind;
 use crate::app::theme::Palette;
+use crate::app::widgets::path::{elided, path_label};
 use crate::app::workbench::{EXPORT, SAVE_SESSION, WorkbenchApp};
+
+/// Width of the overwrite dialog, points.
+const CONFIRM_WIDTH: f32 = 560.0;
 
 impl WorkbenchApp {
     /// Side panel of the Export step.
@@ -86,13 +91,35 @@ impl WorkbenchApp {
         {
             self.push(Command::Export(Artifact::Session));
         }
-        if ui
-            .add_enabled(self.dialog.is_none(), egui::Button::new("Open session…"))
-            .on_hover_text("Choose a session file in the desktop's file dialog")
-            .clicked()
-        {
-            self.push(Command::Browse(Purpose::OpenSession));
-        }
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(self.dialog.is_none(), egui::Button::new("Open session…"))
+                .on_hover_text("Choose a session file in the desktop's file dialog")
+                .clicked()
+            {
+                self.push(Command::Browse(Purpose::OpenSession));
+            }
+            ui.menu_button("Recent sessions", |ui| {
+                let recent: Vec<_> = self
+                    .state
+                    .recent(RecentKind::Session)
+                    .map(std::path::Path::to_path_buf)
+                    .collect();
+                if recent.is_empty() {
+                    ui.label("No recent sessions");
+                }
+                for p in recent {
+                    let text = elided(ui, &p, 420.0);
+                    if ui
+                        .button(RichText::new(text).monospace())
+                        .on_hover_text(p.display().to_string())
+                        .clicked()
+                    {
+                        self.push(Command::OpenSession(p));
+                    }
+                }
+            });
+        });
         ui.horizontal(|ui| {
             let key = ui.make_persistent_id("session_path");
             let mut text = ui
@@ -125,7 +152,7 @@ impl WorkbenchApp {
             ui.label(RichText::new("Nothing written yet in this session.").color(palette.weak));
         }
         for p in &self.export.written {
-            ui.label(RichText::new(p.display().to_string()).monospace());
+            path_label(ui, p);
         }
     }
 
@@ -136,9 +163,12 @@ impl WorkbenchApp {
         };
         let mut answer = None;
         egui::Modal::new(egui::Id::unique("confirm_overwrite")).show(ctx, |ui| {
+            ui.set_width(CONFIRM_WIDTH);
             ui.heading("Replace existing files?");
+            // Each path on one line, shortened in the middle if need be (the file
+            // name kept whole), never broken inside a name.
             for p in &c.existing {
-                ui.label(RichText::new(p.display().to_string()).monospace());
+                path_label(ui, p);
             }
             ui.label("These files exist already. Replace them?");
             ui.horizontal(|ui| {

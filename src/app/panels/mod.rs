@@ -8,6 +8,8 @@ mod mapping;
 mod model;
 mod points;
 mod points_view;
+mod replace;
 mod results;
 mod results_table;
 mod split;
+mod tuning;

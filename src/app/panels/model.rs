@@ -1,16 +1,19 @@
 //! The Model step: spread and goal (logarithmic sliders with typed entry), neuron
 //! limit, raw/scaled inputs, target; every change retrains on the worker. Live
-//! neurons and MSE, and the MSE-against-neurons curve.
+//! neurons, MSE and the verification RMS of the model shown, a place for its numerical
+//! health, and the MSE-against-neurons curve.
 
 use egui::{Response, RichText, Slider, Ui};
 use egui_plot::{Line, PlotPoints};
 
 use crate::app::command::Command;
-use crate::app::plots::figure::Figure;
+use crate::app::plots::figure::{Figure, KeyEntry, Mark, Scale};
 use crate::app::session::settings::{
     ModelSettings, PAPER_GOAL, PAPER_SPREAD, TARGETS, target_label,
 };
+use crate::app::results::train::Trained;
 use crate::app::theme::Palette;
+use crate::app::widgets::hint::hint_beside;
 use crate::app::workbench::WorkbenchApp;
 use crate::model_file::Target;
 use crate::rbf::InputMode;
@@ -43,22 +46,24 @@ impl WorkbenchApp {
             InputMode::Raw => "mixed V/°C units",
             InputMode::Scaled => "fractions of the half-range of u and T",
         };
-        let r = ui
-            .add(Slider::new(&mut s.spread, 0.01..=100.0).logarithmic(true).text("spread")
+        let r = ui.add(
+            Slider::new(&mut s.spread, 0.01..=100.0)
+                .logarithmic(true)
+                .text("spread")
                 // A formatter only changes what is shown; `max_decimals` would round
                 // the tuned value itself.
-                .custom_formatter(|v, _| crate::app::plots::figure::short(v)))
-            .on_hover_text(format!("Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."));
+                .custom_formatter(|v, _| crate::app::plots::figure::short(v)),
+        );
+        let r = hint_beside(r, format!("Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."));
         note(urgency(&r));
-        let r = ui
-            .add(
-                Slider::new(&mut s.goal, 1e-10..=10.0)
-                    .logarithmic(true)
-                    .text("goal")
-                    .suffix(" (deg/s)²")
-                    .custom_formatter(|v, _| format!("{v:.2e}")),
-            )
-            .on_hover_text("Training stops when the mean squared error on the modelling set falls below this, (deg/s)²");
+        let r = ui.add(
+            Slider::new(&mut s.goal, 1e-10..=10.0)
+                .logarithmic(true)
+                .text("goal")
+                .suffix(" (deg/s)²")
+                .custom_formatter(|v, _| format!("{v:.2e}")),
+        );
+        let r = hint_beside(r, "Training stops when the mean squared error on the modelling set falls below this, (deg/s)²");
         note(urgency(&r));
         let n_model = self
             .points
@@ -66,19 +71,19 @@ impl WorkbenchApp {
             .map_or(1, |s| s.split.modelling.len().max(1));
         ui.horizontal(|ui| {
             let mut limited = s.max_neurons.is_some();
-            if ui
-                .checkbox(&mut limited, "limit neurons")
-                .on_hover_text(
-                    "Cap the number of neurons (MATLAB's MN); off: up to one per modelling point",
-                )
-                .changed()
-            {
+            let r = ui.checkbox(&mut limited, "limit neurons");
+            let r = hint_beside(
+                r,
+                "Cap the number of neurons (MATLAB's MN); off: up to one per modelling point",
+            );
+            if r.changed() {
                 s.max_neurons = limited.then_some(n_model.min(50));
                 note(Some(true));
             }
             if let Some(n) = s.max_neurons.as_mut() {
                 *n = (*n).clamp(1, n_model);
                 let r = ui.add(Slider::new(n, 1..=n_model).text("max"));
+                let r = hint_beside(r, "The most neurons the network may have");
                 note(urgency(&r));
             }
         });
@@ -166,6 +171,7 @@ impl WorkbenchApp {
         }
         match &self.model.trained {
             Some(t) => {
+                verification_rms_ui(ui, t, palette);
                 let tr = t.network().training();
                 ui.label(
                     RichText::new(format!(
@@ -199,6 +205,10 @@ impl WorkbenchApp {
             }
             None => {}
         }
+        if let Some(t) = &self.model.trained {
+            ui.separator();
+            model_health_ui(ui, t, palette);
+        }
     }
 
     /// Central view of the Model step: MSE against neurons (live while training).
@@ -228,9 +238,13 @@ impl WorkbenchApp {
             id: "mse_neurons",
             title: "Training MSE against neurons",
             x: "neurons",
-            y: "MSE [(deg/s)²] (log scale)",
+            y: "MSE [(deg/s)²]",
             height,
-            log_y: true,
+            key: vec![
+                KeyEntry::new("training MSE", palette.model, Mark::Line),
+                KeyEntry::new("goal", palette.warning, Mark::Line),
+            ],
+            y_scale: Scale::Log10,
             ..Figure::default()
         }
         .show(ui, &mut self.plots, |p| {
@@ -248,77 +262,48 @@ impl WorkbenchApp {
     }
 }
 
-impl WorkbenchApp {
-    /// The last auto-tune: verification and cross-validated RMS against spread, one
-    /// curve per goal, the chosen point marked.
-    pub(crate) fn tuning_view_ui(&mut self, ui: &mut Ui, height: f32) {
-        let palette = Palette::of(ui.ctx());
-        let Some(r) = &self.model.tuning else {
-            ui.label(RichText::new("Auto-tune has not run on these sets yet.").color(palette.weak));
-            return;
-        };
-        let best = *r.best_cell();
-        let (lo, hi) = (
-            r.goals.last().copied().unwrap_or(1.0),
-            r.goals.first().copied().unwrap_or(1.0),
-        );
-        Figure {
-            id: "tuning",
-            title: "Auto-tune: RMS error against spread, per goal",
-            x: "spread (log scale)",
-            y: "RMS [deg/s] (log scale)",
-            height,
-            log_x: true,
-            log_y: true,
-            ..Figure::default()
-        }
-        .show(ui, &mut self.plots, |p| {
-            for (g, &goal) in r.goals.iter().enumerate() {
-                let colour =
-                    crate::app::theme::temperature_colour(goal.log10(), lo.log10(), hi.log10());
-                let pts: Vec<[f64; 2]> = r
-                    .curve(g)
-                    .filter_map(|c| Some([c.spread.log10(), c.verification_rms?.log10()]))
-                    .collect();
-                p.line(
-                    Line::new(
-                        format!("verification, goal {goal:.1e}"),
-                        PlotPoints::from(pts),
-                    )
-                    .color(colour),
-                );
-            }
-            let cv: Vec<[f64; 2]> = r
-                .cells
-                .iter()
-                .filter(|c| c.goal == best.goal)
-                .map(|c| [c.spread.log10(), c.cv_rms.log10()])
-                .collect();
-            p.line(
-                Line::new(
-                    format!("cross-validation, goal {:.1e}", best.goal),
-                    PlotPoints::from(cv),
+/// The verification RMS of the model shown, with the RMS before compensation and the
+/// reduction, large enough to follow while a slider moves (the figure the Results step's
+/// table gives for the chosen model).
+fn verification_rms_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
+    let v = &t.table.verification;
+    let Some(after) = v.of(t.primary()) else {
+        return;
+    };
+    let pct = after.reduction.rms_pct;
+    let (text, colour) = super::results_table::reduction_text(pct, palette);
+    let mut rms = RichText::new(format!("verification RMS {:.4} deg/s", after.stats.rms_dps))
+        .size(17.0)
+        .strong();
+    if pct < 0.0 {
+        rms = rms.color(palette.error);
+    }
+    ui.label(rms).on_hover_text(
+        "RMS of ω − ω_est over the verification set (the points the model never saw), deg/s",
+    );
+    let what = if pct < 0.0 { "" } else { "reduction " };
+    ui.label(
+        RichText::new(format!(
+            "before compensation {:.4} deg/s; {what}{text}",
+            v.before.rms_dps
+        ))
+        .color(colour),
+    );
+}
+
+/// The place for the model's numerical health (how well conditioned its fit was, how
+/// large its weights are, how closely the float32 firmware reproduces it). The library
+/// does not compute these figures yet; when its report has them, they are shown here.
+fn model_health_ui(ui: &mut Ui, _t: &Trained, palette: Palette) {
+    egui::CollapsingHeader::new(RichText::new("Numerical health").strong())
+        .default_open(true)
+        .show(ui, |ui| {
+            ui.label(
+                RichText::new(
+                    "Not computed yet: conditioning, weight size and float32 agreement \
+                     of the model will be shown here.",
                 )
-                .color(palette.weak)
-                .style(egui_plot::LineStyle::dashed_dense()),
-            );
-            p.points(
-                egui_plot::Points::new(
-                    format!("chosen: spread {:.3}, goal {:.1e}", best.spread, best.goal),
-                    PlotPoints::from(vec![[best.spread.log10(), best.cv_rms.log10()]]),
-                )
-                .color(palette.warning)
-                .radius(6.0)
-                .shape(egui_plot::MarkerShape::Asterisk),
+                .color(palette.weak),
             );
         });
-        ui.label(format!(
-            "Chosen by cross-validation on the modelling set: spread {:.4}, goal {:.2e} (deg/s)², {} neurons, CV RMS {:.4} deg/s{}",
-            best.spread,
-            best.goal,
-            best.neurons,
-            best.cv_rms,
-            best.verification_rms.map(|v| format!(", verification RMS {v:.4} deg/s")).unwrap_or_default()
-        ));
-    }
 }

@@ -9,6 +9,7 @@ use crate::app::flow::points::NominalInUse;
 use crate::app::session::RunKind;
 use crate::app::session::settings::NominalChoice;
 use crate::app::theme::Palette;
+use crate::app::widgets::hint::HintBeside;
 use crate::app::workbench::WorkbenchApp;
 
 impl WorkbenchApp {
@@ -22,7 +23,7 @@ impl WorkbenchApp {
                 .text("settle time")
                 .suffix(" s"),
         )
-        .on_hover_text(
+        .hint_beside(
             "Dropped at the start of each plateau while the table and the gyro settle, s",
         );
         ui.add(
@@ -30,23 +31,23 @@ impl WorkbenchApp {
                 .text("minimum dwell")
                 .suffix(" s"),
         )
-        .on_hover_text("Shortest averaged part (after the settle time) that makes a point, s");
+        .hint_beside("Shortest averaged part (after the settle time) that makes a point, s");
         ui.add(
             Slider::new(&mut s.rate_tol_dps, 0.01..=5.0)
                 .logarithmic(true)
                 .text("rate tolerance")
                 .suffix(" deg/s"),
         )
-        .on_hover_text("How far the measured table rate may be from the commanded rate and still count as on the plateau, deg/s");
+        .hint_beside("How far the measured table rate may be from the commanded rate and still count as on the plateau, deg/s");
         ui.add(Slider::new(&mut s.temp_tol_c, 0.0..=5.0).text("T stable within").suffix(" °C"))
-            .on_hover_text("A plateau whose temperature spans more than this (max − min) is flagged 'T unsettled', °C");
+            .hint_beside("A plateau whose temperature spans more than this (max − min) is flagged 'T unsettled', °C");
         ui.add(
             Slider::new(&mut s.max_gap_s, 0.05..=60.0)
                 .logarithmic(true)
                 .text("max gap")
                 .suffix(" s"),
         )
-        .on_hover_text("A pause between samples longer than this ends a plateau (the table idles while the chamber soaks), s");
+        .hint_beside("A pause between samples longer than this ends a plateau (the table idles while the chamber soaks), s");
         if s != self.points.plateau {
             self.push(Command::SetPlateau(s));
         }

@@ -1,14 +1,22 @@
 //! The Points step's central view: the raw log of a run with its plateaus shaded, and
-//! the table of calibration points with their flags.
+//! the table of calibration points with their flags. The plots are fitted to the data
+//! again whenever the run is imported anew.
 
 use egui::{RichText, Ui};
 
 use crate::app::plots::raw_log::raw_log_ui;
 use crate::app::session::RunKind;
 use crate::app::theme::Palette;
+use crate::app::view::DataStamp;
 use crate::app::widgets::table::{Cell, Column, table};
 use crate::app::workbench::WorkbenchApp;
 use crate::points::CalibrationPoint;
+
+/// The raw-log plots, which pan and zoom together.
+const RAW_PLOTS: [&str; 3] = ["raw_rate", "raw_u", "raw_t"];
+
+/// Width of the flags column: "T unsettled" in the monospace font, with a margin.
+const FLAGS_WIDTH: f32 = 100.0;
 
 /// Columns of the points table.
 const COLUMNS: [Column<'static>; 8] = [
@@ -50,7 +58,7 @@ const COLUMNS: [Column<'static>; 8] = [
     Column {
         header: "flags",
         hint: "T unsettled: the temperature moved more than the tolerance during the plateau",
-        width: 70.0,
+        width: FLAGS_WIDTH,
     },
 ];
 
@@ -108,10 +116,13 @@ impl WorkbenchApp {
                 self.view.sweep = Some(self.view.sweep.map_or(0, |i| (i + 1).min(last)));
             }
         });
-        if (self.view.points_run, self.view.sweep) != before {
-            self.plots
-                .reset
-                .extend(["raw_rate", "raw_u", "raw_t"].map(String::from));
+        // A new import of the run (another file, or another mapping) has another time
+        // span: the old view would show nothing of it.
+        let stamp = self.data.run(run).map(DataStamp::of);
+        let new_data = self.view.raw_log_data[run.index()] != stamp;
+        self.view.raw_log_data[run.index()] = stamp;
+        if (self.view.points_run, self.view.sweep) != before || new_data {
+            self.plots.reset.extend(RAW_PLOTS.map(String::from));
             ui.ctx().request_repaint();
         }
         let x_bounds = match self.view.sweep.and_then(|i| sweeps.get(i)) {
@@ -212,4 +223,27 @@ fn point_row(i: usize, p: &CalibrationPoint, palette: Palette) -> Vec<Cell> {
         format!("{:.1}", p.dwell_s()).into(),
         flag,
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_flags_column_holds_its_flag_in_the_table_font() {
+        let ctx = egui::Context::default();
+        crate::app::theme::install(&ctx);
+        let mut width = 0.0;
+        let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+            let font = egui::TextStyle::Monospace.resolve(ui.style());
+            width = ui
+                .painter()
+                .layout_no_wrap("T unsettled".into(), font, egui::Color32::WHITE)
+                .size()
+                .x;
+        });
+        out.textures_delta.clear();
+        assert!(width > 0.0);
+        assert!(width <= FLAGS_WIDTH, "'T unsettled' is {width} points wide");
+    }
 }

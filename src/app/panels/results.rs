@@ -3,6 +3,7 @@
 
 use egui::{RichText, Ui};
 
+use crate::app::plots::figure::Scale;
 use crate::app::plots::{map, paper};
 use crate::app::theme::Palette;
 use crate::app::view::ResultsFigure;
@@ -17,6 +18,15 @@ impl WorkbenchApp {
         for f in ResultsFigure::ALL {
             ui.radio_value(&mut self.view.figure, f, f.label())
                 .on_hover_text(f.hint());
+        }
+        if matches!(
+            self.view.figure,
+            ResultsFigure::Error | ResultsFigure::Fit | ResultsFigure::Residual
+        ) {
+            let mut symlog = self.view.rate_scale == Scale::SymLog;
+            ui.checkbox(&mut symlog, "symmetric-log rate axis")
+                .on_hover_text("Spread the small rates: linear within ±1 deg/s, logarithmic beyond (asinh). Off: a linear axis as in the paper.");
+            self.view.rate_scale = if symlog { Scale::SymLog } else { Scale::Linear };
         }
         if let Some(t) = &self.model.trained {
             if self.view.figure == ResultsFigure::Output {
@@ -89,21 +99,22 @@ impl WorkbenchApp {
         let full = ui.available_height() - 30.0;
         let half = full / 2.0 - 28.0;
         let r = &t.points;
+        let size = (half, self.view.rate_scale);
         match self.view.figure {
             ResultsFigure::Output => {
                 paper::output_at_temperature(ui, &mut self.plots, r, self.view.group, half)
             }
             ResultsFigure::Error => {
-                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Modelling, half);
-                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, half);
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Modelling, size);
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, size);
             }
             ResultsFigure::Fit => {
-                paper::fitting_error(ui, &mut self.plots, r, half);
+                paper::fitting_error(ui, &mut self.plots, r, size);
                 paper::estimated_vs_actual(ui, &mut self.plots, r, half);
             }
             ResultsFigure::Residual => {
-                paper::residual_after(ui, &mut self.plots, r, half);
-                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, half);
+                paper::residual_after(ui, &mut self.plots, r, size);
+                paper::error_per_temperature(ui, &mut self.plots, r, SetRole::Verification, size);
             }
             ResultsFigure::Map => {
                 if let Some(tex) = &self.model.map_texture {

@@ -15,7 +15,7 @@ use crate::calib::{ErrorStats, ScaleFactorReport};
 /// The table of both sets.
 pub fn results_table_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
     ui.label(RichText::new("Rate error before/after compensation [deg/s]").strong())
-        .on_hover_text("Max, min and RMS of the rate error (the paper's section 4.6); below each, the reduction from before compensation, %");
+        .on_hover_text("Max, min and RMS of the rate error (the paper's section 4.6); under each model, its reduction from before compensation, %");
     for (name, set, colour) in [
         ("Modelling set", &t.table.modelling, palette.modelling),
         (
@@ -34,13 +34,29 @@ pub fn results_table_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
     }
 }
 
-/// One set: rows before + one per model, columns max / min / RMS.
+/// The text and colour of a reduction: `98.2 %` when the error shrank, and a marked
+/// `49.9 % worse` in the error colour when compensation made it larger (a reduction
+/// of −49.9 %).
+pub fn reduction_text(pct: f64, palette: Palette) -> (String, egui::Color32) {
+    if pct < 0.0 {
+        (format!("{:.1} % worse", -pct), palette.error)
+    } else {
+        (format!("{pct:.1} %"), palette.ok)
+    }
+}
+
+/// Tooltip of a reduction cell.
+const REDUCTION_HINT: &str = "Reduction from before compensation, 100·(|before| − |after|)/|before|; \
+     negative (marked 'worse'): the error is larger after compensation than before";
+
+/// One set: the row before, then per model a row of figures and a row of reductions;
+/// columns max / min / RMS.
 fn set_grid(ui: &mut Ui, id: &str, set: &SetFigures, palette: Palette) {
     ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
     egui::Grid::new(("results", id))
         .striped(true)
         .num_columns(4)
-        .spacing([14.0, 4.0])
+        .spacing([12.0, 3.0])
         .show(ui, |ui| {
             for h in ["", "max", "min", "RMS"] {
                 ui.label(RichText::new(h).strong());
@@ -48,48 +64,35 @@ fn set_grid(ui: &mut Ui, id: &str, set: &SetFigures, palette: Palette) {
             ui.end_row();
             ui.label("before")
                 .on_hover_text("Δω = ω − ω_c of the nominal calibration (paper Eq. 3)");
-            stats_cells(ui, &set.before, None, palette);
+            stats_cells(ui, &set.before);
             ui.end_row();
             for kind in METHODS {
                 if let Some(a) = set.of(kind) {
                     ui.label(method_label(kind))
                         .on_hover_text(method_hint(kind));
+                    stats_cells(ui, &a.stats);
+                    ui.end_row();
+                    ui.label(RichText::new("  reduction").color(palette.weak))
+                        .on_hover_text(REDUCTION_HINT);
                     let r = a.reduction;
-                    stats_cells(
-                        ui,
-                        &a.stats,
-                        Some([r.max_pct, r.min_pct, r.rms_pct]),
-                        palette,
-                    );
+                    for pct in [r.max_pct, r.min_pct, r.rms_pct] {
+                        let (text, colour) = reduction_text(pct, palette);
+                        let mut text = RichText::new(text).color(colour);
+                        if pct < 0.0 {
+                            text = text.strong();
+                        }
+                        ui.label(text).on_hover_text(REDUCTION_HINT);
+                    }
                     ui.end_row();
                 }
             }
         });
 }
 
-/// Three cells: max, min, RMS, each with its reduction below it.
-fn stats_cells(ui: &mut Ui, s: &ErrorStats, reduction: Option<[f64; 3]>, palette: Palette) {
-    for (k, v) in [s.max_dps, s.min_dps, s.rms_dps].into_iter().enumerate() {
-        ui.vertical(|ui| {
-            ui.spacing_mut().item_spacing.y = 0.0;
-            match reduction {
-                Some(r) => {
-                    ui.label(RichText::new(format!("{v:.4}")).monospace());
-                    let colour = if r[k] < 0.0 {
-                        palette.error
-                    } else {
-                        palette.ok
-                    };
-                    ui.label(RichText::new(format!("{:.1}%", r[k])).small().color(colour))
-                        .on_hover_text(
-                            "Reduction from before compensation: 100·(|before| − |after|)/|before|",
-                        );
-                }
-                None => {
-                    ui.label(RichText::new(format!("{v:.3}")).monospace());
-                }
-            }
-        });
+/// Three cells: max, min, RMS, deg/s.
+fn stats_cells(ui: &mut Ui, s: &ErrorStats) {
+    for v in [s.max_dps, s.min_dps, s.rms_dps] {
+        ui.label(RichText::new(format!("{v:.4}")).monospace());
     }
 }
 

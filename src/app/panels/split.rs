@@ -5,7 +5,7 @@ use egui::{RichText, Ui};
 use egui_plot::{PlotPoints, Points};
 
 use crate::app::command::Command;
-use crate::app::plots::figure::Figure;
+use crate::app::plots::figure::{Figure, KeyEntry, Mark};
 use crate::app::theme::{Palette, marker};
 use crate::app::workbench::WorkbenchApp;
 use crate::calib::SplitStrategy;
@@ -157,6 +157,10 @@ impl WorkbenchApp {
         };
         let nominal = self.points.nominal();
         let height = (ui.available_height() / 2.0 - 40.0).max(150.0);
+        let key: Vec<KeyEntry> = [SetRole::Modelling, SetRole::Verification]
+            .into_iter()
+            .map(|role| KeyEntry::new(role.as_str(), palette.set(role), Mark::Dot))
+            .collect();
         let series =
             |role: SetRole, f: &dyn Fn(&crate::points::CalibrationPoint) -> Option<[f64; 2]>| {
                 sets.points
@@ -171,6 +175,7 @@ impl WorkbenchApp {
             x: "ω [deg/s]",
             y: "T [°C]",
             height,
+            key: key.clone(),
             ..Figure::default()
         }
         .show(ui, &mut self.plots, |plot_ui| {
@@ -193,6 +198,7 @@ impl WorkbenchApp {
             x: "ω [deg/s]",
             y: "Δω [deg/s]",
             height,
+            key,
             ..Figure::default()
         }
         .show(ui, &mut self.plots, |plot_ui| {

@@ -5,7 +5,7 @@
 use egui::{Color32, ColorImage, RichText, TextureHandle, TextureOptions, Ui};
 use egui_plot::{PlotImage, PlotPoint, PlotPoints, Points};
 
-use super::figure::{Figure, PlotRegistry};
+use super::figure::{Figure, KeyEntry, Mark, PlotRegistry};
 use crate::app::results::points::{DeltaMap, ResultPoints};
 use crate::app::theme::marker;
 use crate::points::SetRole;
@@ -65,12 +65,22 @@ pub fn delta_map_ui(
     });
     let (w, h) = (map.du_v * map.cols as f64, map.dt_c * map.rows as f64);
     let centre = PlotPoint::new(map.u0_v + w / 2.0, map.t0_c + h / 2.0);
+    // Dark marks read on every colour of the light map.
+    let mark_colour = |set| match set {
+        SetRole::Modelling => Color32::from_gray(25),
+        SetRole::Verification => Color32::from_rgb(110, 40, 130),
+    };
+    let key = [SetRole::Modelling, SetRole::Verification]
+        .into_iter()
+        .map(|s| KeyEntry::new(s.as_str(), mark_colour(s), Mark::Dot))
+        .collect();
     Figure {
         id: "delta_map",
         title: "Learned rate error Δω_est over (u, T), with the points",
         x: "u [V]",
         y: "T [°C]",
         height,
+        key,
         ..Figure::default()
     }
     .show(ui, reg, |p| {
@@ -87,14 +97,9 @@ pub fn delta_map_ui(
                 .filter(|q| q.set == set)
                 .map(|q| [q.voltage_v, q.temp_c])
                 .collect();
-            // Dark marks read on every colour of the light map.
-            let colour = match set {
-                SetRole::Modelling => Color32::from_gray(25),
-                SetRole::Verification => Color32::from_rgb(110, 40, 130),
-            };
             p.points(
                 Points::new(set.as_str(), PlotPoints::from(pts))
-                    .color(colour)
+                    .color(mark_colour(set))
                     .shape(marker(set))
                     .radius(3.0)
                     .filled(true),

@@ -68,7 +68,6 @@ pub fn raw_log_ui(
             height,
             link_x: Some("raw_log"),
             x_bounds,
-            legend: false,
             ..Figure::default()
         }
         .show(ui, registry, |plot_ui| {

@@ -1,3 +1,5 @@
 //! Small reusable widgets of the workbench.
 
+pub mod hint;
+pub mod path;
 pub mod table;
