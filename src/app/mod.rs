@@ -21,8 +21,8 @@ mod workbench;
 pub mod worker;
 
 pub use state::{PersistedState, RecentKind, Settings, Step};
-pub use view::Ask;
 pub use theme::ThemeChoice;
+pub use view::Ask;
 pub use workbench::WorkbenchApp;
 
 /// Open the workbench window (blocks until it is closed).

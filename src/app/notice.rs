@@ -133,10 +133,11 @@ impl Notices {
         for n in self.items.iter_mut().filter(|n| n.step == step) {
             n.shown_at.get_or_insert(now_s);
         }
-        self.items.retain(|n| match (n.shown_at, n.level.lifetime_s()) {
-            (Some(t), Some(life)) => now_s - t < life,
-            _ => true,
-        });
+        self.items
+            .retain(|n| match (n.shown_at, n.level.lifetime_s()) {
+                (Some(t), Some(life)) => now_s - t < life,
+                _ => true,
+            });
         self.items
             .iter()
             .filter_map(|n| Some(n.shown_at? + n.level.lifetime_s()? - now_s))

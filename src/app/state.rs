@@ -246,7 +246,10 @@ mod tests {
         s.remember(RecentKind::Turntable, Path::new("table.csv"));
         s.remember(RecentKind::Thermostat, Path::new("chamber.csv"));
         s.remember(RecentKind::Session, Path::new("run.json"));
-        assert_eq!(paths(&s, RecentKind::Turntable), [PathBuf::from("table.csv")]);
+        assert_eq!(
+            paths(&s, RecentKind::Turntable),
+            [PathBuf::from("table.csv")]
+        );
         assert_eq!(
             paths(&s, RecentKind::Thermostat),
             [PathBuf::from("chamber.csv")]
@@ -265,7 +268,10 @@ mod tests {
         s.remember(RecentKind::Turntable, Path::new("good.csv"));
         s.remember(RecentKind::Turntable, Path::new("bad.csv"));
         s.forget(Path::new("bad.csv"));
-        assert_eq!(paths(&s, RecentKind::Turntable), [PathBuf::from("good.csv")]);
+        assert_eq!(
+            paths(&s, RecentKind::Turntable),
+            [PathBuf::from("good.csv")]
+        );
     }
 
     #[test]

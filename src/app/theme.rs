@@ -194,7 +194,11 @@ mod tests {
     fn over(fill: Color32, bg: Color32) -> Color32 {
         let a = fill.a() as f64 / 255.0;
         let mix = |f: u8, b: u8| (f as f64 + b as f64 * (1.0 - a)).round() as u8;
-        Color32::from_rgb(mix(fill.r(), bg.r()), mix(fill.g(), bg.g()), mix(fill.b(), bg.b()))
+        Color32::from_rgb(
+            mix(fill.r(), bg.r()),
+            mix(fill.g(), bg.g()),
+            mix(fill.b(), bg.b()),
+        )
     }
 
     #[test]

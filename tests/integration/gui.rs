@@ -444,7 +444,10 @@ fn no_file_dialog_on_the_desktop_is_a_warning_not_a_confirmation() {
         .collect();
     // Where a desktop has a dialog service, nothing is said; where it has none, a
     // warning says what to do instead.
-    assert!(about_dialog.iter().all(|&l| l == Level::Warning), "{about_dialog:?}");
+    assert!(
+        about_dialog.iter().all(|&l| l == Level::Warning),
+        "{about_dialog:?}"
+    );
     if !about_dialog.is_empty() {
         h.get_by_label("Warning");
         assert_eq!(h.query_all_by_label("Done").count(), 0);
@@ -456,15 +459,27 @@ fn loading_the_sample_session_asks_first_and_keeps_the_data_when_declined() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = workbench();
     settle(&mut h);
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     drop_files(&mut h, &[log]);
     assert_eq!(h.state().imported_rows(RunKind::Modelling), Some(5000));
     h.get_by_label("Data").click();
     h.run();
+    let named = |h: &Harness<'static, WorkbenchApp>| {
+        h.query_all_by_label_contains("table_run2.csv").count()
+    };
+    let before = named(&h);
     h.get_by_label("Load the bundled sample session").click();
     h.run();
     assert_eq!(h.state().asking(), Some(Ask::LoadSample));
-    h.get_by_label_contains("table_run2.csv");
+    assert!(
+        named(&h) > before,
+        "the question names the log it would replace"
+    );
     h.get_by_label("Keep my data").click();
     settle(&mut h);
     assert_eq!(h.state().asking(), None);
@@ -489,17 +504,33 @@ fn a_new_import_refits_the_raw_log_plots_to_its_time_span() {
     h.get_by_label("Points").click();
     h.run();
     let old = h.state().shown_plot("raw_rate").unwrap().x_range;
-    // The first 5000 rows (250 s at 20 Hz) begin before the sweep shown at start.
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
-    let first = 34_200.0;
-    let last = first + 4999.0 * 0.05;
-    assert!(old.0 > last, "the view at start shows a later sweep: {old:?}");
+    // The first 5000 rows end before the sweep shown at start.
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
+    let text = std::fs::read_to_string(&log).unwrap();
+    let time = |line: &str| line.split(',').next().unwrap().parse::<f64>().unwrap();
+    let first = time(text.lines().nth(1).unwrap());
+    let last = time(text.lines().last().unwrap());
+    assert!(
+        old.0 > last,
+        "the view at start shows a later sweep: {old:?}"
+    );
     drop_files(&mut h, &[log]);
     h.get_by_label("Points").click();
     h.run();
     let (lo, hi) = h.state().shown_plot("raw_rate").unwrap().x_range;
-    assert!(lo <= first + 1.0 && hi >= last - 1.0, "{lo}..{hi} shows the new log");
-    assert!(hi - lo < 1.2 * (last - first), "{lo}..{hi} fits the new log");
+    assert!(
+        lo <= first + 1.0 && hi >= last - 1.0,
+        "{lo}..{hi} shows the new log"
+    );
+    assert!(
+        hi - lo < 1.2 * (last - first),
+        "{lo}..{hi} fits the new log"
+    );
 }
 
 #[test]
@@ -512,13 +543,22 @@ fn the_auto_tune_chart_is_not_shown_for_data_it_did_not_see() {
     assert!(h.state().tuning_is_current());
     assert!(h.state().shown_plot("tuning").is_some());
     h.get_by_label_contains("Chosen by cross-validation");
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     drop_files(&mut h, &[log]);
     h.get_by_label("Model").click();
     h.run();
     assert!(!h.state().tuning_is_current());
     assert!(h.state().shown_plot("tuning").is_none());
-    assert_eq!(h.query_all_by_label_contains("Chosen by cross-validation").count(), 0);
+    assert_eq!(
+        h.query_all_by_label_contains("Chosen by cross-validation")
+            .count(),
+        0
+    );
     h.get_by_label_contains("the last search was on other data");
     // Searching again on the new sets shows the chart again.
     h.get_by_label("Auto-tune").click();
@@ -557,7 +597,7 @@ fn quit_in_the_file_menu_closes_the_window() {
     settle(&mut h);
     h.get_by_label("File").click();
     h.run();
-    h.get_by_label("Quit").click();
+    h.get_by_label_contains("Quit").click();
     h.step();
     let closes = h
         .output()
@@ -575,7 +615,12 @@ fn the_results_table_labels_each_reduction_and_marks_a_worsening() {
     settle(&mut h);
     // Two temperatures of the modelling run: the model extrapolates over the
     // verification run's seven others and makes some figures worse.
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     drop_files(&mut h, &[log]);
     h.get_by_label("Results").click();
     h.run();
@@ -584,7 +629,11 @@ fn the_results_table_labels_each_reduction_and_marks_a_worsening() {
     let mut cells = Vec::new();
     for set in [&t.table.modelling, &t.table.verification] {
         for a in &set.after {
-            for pct in [a.reduction.max_pct, a.reduction.min_pct, a.reduction.rms_pct] {
+            for pct in [
+                a.reduction.max_pct,
+                a.reduction.min_pct,
+                a.reduction.rms_pct,
+            ] {
                 worse += usize::from(pct < 0.0);
                 cells.push(reduction_cell(pct));
             }
@@ -607,7 +656,12 @@ fn recent_files_are_grouped_by_role_without_the_file_that_failed() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = workbench();
     settle(&mut h);
-    let good = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let good = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     let chamber = head_of_sample(dir.path(), "modelling_thermostat.csv", "chamber.csv", 3001);
     drop_files(&mut h, &[good.clone(), chamber.clone()]);
     drop_files(&mut h, &[broken_log(dir.path())]);
@@ -628,12 +682,20 @@ fn recent_files_are_grouped_by_role_without_the_file_that_failed() {
 fn the_keys_of_fig_12_and_of_the_auto_tune_chart_lie_outside_their_data() {
     let mut h = workbench();
     settle(&mut h);
-    h.get_by_label("Fig. 12: residual after compensation").click();
+    h.get_by_label("Fig. 12: residual after compensation")
+        .click();
     h.run();
     let fig = h.state().shown_plot("fig12").unwrap().clone();
     let t = h.state().trained().unwrap();
-    let temps: Vec<String> = t.points.temps_c.iter().map(|t| format!("{t:.1} °C")).collect();
-    let outside = |h: &Harness<'static, WorkbenchApp>, label: &str, fig: &fogcal::app::plots::figure::ShownPlot| {
+    let temps: Vec<String> = t
+        .points
+        .temps_c
+        .iter()
+        .map(|t| format!("{t:.1} °C"))
+        .collect();
+    let outside = |h: &Harness<'static, WorkbenchApp>,
+                   label: &str,
+                   fig: &fogcal::app::plots::figure::ShownPlot| {
         let in_figure: Vec<egui::Rect> = h
             .get_all_by_label(label)
             .map(|n| n.rect())
@@ -641,7 +703,11 @@ fn the_keys_of_fig_12_and_of_the_auto_tune_chart_lie_outside_their_data() {
             .collect();
         assert!(!in_figure.is_empty(), "{label} is in the key of {}", fig.id);
         for r in in_figure {
-            assert!(!r.intersects(fig.plot_rect), "{label} at {r:?} is over the data of {}", fig.id);
+            assert!(
+                !r.intersects(fig.plot_rect),
+                "{label} at {r:?} is over the data of {}",
+                fig.id
+            );
         }
     };
     for label in &temps {
@@ -667,7 +733,8 @@ fn the_keys_of_fig_12_and_of_the_auto_tune_chart_lie_outside_their_data() {
 fn fig_12_spreads_the_verification_rates_near_zero_apart() {
     let mut h = workbench();
     settle(&mut h);
-    h.get_by_label("Fig. 12: residual after compensation").click();
+    h.get_by_label("Fig. 12: residual after compensation")
+        .click();
     h.run();
     let fig = h.state().shown_plot("fig12").unwrap().clone();
     let mut rates: Vec<f64> = h
@@ -690,7 +757,10 @@ fn fig_12_spreads_the_verification_rates_near_zero_apart() {
         .collect();
     let closest = gaps.iter().copied().fold(f64::INFINITY, f64::min);
     // On a linear ±300 deg/s axis, 1 and 5 deg/s are a few pixels apart.
-    assert!(closest >= 20.0, "neighbouring rates {closest:.1} px apart: {gaps:?}");
+    assert!(
+        closest >= 20.0,
+        "neighbouring rates {closest:.1} px apart: {gaps:?}"
+    );
 }
 
 #[test]
@@ -705,7 +775,10 @@ fn a_slider_tooltip_does_not_cover_the_limit_neurons_checkbox() {
     h.run();
     let tooltip = h.get_by_label(hint).rect();
     let checkbox = h.get_by_label("limit neurons").rect();
-    assert!(!tooltip.intersects(checkbox), "{tooltip:?} covers {checkbox:?}");
+    assert!(
+        !tooltip.intersects(checkbox),
+        "{tooltip:?} covers {checkbox:?}"
+    );
 }
 
 #[test]
@@ -728,15 +801,26 @@ fn the_overwrite_dialog_keeps_each_path_on_one_line() {
         h.run();
     }
     let heading = h.get_by_label("Replace existing files?").rect();
+    let line = h
+        .get_by_label("These files exist already. Replace them?")
+        .rect();
     let path = h
         .get_all_by_label_contains("fogcal_session.json")
-        .find(|n| n.rect().top() > heading.top())
-        .expect("the dialog names the file");
-    let line = h.get_by_label("These files exist already. Replace them?").rect();
-    assert!(path.rect().height() <= line.height() + 1.0, "one line: {:?}", path.rect());
-    let text = path.accesskit_node().label().unwrap_or_default();
+        .find(|n| n.rect().top() > heading.top() && n.rect().bottom() <= line.top() + 1.0)
+        .expect("the dialog names the file between its heading and its question");
+    assert!(
+        path.rect().height() <= line.height() + 1.0,
+        "one line: {:?}",
+        path.rect()
+    );
+    let text = path
+        .accesskit_node()
+        .label()
+        .or_else(|| path.value())
+        .unwrap_or_default();
     assert!(text.ends_with("/fogcal_session.json"), "{text}");
-    assert!(text == dir.join("fogcal_session.json").display().to_string() || text.contains('…'));
+    let full = dir.join("fogcal_session.json").display().to_string();
+    assert!(text == full || text.contains('…'), "{text} for {full}");
     h.get_by_label("Keep the existing files").click();
     h.run();
 }
@@ -748,7 +832,12 @@ fn the_sample_data_is_labelled_as_simulated_until_replaced() {
     settle(&mut h);
     assert_eq!(h.state().sample_runs(), RunKind::ALL.to_vec());
     h.get_by_label_contains("Simulated sample data");
-    let log = head_of_sample(dir.path(), "modelling_turntable.csv", "table_run2.csv", 5001);
+    let log = head_of_sample(
+        dir.path(),
+        "modelling_turntable.csv",
+        "table_run2.csv",
+        5001,
+    );
     drop_files(&mut h, &[log]);
     assert_eq!(h.state().sample_runs(), [RunKind::Verification]);
     h.get_by_label_contains("Verification run: simulated sample data");

@@ -104,7 +104,7 @@ impl WorkbenchApp {
             [run] => format!("{}: simulated sample data", run.label()),
             _ => return,
         };
-        let badge = egui::Button::new(RichText::new(format!("⚠ {text}")).color(palette.warning))
+        let badge = egui::Button::new(RichText::new(text).color(palette.warning))
             .stroke((1.0, palette.warning))
             .frame(true);
         if ui

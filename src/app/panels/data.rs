@@ -63,7 +63,11 @@ impl WorkbenchApp {
                     self.push(Command::SetSource(slot, None));
                 }
                 ui.menu_button("Recent", |ui| {
-                    let recent: Vec<_> = self.state.recent(log.into()).map(Path::to_path_buf).collect();
+                    let recent: Vec<_> = self
+                        .state
+                        .recent(log.into())
+                        .map(Path::to_path_buf)
+                        .collect();
                     if recent.is_empty() {
                         ui.label("No recent files");
                     }

@@ -8,10 +8,10 @@ use egui_plot::{Line, PlotPoints};
 
 use crate::app::command::Command;
 use crate::app::plots::figure::{Figure, KeyEntry, Mark, Scale};
+use crate::app::results::train::Trained;
 use crate::app::session::settings::{
     ModelSettings, PAPER_GOAL, PAPER_SPREAD, TARGETS, target_label,
 };
-use crate::app::results::train::Trained;
 use crate::app::theme::Palette;
 use crate::app::widgets::hint::hint_beside;
 use crate::app::workbench::WorkbenchApp;
@@ -54,7 +54,12 @@ impl WorkbenchApp {
                 // the tuned value itself.
                 .custom_formatter(|v, _| crate::app::plots::figure::short(v)),
         );
-        let r = hint_beside(r, format!("Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."));
+        let r = hint_beside(
+            r,
+            format!(
+                "Distance at which a neuron's output falls to 0.5, in network input units ({spread_unit}). Type a value in the box."
+            ),
+        );
         note(urgency(&r));
         let r = ui.add(
             Slider::new(&mut s.goal, 1e-10..=10.0)
@@ -63,7 +68,10 @@ impl WorkbenchApp {
                 .suffix(" (deg/s)²")
                 .custom_formatter(|v, _| format!("{v:.2e}")),
         );
-        let r = hint_beside(r, "Training stops when the mean squared error on the modelling set falls below this, (deg/s)²");
+        let r = hint_beside(
+            r,
+            "Training stops when the mean squared error on the modelling set falls below this, (deg/s)²",
+        );
         note(urgency(&r));
         let n_model = self
             .points

@@ -23,9 +23,7 @@ impl WorkbenchApp {
                 .text("settle time")
                 .suffix(" s"),
         )
-        .hint_beside(
-            "Dropped at the start of each plateau while the table and the gyro settle, s",
-        );
+        .hint_beside("Dropped at the start of each plateau while the table and the gyro settle, s");
         ui.add(
             Slider::new(&mut s.min_dwell_s, 0.0..=60.0)
                 .text("minimum dwell")

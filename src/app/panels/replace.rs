@@ -53,10 +53,12 @@ impl WorkbenchApp {
         let files: Vec<_> = RunKind::ALL
             .into_iter()
             .flat_map(|run| [(run, LogKind::Turntable), (run, LogKind::Thermostat)])
-            .filter_map(|(run, log)| match self.data.specs[run.index()].source(log) {
-                Some(SourceSpec::File(p)) => Some((run, log, p)),
-                Some(SourceSpec::Sample(_)) | None => None,
-            })
+            .filter_map(
+                |(run, log)| match self.data.specs[run.index()].source(log) {
+                    Some(SourceSpec::File(p)) => Some((run, log, p)),
+                    Some(SourceSpec::Sample(_)) | None => None,
+                },
+            )
             .collect();
         if files.is_empty() {
             ui.label(
@@ -74,6 +76,6 @@ impl WorkbenchApp {
             ui.label(RichText::new(format!("{} — {}", run.label(), log.label())).strong());
             path_label(ui, p);
         }
-        ui.label("To come back to them later, save the session first (Export → Save session).");
+        ui.label("To come back to them later, save the session first (Export step, Save session).");
     }
 }

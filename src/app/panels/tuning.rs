@@ -15,7 +15,12 @@ impl WorkbenchApp {
     /// curve per goal, the chosen point marked.
     pub(crate) fn tuning_view_ui(&mut self, ui: &mut Ui, height: f32) {
         let palette = Palette::of(ui.ctx());
-        let Some(r) = self.model.tuning.as_ref().filter(|_| self.tuning_is_current()) else {
+        let Some(r) = self
+            .model
+            .tuning
+            .as_ref()
+            .filter(|_| self.tuning_is_current())
+        else {
             let text = if self.model.tuning.is_some() {
                 "Auto-tune has not run on these sets yet: the last search was on other data \
                  (another import, other plateaus or another split). Auto-tune searches again."

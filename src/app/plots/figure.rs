@@ -237,7 +237,8 @@ impl Figure<'_> {
         ui.horizontal_wrapped(|ui| {
             ui.spacing_mut().item_spacing.x = 4.0;
             for e in &self.key {
-                let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 12.0), egui::Sense::hover());
+                let (rect, _) =
+                    ui.allocate_exact_size(egui::vec2(18.0, 12.0), egui::Sense::hover());
                 let p = ui.painter();
                 let (l, r, c) = (rect.left_center(), rect.right_center(), rect.center());
                 match e.mark {

@@ -17,7 +17,12 @@ type Coord = fn(&PointResult) -> Option<[f64; 2]>;
 
 /// The key of the per-temperature curves: one entry per temperature group of `set`
 /// that has a point to plot.
-fn temperature_key(r: &ResultPoints, set: Option<SetRole>, coord: Coord, mark: Mark) -> Vec<KeyEntry> {
+fn temperature_key(
+    r: &ResultPoints,
+    set: Option<SetRole>,
+    coord: Coord,
+    mark: Mark,
+) -> Vec<KeyEntry> {
     let (lo, hi) = r.temp_range_c();
     r.temps_c
         .iter()
@@ -177,7 +182,9 @@ pub fn error_per_temperature(
         x_scale: rate_scale,
         ..Figure::default()
     }
-    .show(ui, reg, |p| per_temperature(p, r, Some(set), coord, true, rate_scale));
+    .show(ui, reg, |p| {
+        per_temperature(p, r, Some(set), coord, true, rate_scale)
+    });
 }
 
 /// The rate residual ω − ω̂ per temperature on one set: the fitting error on the
@@ -202,16 +209,13 @@ fn residual_figure(
         x_scale: rate_scale,
         ..Figure::default()
     }
-    .show(ui, reg, |p| per_temperature(p, r, Some(set), coord, true, rate_scale));
+    .show(ui, reg, |p| {
+        per_temperature(p, r, Some(set), coord, true, rate_scale)
+    });
 }
 
 /// Fig. 10: fitting error of the model on the modelling set, Δω − Δω̂ = ω − ω̂.
-pub fn fitting_error(
-    ui: &mut Ui,
-    reg: &mut PlotRegistry,
-    r: &ResultPoints,
-    size: (f32, Scale),
-) {
+pub fn fitting_error(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints, size: (f32, Scale)) {
     let fig = (
         "fig10",
         "Fig. 10 — fitting error on the modelling set (ω − ω_est)",
@@ -224,7 +228,12 @@ pub fn estimated_vs_actual(ui: &mut Ui, reg: &mut PlotRegistry, r: &ResultPoints
     let palette = Palette::of(ui.ctx());
     let coord: Coord = |q| Some([q.delta_dps(), q.delta_est_dps()?]);
     let mut key = vec![KeyEntry::new("ideal Δω_est = Δω", palette.weak, Mark::Line)];
-    key.extend(temperature_key(r, Some(SetRole::Verification), coord, Mark::Dot));
+    key.extend(temperature_key(
+        r,
+        Some(SetRole::Verification),
+        coord,
+        Mark::Dot,
+    ));
     Figure {
         id: "fig11",
         title: "Fig. 11 — estimated against actual Δω, verification set",

@@ -2,8 +2,8 @@
 //! shown below would cover the next control (the goal slider's covered "limit
 //! neurons"); to its right it lies over the plots, which the pointer is not using.
 
-use egui::{Response, WidgetText};
 use egui::RectAlign;
+use egui::{Response, WidgetText};
 
 /// Where a tooltip beside a control goes: to its right, else to its left.
 const BESIDE: [RectAlign; 1] = [RectAlign::LEFT_START];

@@ -70,9 +70,14 @@ fn elided_in(ui: &Ui, text: &str, font: &FontId, max_width: f32) -> String {
 pub fn path_label(ui: &mut Ui, path: &Path) -> Response {
     let full = path.display().to_string();
     let shown = elided(ui, path, ui.available_width());
-    let label = egui::Label::new(RichText::new(&shown).monospace()).wrap_mode(egui::TextWrapMode::Extend);
+    let label =
+        egui::Label::new(RichText::new(&shown).monospace()).wrap_mode(egui::TextWrapMode::Extend);
     let r = ui.add(label);
-    if shown == full { r } else { r.on_hover_text(full) }
+    if shown == full {
+        r
+    } else {
+        r.on_hover_text(full)
+    }
 }
 
 #[cfg(test)]
