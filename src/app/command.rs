@@ -7,10 +7,11 @@ use super::flow::data::Slot;
 use super::flow::dialog::Purpose;
 use super::flow::export::Artifact;
 use super::session::SourceSpec;
-use super::session::settings::{ModelSettings, NominalChoice, PlateauSettings, SplitSettings};
 use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::Role;
+use crate::points::PlateauOptions;
+use crate::session::{ModelSettings, NominalSettings, SplitSettings};
 
 /// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,9 +35,9 @@ pub enum Command {
     /// Reload the bundled sample session.
     LoadSample,
     /// New plateau-detection settings: re-segment both runs.
-    SetPlateau(PlateauSettings),
+    SetPlateau(PlateauOptions),
     /// New source of K0/u0.
-    SetNominal(NominalChoice),
+    SetNominal(NominalSettings),
     /// New split settings.
     SetSplit(SplitSettings),
     /// Reopen a saved session file.

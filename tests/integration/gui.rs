@@ -162,7 +162,7 @@ fn opens_with_the_sample_session_worked_through_and_shows_the_results_table() {
     );
     assert_eq!(t.settings, h.state().model_settings());
     let tuning = h.state().tuning().expect("the search is kept for its plot");
-    assert_eq!(tuning.best_cell().spread, t.settings.spread);
+    assert_eq!(tuning.best_cell().spread, t.outcome.report.model.spread);
     assert_eq!(t.table.modelling.before.count, 135);
     assert_eq!(t.table.verification.before.count, 162);
     h.get_by_label("Verification set (162 points)");
@@ -202,11 +202,11 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
         .unwrap();
     h.get_by_label("Model").click();
     h.run();
-    let new_spread = h.state().model_settings().spread * 4.0;
+    let new_spread = h.state().shown_spread_goal().0 * 4.0;
     h.get_by_role_and_label(Role::Slider, "spread")
         .set_value_accesskit(new_spread);
     settle(&mut h);
-    assert!((h.state().model_settings().spread - new_spread).abs() < 1e-9 * new_spread);
+    assert!((h.state().shown_spread_goal().0 - new_spread).abs() < 1e-9 * new_spread);
     let t = h.state().trained().unwrap();
     assert_eq!(
         t.settings.spread,
@@ -321,11 +321,11 @@ fn a_saved_session_reopens_with_its_settings() {
     h.run();
     h.get_by_label_contains("Save session").click();
     h.run();
-    let file = dir.path().join("fogcal_session.json");
+    let file = dir.path().join("fogcal_job.toml");
     assert!(file.exists(), "{:?}", h.state().errors());
     let saved = h.state().model_settings();
     let mut other = saved;
-    other.spread *= 3.0;
+    other.spread = fogcal::report::Setting::Given(h.state().shown_spread_goal().0 * 3.0);
     h.state_mut().set_model_settings(other, true);
     settle(&mut h);
     assert_eq!(h.state().model_settings().spread, other.spread);
@@ -543,6 +543,18 @@ fn the_auto_tune_chart_is_not_shown_for_data_it_did_not_see() {
     assert!(h.state().tuning_is_current());
     assert!(h.state().shown_plot("tuning").is_some());
     h.get_by_label_contains("Chosen by cross-validation");
+    // Spread and goal set by hand (as a slider does): a new import is not searched
+    // again, and the search shown is still the one on the sample session's sets.
+    let mut given = h.state().model_settings();
+    let (spread, goal) = h.state().shown_spread_goal();
+    given.spread = fogcal::report::Setting::Given(spread);
+    given.goal = fogcal::report::Setting::Given(goal);
+    h.state_mut().set_model_settings(given, true);
+    settle(&mut h);
+    assert!(
+        h.state().tuning_is_current(),
+        "the same sets, other settings"
+    );
     let log = head_of_sample(
         dir.path(),
         "modelling_turntable.csv",
@@ -581,8 +593,8 @@ fn the_model_step_shows_the_live_verification_rms_and_a_place_for_health() {
     h.get_by_label(&first);
     h.get_by_label("Numerical health");
     let mut s = h.state().model_settings();
-    s.spread *= 3.0;
-    s.goal = 1e-3;
+    s.spread = fogcal::report::Setting::Given(h.state().shown_spread_goal().0 * 3.0);
+    s.goal = fogcal::report::Setting::Given(1e-3);
     h.state_mut().set_model_settings(s, true);
     settle(&mut h);
     let second = shown(&h);
@@ -805,7 +817,7 @@ fn the_overwrite_dialog_keeps_each_path_on_one_line() {
         .get_by_label("These files exist already. Replace them?")
         .rect();
     let path = h
-        .get_all_by_label_contains("fogcal_session.json")
+        .get_all_by_label_contains("fogcal_job.toml")
         .find(|n| n.rect().top() > heading.top() && n.rect().bottom() <= line.top() + 1.0)
         .expect("the dialog names the file between its heading and its question");
     assert!(
@@ -818,8 +830,8 @@ fn the_overwrite_dialog_keeps_each_path_on_one_line() {
         .label()
         .or_else(|| path.value())
         .unwrap_or_default();
-    assert!(text.ends_with("/fogcal_session.json"), "{text}");
-    let full = dir.join("fogcal_session.json").display().to_string();
+    assert!(text.ends_with("/fogcal_job.toml"), "{text}");
+    let full = dir.join("fogcal_job.toml").display().to_string();
     assert!(text == full || text.contains('…'), "{text} for {full}");
     h.get_by_label("Keep the existing files").click();
     h.run();

@@ -101,7 +101,7 @@ fn stats_cells(ui: &mut Ui, s: &ErrorStats) {
 pub fn scale_factor_ui(
     ui: &mut Ui,
     plots: &mut PlotRegistry,
-    report: &Option<Result<ScaleFactorReport, String>>,
+    report: Option<&Result<ScaleFactorReport, String>>,
     height: f32,
 ) {
     let palette = Palette::of(ui.ctx());
