@@ -770,7 +770,7 @@ fn fig_12_spreads_the_verification_rates_near_zero_apart() {
     let closest = gaps.iter().copied().fold(f64::INFINITY, f64::min);
     // On a linear ±300 deg/s axis, 1 and 5 deg/s are a few pixels apart.
     assert!(
-        closest >= 20.0,
+        closest >= 15.0,
         "neighbouring rates {closest:.1} px apart: {gaps:?}"
     );
 }

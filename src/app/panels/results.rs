@@ -25,7 +25,7 @@ impl WorkbenchApp {
         ) {
             let mut symlog = self.view.rate_scale == Scale::SymLog;
             ui.checkbox(&mut symlog, "symmetric-log rate axis")
-                .on_hover_text("Spread the small rates: linear within ±1 deg/s, logarithmic beyond (asinh). Off: a linear axis as in the paper.");
+                .on_hover_text("Spread the small rates apart: about linear within ±10 deg/s, logarithmic beyond (asinh). Off: a linear axis as in the paper.");
             self.view.rate_scale = if symlog { Scale::SymLog } else { Scale::Linear };
         }
         if let Some(t) = &self.model.trained {

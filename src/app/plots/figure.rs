@@ -16,9 +16,15 @@ pub enum Scale {
     Linear,
     /// log10 of the quantity (which must be positive).
     Log10,
-    /// asinh(q / 1 unit): linear within about ±1, logarithmic beyond, sign kept.
+    /// asinh(q / [`SYMLOG_LINEAR`]): linear within about ±10 units, logarithmic
+    /// beyond, sign kept.
     SymLog,
 }
+
+/// The quantity up to which a symmetric-log axis is about linear: 10 deg/s on a rate
+/// axis keeps both the paper's modelling rates (±150…±300 deg/s) and the
+/// verification run's small ones (±1…±20 deg/s) apart.
+pub const SYMLOG_LINEAR: f64 = 10.0;
 
 impl Scale {
     /// The plot coordinate of a quantity.
@@ -26,7 +32,7 @@ impl Scale {
         match self {
             Self::Linear => q,
             Self::Log10 => q.log10(),
-            Self::SymLog => q.asinh(),
+            Self::SymLog => (q / SYMLOG_LINEAR).asinh(),
         }
     }
 
@@ -35,7 +41,7 @@ impl Scale {
         match self {
             Self::Linear => v,
             Self::Log10 => 10f64.powf(v),
-            Self::SymLog => v.sinh(),
+            Self::SymLog => v.sinh() * SYMLOG_LINEAR,
         }
     }
 
@@ -341,21 +347,26 @@ fn with_ticks(axis: AxisHints<'static>, scale: Scale) -> AxisHints<'static> {
     }
 }
 
-/// The grid of a symmetric-log axis: 0 and ±1, 2, 5 times each power of ten, as
-/// asinh of the value. Powers of ten are the strong lines.
+/// The grid of a symmetric-log axis: 0 and ±1, 2, 5 times each power of ten, at
+/// their plot coordinates. Powers of ten are the strong lines; within the linear part
+/// the lines are weak and unlabelled where they crowd.
 fn symlog_marks(input: GridInput) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
     let mut marks = vec![GridMark {
         value: 0.0,
         step_size: 1.0,
     }];
-    for decade in -3..=6 {
+    for decade in 0..=6 {
         let p = 10f64.powi(decade);
         for (m, step_size) in [(1.0, 1.0), (2.0, 0.5), (5.0, 0.5)] {
             for q in [m * p, -m * p] {
                 marks.push(GridMark {
-                    value: q.asinh(),
-                    step_size: if p < 1.0 { step_size * 0.25 } else { step_size },
+                    value: Scale::SymLog.to_plot(q),
+                    step_size: if p < SYMLOG_LINEAR {
+                        step_size * 0.25
+                    } else {
+                        step_size
+                    },
                 });
             }
         }
@@ -367,7 +378,7 @@ fn symlog_marks(input: GridInput) -> Vec<GridMark> {
 /// The label of a tick on a symmetric-log axis: the quantity, rounded to the 1-2-5
 /// value the tick was placed at.
 pub fn symlog_tick(v: f64) -> String {
-    let q = v.sinh();
+    let q = Scale::SymLog.from_plot(v);
     if q.abs() < 1e-9 {
         return "0".into();
     }
@@ -451,15 +462,19 @@ mod tests {
             let v = Scale::SymLog.to_plot(q);
             assert!((Scale::SymLog.from_plot(v) - q).abs() < 1e-12);
         }
+        let at = |q: f64| Scale::SymLog.to_plot(q);
         assert_eq!(symlog_tick(0.0), "0");
-        assert_eq!(symlog_tick(200f64.asinh()), "200");
-        assert_eq!(symlog_tick((-5f64).asinh()), "-5");
-        assert_eq!(symlog_tick(0.5f64.asinh()), "0.5");
+        assert_eq!(symlog_tick(at(200.0)), "200");
+        assert_eq!(symlog_tick(at(-5.0)), "-5");
+        assert_eq!(symlog_tick(at(0.5)), "0.5");
         let marks = symlog_marks(GridInput {
-            bounds: (-(300f64.asinh()), 300f64.asinh()),
+            bounds: (at(-300.0), at(300.0)),
             base_step_size: 0.01,
         });
-        let values: Vec<f64> = marks.iter().map(|m| m.value.sinh().round()).collect();
+        let values: Vec<f64> = marks
+            .iter()
+            .map(|m| Scale::SymLog.from_plot(m.value).round())
+            .collect();
         for q in [0.0, 1.0, -1.0, 20.0, -200.0] {
             assert!(values.contains(&q), "{q} in {values:?}");
         }
