@@ -20,8 +20,9 @@ pub mod widgets;
 mod workbench;
 pub mod worker;
 
-pub use state::{PersistedState, Settings, Step};
+pub use state::{PersistedState, RecentKind, Settings, Step};
 pub use theme::ThemeChoice;
+pub use view::Ask;
 pub use workbench::WorkbenchApp;
 
 /// Open the workbench window (blocks until it is closed).

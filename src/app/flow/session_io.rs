@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::app::session::RunKind;
 use crate::app::session::file::{RecordedRun, SessionFile};
-use crate::app::state::Step;
+use crate::app::state::{RecentKind, Step};
 use crate::app::workbench::WorkbenchApp;
 
 impl WorkbenchApp {
@@ -33,12 +33,13 @@ impl WorkbenchApp {
             Ok(s) => s,
             Err(e) => {
                 self.notices.error(Step::Data, format!("{e:#}"));
+                self.state.forget(path);
                 return;
             }
         };
         self.apply_session(s);
         self.state.last_session = Some(path.to_path_buf());
-        self.state.remember(path);
+        self.state.remember(RecentKind::Session, path);
         self.notices
             .info(Step::Data, format!("opened job {}", path.display()));
     }
