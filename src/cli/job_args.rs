@@ -101,9 +101,10 @@ pub struct ModelArgs {
           default_value_t = ModelSettings::default().goal)]
     pub goal: Setting,
     /// The ridge parameter λ ≥ 0 of regularised selection (Chen, Chng & Alkadhimi
-    /// 1996), or `auto` to choose it by cross-validation with the other `auto`
-    /// settings. `0` trains exactly as MATLAB's newrb (the paper's method, dependent
-    /// neurons included).
+    /// 1996), or `auto`: chosen by cross-validation with the spread or goal when either
+    /// is `auto`, else 1e-10 (the smallest ridge, which keeps training well posed). `0`
+    /// trains exactly as MATLAB's newrb (the paper's method, dependent neurons
+    /// included).
     #[arg(long, value_name = "λ|auto", default_value_t = ModelSettings::default().regularization)]
     pub regularization: Setting,
     /// Most neurons to add [default: one per modelling point].

@@ -92,7 +92,11 @@ fn train_target(
     let (x, t) = training_samples(modelling, target, &nominal);
     let (spread, goal, regularization, tuning) = match (spec.spread, spec.goal, spec.regularization)
     {
-        (Setting::Given(spread), Setting::Given(goal), Setting::Given(lambda)) => {
+        (Setting::Given(spread), Setting::Given(goal), lambda) => {
+            let lambda = match lambda {
+                Setting::Given(l) => l,
+                Setting::Auto => crate::rbf::tune::RIDGE_FLOOR,
+            };
             (spread, goal, lambda, None)
         }
         (spread, goal, regularization) => {

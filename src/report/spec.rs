@@ -29,9 +29,11 @@ pub struct ModelSettings {
     /// MSE goal, (deg/s)², or `auto`.
     pub goal: Setting,
     /// The ridge parameter λ ≥ 0 of regularised orthogonal least squares (Chen, Chng
-    /// & Alkadhimi 1996), or `auto`: searched by cross-validation with the other
-    /// `auto` settings (alone when spread and goal are given). `0` is MATLAB's exact
-    /// `newrb`, the paper's method.
+    /// & Alkadhimi 1996), or `auto`: searched by cross-validation with the spread or
+    /// goal when either is `auto`; with both given, the default grid's smallest ridge
+    /// ([`RIDGE_FLOOR`](crate::rbf::tune::RIDGE_FLOOR)), which keeps training well
+    /// posed (no numerically dependent neuron). `0` is MATLAB's exact `newrb`, the
+    /// paper's method.
     pub regularization: Setting,
     /// Neuron limit (`None`: one per modelling point).
     pub max_neurons: Option<usize>,

@@ -75,8 +75,10 @@ fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &ModelSettings) -> 
     .report
 }
 
+/// The paper's method: spread 0.96, goal 5e-6, MATLAB's exact newrb (no ridge).
 fn paper_settings(inputs: InputMode) -> ModelSettings {
     ModelSettings {
+        regularization: Setting::Given(0.0),
         spread: Setting::Given(0.96),
         goal: Setting::Given(5e-6),
         inputs,

@@ -165,6 +165,7 @@ impl WorkbenchApp {
             {
                 s.spread = Setting::Given(PAPER_SPREAD);
                 s.goal = Setting::Given(PAPER_GOAL);
+                s.regularization = Setting::Given(0.0);
                 note(Some(true));
             }
         });

@@ -55,9 +55,13 @@ fn variance(targets: &[f64]) -> f64 {
     if var > 0.0 { var } else { 1.0 }
 }
 
-/// The default regularisation grid: `10⁻¹⁰, 10⁻⁸, …, 10⁰`.
+/// The smallest ridge of the default grid, `10⁻¹⁰`: also the λ of a well-posed fit
+/// whose spread and goal are given and whose λ is `auto` (no search runs then).
+pub const RIDGE_FLOOR: f64 = 1e-10;
+
+/// The default regularisation grid: `10⁻¹⁰, 10⁻⁸, …, 10⁰` ([`RIDGE_FLOOR`] up).
 pub fn default_regularizations() -> Vec<f64> {
-    (0..=5).map(|k| 10f64.powi(2 * k - 10)).collect()
+    (0..=5).map(|k| RIDGE_FLOOR * 10f64.powi(2 * k)).collect()
 }
 
 /// What the search did at the edges of one parameter's grid.

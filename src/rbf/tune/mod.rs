@@ -37,7 +37,8 @@ use crate::progress::{CancelToken, Progress};
 
 pub use folds::FoldGrouping;
 pub use grid::{
-    DEFAULT_SPREADS, Edge, Widening, default_goals, default_regularizations, default_spreads,
+    DEFAULT_SPREADS, Edge, RIDGE_FLOOR, Widening, default_goals, default_regularizations,
+    default_spreads,
 };
 
 /// Default number of folds.
