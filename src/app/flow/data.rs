@@ -11,7 +11,8 @@ use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::app::worker::{Poll, Worker};
 use crate::import::{
-    FilePreview, ImportSettings, LogSource, Role, ThermostatMapping, TurntableMapping, preview,
+    FilePreview, ImportSettings, ImportWarning, LogSource, Role, ThermostatMapping,
+    TurntableMapping, preview,
 };
 
 /// A log slot: one of the four logs of a session.
@@ -369,6 +370,8 @@ impl WorkbenchApp {
                         .iter()
                         .flat_map(|t| t.warnings.iter())
                         .chain(&imported.summary.warnings)
+                        // The run's status line says which temperature is used.
+                        .filter(|w| !matches!(w, ImportWarning::BothTemperatures { .. }))
                         .map(ToString::to_string)
                         .collect::<Vec<_>>();
                     for w in warnings {

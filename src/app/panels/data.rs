@@ -154,6 +154,10 @@ impl WorkbenchApp {
         }
         let s = &imported.summary;
         let temp = match &s.temperature {
+            TempUsed::Gyro { column } if imported.thermostat.is_some() => format!(
+                "T from the gyro's '{column}' (thermostat log not used: choose \
+                 'chamber' under Import options)"
+            ),
             TempUsed::Gyro { column } => format!("T from the gyro's '{column}'"),
             TempUsed::Chamber { column, .. } => format!("T from the thermostat's '{column}'"),
         };
