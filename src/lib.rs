@@ -17,13 +17,17 @@
 //! - [`report`]: fit, evaluate and compare (the paper's table), for CLI and workbench;
 //! - [`session`]: the session core — one calibration job's inputs, settings and
 //!   stages, the job file and batch runs, shared by the CLI and the workbench;
+//! - [`figure`]: the calibration figures as SVG (and, with the GUI, PNG), shared by
+//!   the printable report and the workbench's plot export;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`model_file`]: the JSON model file (save, validated load, predictions);
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
 //!
 //! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
 
+pub mod apply;
 pub mod calib;
+pub mod figure;
 pub mod fsio;
 pub mod import;
 pub mod location;

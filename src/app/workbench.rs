@@ -58,7 +58,7 @@ pub struct WorkbenchApp {
     pub(crate) plots: PlotRegistry,
     /// The file dialog, while it is open.
     pub(crate) dialog: Option<DialogJob>,
-    /// The Export step: pending confirmation, screenshot in flight, files written.
+    /// The Export step: pending confirmation, plot image size, files written.
     pub(crate) export: ExportState,
 }
 
@@ -240,6 +240,7 @@ impl WorkbenchApp {
             }
             Command::CancelOverwrite => self.export.confirm = None,
             Command::SetRole(slot, role, header) => self.set_role(slot, role, header),
+            Command::SetImport(run, settings) => self.set_import(run, settings),
             Command::DropFiles(paths) => self.drop_files(paths),
             Command::LoadSample => self.load_sample(),
             Command::SetPlateau(p) => {
@@ -312,7 +313,6 @@ impl WorkbenchApp {
         self.poll_dialog();
         self.poll_model();
         self.note_tuning();
-        self.poll_export();
         self.shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("steps").show(ui, |ui| self.steps_ui(ui));

@@ -100,6 +100,12 @@ pub struct ModelArgs {
     #[arg(long, value_name = "G|auto", allow_negative_numbers = true,
           default_value_t = ModelSettings::default().goal)]
     pub goal: Setting,
+    /// The ridge parameter λ ≥ 0 of regularised selection (Chen, Chng & Alkadhimi
+    /// 1996), or `auto` to choose it by cross-validation with the other `auto`
+    /// settings. `0` trains exactly as MATLAB's newrb (the paper's method, dependent
+    /// neurons included).
+    #[arg(long, value_name = "λ|auto", default_value_t = ModelSettings::default().regularization)]
+    pub regularization: Setting,
     /// Most neurons to add [default: one per modelling point].
     #[arg(long, value_name = "N")]
     pub max_neurons: Option<usize>,
@@ -132,6 +138,7 @@ impl ModelArgs {
         ModelSettings {
             spread: self.spread,
             goal: self.goal,
+            regularization: self.regularization,
             max_neurons: self.max_neurons,
             inputs: self.inputs.map_or(d.inputs, Into::into),
             target: self.target.map_or(d.target, Into::into),
@@ -171,6 +178,10 @@ pub struct RecordArgs {
     /// deg/s.
     #[arg(long, value_name = "DPS")]
     pub accept_max_dps: Option<f64>,
+    /// Acceptance limit: smallest reduction of the verification RMS by the
+    /// compensation, %.
+    #[arg(long, value_name = "PCT")]
+    pub accept_min_reduction_pct: Option<f64>,
 }
 
 /// Everything that describes one calibration job on the command line.
@@ -215,6 +226,7 @@ impl JobArgs {
             acceptance: AcceptanceLimits {
                 verification_rms_dps: r.accept_rms_dps,
                 verification_max_abs_dps: r.accept_max_dps,
+                verification_min_rms_reduction_pct: r.accept_min_reduction_pct,
             },
             ..JobFile::new(modelling, verification, self.settings())
         }

@@ -13,7 +13,7 @@ use fogcal::fsio::{self, Overwrite};
 use fogcal::model_file::Target;
 use fogcal::progress::CancelToken;
 use fogcal::rbf::tune::{Samples, TuneParams, TuneResult, tune};
-use fogcal::report::training_samples;
+use fogcal::report::{Setting, training_samples};
 use fogcal::session::{RunKind, Session, import_run};
 
 use super::import_args::PlateauArgs;
@@ -68,9 +68,14 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let params = TuneParams {
         spreads: args.spreads.clone(),
         goals: args.goals.clone(),
+        regularizations: match settings.model.regularization {
+            Setting::Given(l) => Some(vec![l]),
+            Setting::Auto => None,
+        },
         folds: Some(settings.model.folds),
         max_neurons: settings.model.max_neurons,
         inputs: settings.model.inputs,
+        ..TuneParams::default()
     };
     let result = tune(
         &params,

@@ -8,6 +8,7 @@
 //! [`CalibrationModel`](crate::model_file::CalibrationModel) and a serialisable
 //! [`Report`]; [`render_table`] prints the paper's table.
 
+pub mod html;
 mod pipeline;
 mod spec;
 mod table;
@@ -121,6 +122,12 @@ pub struct ModelSummary {
     pub spread: f64,
     /// MSE goal, (deg/s)².
     pub goal: f64,
+    /// The ridge parameter λ of regularised selection (0: exact `newrb`).
+    #[serde(default)]
+    pub regularization: f64,
+    /// `given` or `auto`.
+    #[serde(default)]
+    pub regularization_source: String,
     /// Hidden neurons.
     pub neurons: usize,
     /// Training MSE, (deg/s)².
@@ -135,6 +142,9 @@ pub struct ModelSummary {
     pub spread_source: String,
     /// `given` or `auto`.
     pub goal_source: String,
+    /// The saved model's numerical health: weight magnitudes, condition estimate and
+    /// the float32 evaluation's largest deviation over the modelling range.
+    pub health: Option<crate::model_file::Health>,
 }
 
 /// The nominal calibration, as the report's `nominal` section.
@@ -222,6 +232,9 @@ pub struct ReportProvenance {
     pub input_files: Vec<InputFile>,
     /// The split, when known.
     pub split: Option<SplitStrategy>,
+    /// The temperature the model learned on (source and column), when known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature: Option<crate::model_file::TemperatureInput>,
     /// fogcal's version.
     pub fogcal_version: String,
 }

@@ -90,9 +90,12 @@ fn train_target(
         sources,
     } = *data;
     let (x, t) = training_samples(modelling, target, &nominal);
-    let (spread, goal, tuning) = match (spec.spread, spec.goal) {
-        (Setting::Given(spread), Setting::Given(goal)) => (spread, goal, None),
-        (spread, goal) => {
+    let (spread, goal, regularization, tuning) = match (spec.spread, spec.goal, spec.regularization)
+    {
+        (Setting::Given(spread), Setting::Given(goal), Setting::Given(lambda)) => {
+            (spread, goal, lambda, None)
+        }
+        (spread, goal, regularization) => {
             let (xv, tv) = training_samples(verification, target, &nominal);
             let only = |s: Setting| match s {
                 Setting::Given(v) => Some(vec![v]),
@@ -101,9 +104,11 @@ fn train_target(
             let params = TuneParams {
                 spreads: only(spread),
                 goals: only(goal),
+                regularizations: only(regularization),
                 folds: Some(spec.folds),
                 max_neurons: spec.max_neurons,
                 inputs: spec.inputs,
+                ..TuneParams::default()
             };
             let result = tune(
                 &params,
@@ -123,12 +128,13 @@ fn train_target(
                 source,
             })?;
             let best = *result.best_cell();
-            (best.spread, best.goal, Some(result))
+            (best.spread, best.goal, best.regularization, Some(result))
         }
     };
     let mut params = RbfParams::new()
         .spread(spread)
         .goal(goal)
+        .regularization(regularization)
         .inputs(spec.inputs);
     if let Some(n) = spec.max_neurons {
         params = params.max_neurons(n);
@@ -142,6 +148,7 @@ fn train_target(
         })?;
     let mut provenance = Provenance::of_fit(sources.input_files.clone(), fit.training());
     provenance.split = sources.split.clone();
+    provenance.temperature = sources.temperature.clone();
     let model = CalibrationModel::from_fit(target, &fit, nominal, provenance)?;
     Ok(Trained { fit, model, tuning })
 }
@@ -272,6 +279,9 @@ pub fn fit_and_report(
             min_norm: tr.min_norm,
             spread_source: spec.spread.source().into(),
             goal_source: spec.goal.source().into(),
+            regularization: tr.regularization,
+            regularization_source: spec.regularization.source().into(),
+            health: main.model.health().copied(),
         },
         nominal: NominalSummary {
             k0_v_per_dps: nominal.k0_v_per_dps,
@@ -302,6 +312,7 @@ pub fn fit_and_report(
         provenance: ReportProvenance {
             input_files: sources.input_files.clone(),
             split: sources.split.clone(),
+            temperature: sources.temperature.clone(),
             fogcal_version: env!("CARGO_PKG_VERSION").into(),
         },
     };

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Setting;
 use crate::calib::{NominalError, SplitStrategy, StatsError};
-use crate::model_file::{InputFile, ModelError, Target};
+use crate::model_file::{InputFile, ModelError, Target, TemperatureInput};
 use crate::poly::PolyError;
 use crate::progress::Progress;
 use crate::rbf::tune::TuneError;
@@ -28,6 +28,11 @@ pub struct ModelSettings {
     pub spread: Setting,
     /// MSE goal, (deg/s)², or `auto`.
     pub goal: Setting,
+    /// The ridge parameter λ ≥ 0 of regularised orthogonal least squares (Chen, Chng
+    /// & Alkadhimi 1996), or `auto`: searched by cross-validation with the other
+    /// `auto` settings (alone when spread and goal are given). `0` is MATLAB's exact
+    /// `newrb`, the paper's method.
+    pub regularization: Setting,
     /// Neuron limit (`None`: one per modelling point).
     pub max_neurons: Option<usize>,
     /// Input scaling.
@@ -42,12 +47,13 @@ pub struct ModelSettings {
 }
 
 impl Default for ModelSettings {
-    /// The paper's settings (spread 0.96, goal 5e-6) with scaled inputs, the error
-    /// target, 5 folds, no comparison models.
+    /// The paper's settings (spread 0.96, goal 5e-6) with the ridge parameter searched,
+    /// scaled inputs, the error target, 5 folds, no comparison models.
     fn default() -> Self {
         Self {
             spread: Setting::Given(PAPER_SPREAD),
             goal: Setting::Given(PAPER_GOAL),
+            regularization: Setting::Auto,
             max_neurons: None,
             inputs: InputMode::Scaled,
             target: Target::Error,
@@ -84,6 +90,8 @@ pub struct Sources {
     pub input_files: Vec<InputFile>,
     /// How the points were split, when known.
     pub split: Option<SplitStrategy>,
+    /// The temperature the modelling points carry (source and column), when known.
+    pub temperature: Option<TemperatureInput>,
 }
 
 /// What the pipeline is doing, for a progress display.

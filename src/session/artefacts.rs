@@ -9,7 +9,8 @@ use crate::fsio::{Overwrite, WriteError, ensure_writable, write_atomic, write_at
 use crate::model_file::CalibrationModel;
 use crate::points::CalibrationPoint;
 use crate::points::table::{COLUMNS, write_points};
-use crate::report::Report;
+use crate::report::html::{HtmlError, NumericalHealth, ReportInputs, ReportMeta, render_html};
+use crate::report::{FitOutcome, Report};
 
 /// The columns appended to the points table's in a residual table, as `fogcal apply`
 /// appends them: the nominal rate ω_c, the model's Δω̂ and ω̂, and ω − ω̂; deg/s.
@@ -106,4 +107,34 @@ pub fn check_outputs(paths: &[PathBuf], overwrite: Overwrite) -> Result<(), Writ
         ensure_writable(p, overwrite)?;
     }
     Ok(())
+}
+
+/// Why the printable report could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum HtmlWriteError {
+    /// It could not be rendered.
+    #[error("calibration report: {0}")]
+    Render(#[from] HtmlError),
+    /// It could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// Write the printable calibration report of `outcome` (one self-contained HTML
+/// file), dated with the model's creation day, with the model's numerical health.
+pub fn write_report_html(
+    path: &Path,
+    meta: &ReportMeta,
+    outcome: &FitOutcome,
+    modelling: &[CalibrationPoint],
+    verification: &[CalibrationPoint],
+    overwrite: Overwrite,
+) -> Result<(), HtmlWriteError> {
+    let created = &outcome.model.provenance().created;
+    let date = created.get(..10).unwrap_or(created);
+    let health = outcome.model.health().map(NumericalHealth::of_health);
+    let mut inputs = ReportInputs::of_outcome(outcome, meta, date, modelling, verification);
+    inputs.health = health.as_ref();
+    let html = render_html(&inputs)?;
+    Ok(write_atomic(path, html.as_bytes(), overwrite)?)
 }

@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use super::artefacts::{check_outputs, write_points_file, write_report_json, write_residuals};
+use super::artefacts::{
+    HtmlWriteError, check_outputs, write_points_file, write_report_html, write_report_json,
+    write_residuals,
+};
 use super::inputs::{InputError, RunKind, import_run};
 use super::job::{Job, JobError, JobFile};
 use super::stages::Session;
@@ -27,6 +30,8 @@ pub mod names {
     pub const REPORT: &str = "report.json";
     /// Every point of the split with the model's estimates (the table of `fogcal apply`).
     pub const RESIDUALS: &str = "residuals.csv";
+    /// The printable calibration report.
+    pub const HTML: &str = "report.html";
 }
 
 /// Why a job failed.
@@ -50,6 +55,9 @@ pub enum RunError {
     /// The C source could not be written.
     #[error(transparent)]
     Export(#[from] ExportError),
+    /// The calibration report could not be written.
+    #[error(transparent)]
+    Html(#[from] HtmlWriteError),
     /// The output folder could not be made.
     #[error("{}: cannot create the output folder: {source}", dir.display())]
     CreateDir {
@@ -95,6 +103,8 @@ pub struct JobSummary {
     pub verification_rms_after_dps: f64,
     /// Reduction of the verification RMS, %.
     pub reduction_rms_pct: f64,
+    /// What the imports noticed and worked around.
+    pub warnings: Vec<String>,
 }
 
 /// Run `job` into its output folder: the points of each run, the model file, the
@@ -114,6 +124,9 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     .collect();
     if job.file.outputs.c_source {
         paths.extend([dir.join(HEADER_NAME), dir.join(SOURCE_NAME)]);
+    }
+    if job.file.outputs.html {
+        paths.push(dir.join(names::HTML));
     }
     check_outputs(&paths, overwrite)?;
     let (session, outcome) = compute_job(&job.file, &mut |_| {}, &CancelToken::new())?;
@@ -155,6 +168,20 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     if job.file.outputs.c_source {
         written.extend(write_c(&outcome.model, dir, overwrite)?);
     }
+    if job.file.outputs.html
+        && let Some(sets) = session.sets()
+    {
+        let p = dir.join(names::HTML);
+        write_report_html(
+            &p,
+            &job.file.report_meta(),
+            &outcome,
+            &sets.modelling(),
+            &sets.verification(),
+            overwrite,
+        )?;
+        written.push(p);
+    }
     let r = &outcome.report;
     Ok(JobSummary {
         written,
@@ -162,6 +189,11 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
         verification_rms_before_dps: r.verification.before.rms_dps,
         verification_rms_after_dps: r.verification.after.rms_dps,
         reduction_rms_pct: r.reduction_pct.rms_pct,
+        warnings: RunKind::ALL
+            .iter()
+            .filter_map(|&run| session.run(run))
+            .flat_map(|r| r.warnings.iter().map(ToString::to_string))
+            .collect(),
     })
 }
 
@@ -193,7 +225,10 @@ impl SummaryRow {
             Ok(s) => [
                 job,
                 "ok".into(),
-                format!("wrote {} files", s.written.len()),
+                std::iter::once(format!("wrote {} files", s.written.len()))
+                    .chain(s.warnings.iter().map(|w| format!("warning: {w}")))
+                    .collect::<Vec<_>>()
+                    .join("; "),
                 s.neurons.to_string(),
                 s.verification_rms_before_dps.to_string(),
                 s.verification_rms_after_dps.to_string(),

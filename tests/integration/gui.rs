@@ -449,7 +449,7 @@ fn no_file_dialog_on_the_desktop_is_a_warning_not_a_confirmation() {
         "{about_dialog:?}"
     );
     if !about_dialog.is_empty() {
-        h.get_by_label("Warning");
+        assert!(h.query_all_by_label("Warning").count() >= 1);
         assert_eq!(h.query_all_by_label("Done").count(), 0);
     }
 }
@@ -549,6 +549,15 @@ fn the_auto_tune_chart_is_not_shown_for_data_it_did_not_see() {
     let (spread, goal) = h.state().shown_spread_goal();
     given.spread = fogcal::report::Setting::Given(spread);
     given.goal = fogcal::report::Setting::Given(goal);
+    let lambda = h
+        .state()
+        .trained()
+        .unwrap()
+        .outcome
+        .report
+        .model
+        .regularization;
+    given.regularization = fogcal::report::Setting::Given(lambda);
     h.state_mut().set_model_settings(given, true);
     settle(&mut h);
     assert!(
@@ -579,7 +588,7 @@ fn the_auto_tune_chart_is_not_shown_for_data_it_did_not_see() {
 }
 
 #[test]
-fn the_model_step_shows_the_live_verification_rms_and_a_place_for_health() {
+fn the_model_step_shows_the_live_verification_rms_and_the_models_health() {
     let mut h = workbench();
     settle(&mut h);
     h.get_by_label("Model").click();
@@ -592,6 +601,22 @@ fn the_model_step_shows_the_live_verification_rms_and_a_place_for_health() {
     let first = shown(&h);
     h.get_by_label(&first);
     h.get_by_label("Numerical health");
+    let health = h
+        .state()
+        .trained()
+        .unwrap()
+        .outcome
+        .report
+        .model
+        .health
+        .unwrap();
+    h.get_by_label(&format!("{:.3e}", health.condition));
+    h.get_by_label(&format!("{:.3e} deg/s", health.f32_max_deviation_dps));
+    h.get_by_label(if health.is_f32_safe() {
+        "float32-safe"
+    } else {
+        "NOT float32-safe"
+    });
     let mut s = h.state().model_settings();
     s.spread = fogcal::report::Setting::Given(h.state().shown_spread_goal().0 * 3.0);
     s.goal = fogcal::report::Setting::Given(1e-3);

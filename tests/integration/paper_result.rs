@@ -9,7 +9,7 @@ use crate::common;
 
 use fogcal::calib::NominalFitParams;
 use fogcal::calib::SplitStrategy;
-use fogcal::import::{LogSource, ThermostatMapping, TurntableMapping};
+use fogcal::import::{ImportSettings, LogSource};
 use fogcal::model_file::Target;
 use fogcal::points::table::read_points_file;
 use fogcal::points::{CalibrationPoint, ExtractInput, PlateauParams, extract_points};
@@ -38,9 +38,8 @@ fn simulated_points(gyro: &GyroModel, seed: u64) -> [Vec<CalibrationPoint>; 2] {
         extract_points(
             &ExtractInput {
                 turntable: &turntable,
-                turntable_mapping: &TurntableMapping::default(),
                 thermostat: Some(&thermostat),
-                thermostat_mapping: &ThermostatMapping::default(),
+                settings: &ImportSettings::default(),
             },
             PlateauParams::default(),
             &mut |_| {},
@@ -55,6 +54,7 @@ fn fit(m: &[CalibrationPoint], v: &[CalibrationPoint], spec: &ModelSettings) -> 
     let sources = Sources {
         input_files: Vec::new(),
         split: Some(SplitStrategy::SeparateRuns),
+        temperature: None,
     };
     let nominal = NominalFitParams::new().fit(m).unwrap().nominal;
     let spec = ModelSettings {
@@ -134,7 +134,7 @@ fn fit_with_auto_settings_meets_the_papers_reductions_on_the_sample_session() {
     );
     let report = dir.path().join("report.json");
     common::training_command("fit", &m, &v)
-        .args(["--spread", "auto", "--goal", "auto", "--out"])
+        .args(["--spread", "auto", "--goal", "auto", "--compare", "--out"])
         .arg(dir.path().join("model.json"))
         .arg("--report")
         .arg(&report)

@@ -11,7 +11,8 @@ use crate::app::workbench::WorkbenchApp;
 use crate::fsio::Overwrite;
 use crate::model_file::export_c::write_c;
 use crate::model_file::{CalibrationModel, InputFile};
-use crate::session::artefacts::{write_report_json, write_residuals};
+use crate::points::SetRole;
+use crate::session::artefacts::{write_report_html, write_report_json, write_residuals};
 use crate::session::{FileKind, input_role};
 
 impl WorkbenchApp {
@@ -64,6 +65,24 @@ impl WorkbenchApp {
             path,
             &self.trained_or_err()?.outcome.report,
             overwrite,
+        )?)
+    }
+
+    /// Write the printable calibration report, with the gyro, operator, lab and
+    /// acceptance limits of the session's job record.
+    pub(crate) fn write_html(&self, path: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
+        let t = self.trained_or_err()?;
+        let meta = self.record.clone().unwrap_or_default().report_meta();
+        let of = |role: SetRole| -> Vec<_> {
+            t.pool
+                .iter()
+                .filter(|p| p.set == Some(role))
+                .cloned()
+                .collect()
+        };
+        let (m, v) = (of(SetRole::Modelling), of(SetRole::Verification));
+        Ok(write_report_html(
+            path, &meta, &t.outcome, &m, &v, overwrite,
         )?)
     }
 

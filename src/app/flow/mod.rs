@@ -6,5 +6,6 @@ pub mod data;
 pub mod dialog;
 pub mod export;
 pub mod model;
+pub mod plot_image;
 pub mod points;
 pub mod session_io;

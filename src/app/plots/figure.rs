@@ -1,9 +1,10 @@
-//! One figure: a title, a "Reset view" button, a key (legend) beside the plot rather
-//! than over its data, and an egui_plot with labelled axes (units in every label) and
-//! a hover readout that names both axes. An axis may be linear, log10 or symmetric-log
-//! (asinh, which spreads the small rates of a ±300 deg/s sweep). Every plot of the
-//! workbench goes through [`Figure::show`], which also records the plot's rectangles
-//! and visible range for "Export current plot as PNG" and for the tests.
+//! One figure: a title, "Reset view" and "PNG/SVG" buttons, a key (legend) beside
+//! the plot rather than over its data, and an egui_plot with labelled axes (units in
+//! every label) and a hover readout that names both axes. An axis may be linear,
+//! log10 or symmetric-log (asinh, which spreads the small rates of a ±300 deg/s
+//! sweep). Every plot of the workbench goes through [`Figure::show`], which also
+//! records the plot's rectangles and visible range (for the tests); its PNG/SVG
+//! button asks for the plot's image files.
 
 use egui::{Color32, Rect, RichText, Ui};
 use egui_plot::{AxisHints, GridInput, GridMark, HoverPosition, Plot, PlotUi};
@@ -114,7 +115,7 @@ pub struct PlotRegistry {
     current: Option<String>,
     /// Plots whose view should be reset on the next frame.
     pub reset: Vec<String>,
-    /// Plots the user asked to save as PNG this frame.
+    /// Plots the user asked to save as PNG and SVG this frame.
     png: Vec<String>,
 }
 
@@ -144,7 +145,7 @@ impl PlotRegistry {
         self.shown(id).map(|p| p.rect)
     }
 
-    /// Take the plots whose "PNG" button was clicked.
+    /// Take the plots whose "PNG/SVG" button was clicked.
     pub fn take_png_requests(&mut self) -> Vec<String> {
         std::mem::take(&mut self.png)
     }
@@ -265,14 +266,14 @@ impl Figure<'_> {
         ui.cursor().top() - top
     }
 
-    /// Title, "PNG" and "Reset view".
+    /// Title, "PNG/SVG" and "Reset view".
     fn header_ui(&self, ui: &mut Ui, registry: &mut PlotRegistry) {
         ui.horizontal(|ui| {
             ui.label(RichText::new(self.title).strong());
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 if ui
-                    .small_button("PNG")
-                    .on_hover_text("Save this plot as a PNG image (in the Export step's folder)")
+                    .small_button("PNG/SVG")
+                    .on_hover_text("Save this plot as PNG and SVG, drawn at the Export step's image size, in its folder")
                     .clicked()
                 {
                     registry.png.push(self.id.to_owned());
