@@ -79,7 +79,7 @@ impl WorkbenchApp {
             let cv: Vec<[f64; 2]> = r
                 .cells
                 .iter()
-                .filter(|c| c.goal == best.goal)
+                .filter(|c| c.goal == best.goal && c.regularization == best.regularization)
                 .map(|c| [c.spread.log10(), c.cv_rms.log10()])
                 .collect();
             p.line(
