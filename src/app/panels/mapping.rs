@@ -151,7 +151,8 @@ impl WorkbenchApp {
                             {
                                 let mut run = self.data.specs[slot.0.index()].clone();
                                 run.set_unused(slot.1, &h.raw, !is_unused);
-                                self.commands.push(Command::SetImport(slot.0, run.settings));
+                                self.commands
+                                    .push(Command::SetImport(slot.0, Box::new(run.settings)));
                             }
                             if let Some(role) = current
                                 && ui.selectable_label(false, "— guess again").clicked()

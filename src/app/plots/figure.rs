@@ -115,7 +115,7 @@ pub struct PlotRegistry {
     current: Option<String>,
     /// Plots whose view should be reset on the next frame.
     pub reset: Vec<String>,
-    /// Plots the user asked to save as PNG and SVG this frame.
+    /// Plots the user asked to save as PNG this frame.
     png: Vec<String>,
 }
 
