@@ -1,7 +1,7 @@
 //! The Model step: spread and goal (logarithmic sliders with typed entry), neuron
 //! limit, raw/scaled inputs, target; every change retrains on the worker. Live
-//! neurons, MSE and the verification RMS of the model shown, a place for its numerical
-//! health, and the MSE-against-neurons curve.
+//! neurons, MSE and the verification RMS of the model shown, its numerical health,
+//! and the MSE-against-neurons curve.
 
 use egui::{Response, RichText, Slider, Ui};
 use egui_plot::{Line, PlotPoints};
@@ -304,19 +304,56 @@ fn verification_rms_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
     );
 }
 
-/// The place for the model's numerical health (how well conditioned its fit was, how
-/// large its weights are, how closely the float32 firmware reproduces it). The library
-/// does not compute these figures yet; when its report has them, they are shown here.
-fn model_health_ui(ui: &mut Ui, _t: &Trained, palette: Palette) {
+/// The model's numerical health, as the library measures it for the model file: how
+/// large its weights are, how much its sum cancels (condition), and how far float32
+/// evaluation (Cortex-M4F firmware) strays from double precision over the modelling
+/// range, with the float32 verdict.
+fn model_health_ui(ui: &mut Ui, t: &Trained, palette: Palette) {
     egui::CollapsingHeader::new(RichText::new("Numerical health").strong())
         .default_open(true)
         .show(ui, |ui| {
-            ui.label(
-                RichText::new(
-                    "Not computed yet: conditioning, weight size and float32 agreement \
-                     of the model will be shown here.",
-                )
-                .color(palette.weak),
-            );
+            let Some(h) = &t.outcome.report.model.health else {
+                ui.label(
+                    RichText::new("Not measured for this model.").color(palette.weak),
+                );
+                return;
+            };
+            egui::Grid::new("model_health")
+                .num_columns(2)
+                .spacing([12.0, 2.0])
+                .show(ui, |ui| {
+                    for (name, value, hint) in [
+                        (
+                            "sum |w|",
+                            format!("{:.3e} deg/s", h.weight_abs_sum),
+                            "Sum of the output weights' magnitudes, deg/s",
+                        ),
+                        (
+                            "max |w|",
+                            format!("{:.3e} deg/s", h.weight_abs_max),
+                            "Largest output weight, deg/s",
+                        ),
+                        (
+                            "condition",
+                            format!("{:.3e}", h.condition),
+                            "How much the neurons' contributions exceed the correction they add up to (1: nothing cancels); rounding is amplified about this much",
+                        ),
+                        (
+                            "float32 deviation",
+                            format!("{:.3e} deg/s", h.f32_max_deviation_dps),
+                            "Largest |ω_est in float32 − ω_est in double| over the modelling range, deg/s (as the firmware computes it)",
+                        ),
+                    ] {
+                        ui.label(name).on_hover_text(hint);
+                        ui.label(RichText::new(value).monospace());
+                        ui.end_row();
+                    }
+                });
+            let (text, colour) = if h.is_f32_safe() {
+                ("float32-safe", palette.ok)
+            } else {
+                ("NOT float32-safe", palette.error)
+            };
+            ui.label(RichText::new(text).color(colour).strong());
         });
 }

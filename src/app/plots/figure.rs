@@ -1,9 +1,10 @@
-//! One figure: a title, a "Reset view" button, a key (legend) beside the plot rather
-//! than over its data, and an egui_plot with labelled axes (units in every label) and
-//! a hover readout that names both axes. An axis may be linear, log10 or symmetric-log
-//! (asinh, which spreads the small rates of a ±300 deg/s sweep). Every plot of the
-//! workbench goes through [`Figure::show`], which also records the plot's rectangles
-//! and visible range for "Export current plot as PNG" and for the tests.
+//! One figure: a title, "Reset view" and "PNG/SVG" buttons, a key (legend) beside
+//! the plot rather than over its data, and an egui_plot with labelled axes (units in
+//! every label) and a hover readout that names both axes. An axis may be linear,
+//! log10 or symmetric-log (asinh, which spreads the small rates of a ±300 deg/s
+//! sweep). Every plot of the workbench goes through [`Figure::show`], which also
+//! records the plot's rectangles and visible range (for the tests); its PNG/SVG
+//! button asks for the plot's image files.
 
 use egui::{Color32, Rect, RichText, Ui};
 use egui_plot::{AxisHints, GridInput, GridMark, HoverPosition, Plot, PlotUi};
