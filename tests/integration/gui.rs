@@ -15,7 +15,8 @@ use fogcal::app::{Ask, PersistedState, RecentKind, Step, ThemeChoice, WorkbenchA
 use fogcal::model_file::CalibrationModel;
 use fogcal::report::Method;
 
-fn workbench() -> Harness<'static, WorkbenchApp> {
+/// A workbench at 1440×900 on the default state (the bundled sample session).
+pub(crate) fn workbench() -> Harness<'static, WorkbenchApp> {
     Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .build_eframe(|cc| WorkbenchApp::with_state(&cc.egui_ctx, PersistedState::default()))
@@ -40,7 +41,7 @@ fn rendering_workbench(theme: ThemeChoice) -> Harness<'static, WorkbenchApp> {
 }
 
 /// Run frames until no background job is left (imports, training), at most a minute.
-fn settle(h: &mut Harness<'static, WorkbenchApp>) {
+pub(crate) fn settle(h: &mut Harness<'static, WorkbenchApp>) {
     let deadline = Instant::now() + Duration::from_secs(60);
     loop {
         h.step();

@@ -3,35 +3,13 @@
 #![cfg(feature = "gui")]
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use fogcal::app::Step;
 use fogcal::app::session::{LogKind, RunKind};
-use fogcal::app::{PersistedState, Step, WorkbenchApp};
+
+use crate::gui::{settle, workbench};
 use fogcal::import::Role;
-
-fn workbench() -> Harness<'static, WorkbenchApp> {
-    Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| WorkbenchApp::with_state(&cc.egui_ctx, PersistedState::default()))
-}
-
-/// Run frames until no background job is left, at most a minute.
-fn settle(h: &mut Harness<'static, WorkbenchApp>) {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        h.step();
-        if !h.state().is_busy() {
-            h.run();
-            if !h.state().is_busy() {
-                return;
-            }
-        }
-        assert!(Instant::now() < deadline, "background work did not finish");
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
 
 /// The first `rows` data rows of the sample modelling log with its header renamed by
 /// `header` and the voltage of data row `nan_row` (if any) replaced by NaN.

@@ -2,30 +2,16 @@
 //! written in the frame of the click, from the library's figure code.
 #![cfg(feature = "gui")]
 
-use std::time::{Duration, Instant};
-
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use fogcal::app::{PersistedState, WorkbenchApp};
+use fogcal::app::WorkbenchApp;
 use fogcal::points::SetRole;
 
 fn settled_workbench() -> Harness<'static, WorkbenchApp> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .build_eframe(|cc| WorkbenchApp::with_state(&cc.egui_ctx, PersistedState::default()));
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        h.step();
-        if !h.state().is_busy() {
-            h.run();
-            if !h.state().is_busy() {
-                return h;
-            }
-        }
-        assert!(Instant::now() < deadline, "background work did not finish");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let mut h = crate::gui::workbench();
+    crate::gui::settle(&mut h);
+    h
 }
 
 /// Width, height and RGBA pixels of a PNG file.
