@@ -14,15 +14,15 @@ pub mod artefacts;
 pub mod batch;
 pub mod inputs;
 pub mod job;
+mod results;
 pub mod settings;
 mod stages;
 
 pub use inputs::{FileKind, ImportedRun, RunContent, RunInputs, RunKind, import_run, input_role};
 pub use job::{Job, JobFile};
+pub use results::{ModelJob, NominalInUse, RunPoints, SplitSets, StageResult, detect};
 pub use settings::{ModelSettings, NominalSettings, Settings, SplitSettings};
-pub use stages::{
-    ModelJob, NominalInUse, RunPoints, Session, SplitSets, Stage, StageResult, detect,
-};
+pub use stages::{Session, Stage};
 
 #[cfg(test)]
 mod tests;
