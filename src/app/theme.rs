@@ -148,28 +148,7 @@ pub fn marker(role: SetRole) -> egui_plot::MarkerShape {
 /// (the chamber's range in the session). Each colour keeps enough contrast on both
 /// the light and the dark background.
 pub fn temperature_colour(temp_c: f64, lo_c: f64, hi_c: f64) -> Color32 {
-    const STOPS: [(f32, [u8; 3]); 5] = [
-        (0.00, [40, 80, 220]),
-        (0.25, [0, 160, 200]),
-        (0.50, [40, 170, 60]),
-        (0.75, [230, 150, 0]),
-        (1.00, [220, 40, 40]),
-    ];
-    let t = if hi_c > lo_c {
-        (((temp_c - lo_c) / (hi_c - lo_c)) as f32).clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
-    for w in STOPS.windows(2) {
-        let (t0, c0) = w[0];
-        let (t1, c1) = w[1];
-        if t <= t1 {
-            let f = (t - t0) / (t1 - t0);
-            let mix = |a: u8, b: u8| (a as f32 + (b as f32 - a as f32) * f).round() as u8;
-            return Color32::from_rgb(mix(c0[0], c1[0]), mix(c0[1], c1[1]), mix(c0[2], c1[2]));
-        }
-    }
-    let [r, g, b] = STOPS[STOPS.len() - 1].1;
+    let crate::figure::Rgb(r, g, b) = crate::figure::colour::temperature(temp_c, lo_c, hi_c);
     Color32::from_rgb(r, g, b)
 }
 
