@@ -43,7 +43,7 @@ fn model() -> CalibrationModel {
     );
     let nominal = Nominal::new(1.9e-3, 0.05).expect("valid nominal calibration");
     let provenance = Provenance::new(Vec::new(), 1e-4, 1_000, 5e-5);
-    CalibrationModel::from_parts(Target::Error, inputs, network, nominal, provenance)
+    CalibrationModel::from_parts(Target::Error, inputs, network, None, nominal, provenance)
         .expect("valid benchmark model")
 }
 

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use fogcal::model_file::Target;
 use fogcal::rbf::InputMode;
-use fogcal::report::Setting;
+use fogcal::report::{Setting, TrendSetting};
 use fogcal::session::job::{AcceptanceLimits, GyroInfo, LabInfo};
 use fogcal::session::{JobFile, ModelSettings, NominalSettings, RunInputs, Settings};
 
@@ -107,6 +107,13 @@ pub struct ModelArgs {
     /// included).
     #[arg(long, value_name = "λ|auto", default_value_t = ModelSettings::default().regularization)]
     pub regularization: Setting,
+    /// A polynomial trend under the network: `auto` (its total degree chosen by
+    /// cross-validation on the modelling set, as the polynomial baseline's; none with
+    /// `--regularization 0`, exact newrb), `none` (the network alone, as in the
+    /// paper), or a degree 0 to 8. The network then models what the polynomial
+    /// leaves, with small weights that single precision can add up.
+    #[arg(long, value_name = "auto|none|D", default_value_t = ModelSettings::default().trend)]
+    pub trend: TrendSetting,
     /// Most neurons to add [default: one per modelling point].
     #[arg(long, value_name = "N")]
     pub max_neurons: Option<usize>,
@@ -140,6 +147,7 @@ impl ModelArgs {
             spread: self.spread,
             goal: self.goal,
             regularization: self.regularization,
+            trend: self.trend,
             max_neurons: self.max_neurons,
             inputs: self.inputs.map_or(d.inputs, Into::into),
             target: self.target.map_or(d.target, Into::into),

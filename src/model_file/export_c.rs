@@ -18,6 +18,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::model::{CalibrationModel, Target};
+use crate::poly::{PolyModel, basis_terms};
 use crate::fsio::{Overwrite, WriteError, ensure_writable, write_atomic};
 
 /// File name of the generated header.
@@ -164,10 +165,14 @@ fn banner(model: &CalibrationModel, what: &str, precision: Precision) -> String 
     );
     let _ = writeln!(
         s,
-        " * Inputs {}; {} neurons, spread {}; training MSE {} (deg/s)^2.",
+        " * Inputs {}; {} neurons, spread {}{}; training MSE {} (deg/s)^2.",
         model.inputs().mode.as_str(),
         n.neurons,
         n.spread,
+        model
+            .trend()
+            .map(|t| format!(", on a polynomial trend of degree {}", t.degree()))
+            .unwrap_or_default(),
         p.train_mse
     );
     for f in &p.input_files {
@@ -275,10 +280,25 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
     }
     let zero = lit(0.0);
     let exp = precision.exp();
+    let plus = if model.trend().is_some() {
+        "; then the trend plus that"
+    } else {
+        ""
+    };
+    let network_sum = match model.trend() {
+        Some(p) => {
+            s.push_str("};\n\n");
+            trend(&mut s, p, precision);
+            "fogcal_trend(u_v, t_c) + (acc + fogcal_output_bias)"
+        }
+        None => {
+            s.push_str("};\n\n");
+            "acc + fogcal_output_bias"
+        }
+    };
     let _ = write!(
         s,
-        "}};\n\n\
-         /* sum_j w_j exp(-(b^2 |x - c_j|^2)) + output bias, in centre order. */\n\
+        "/* sum_j w_j exp(-(b^2 |x - c_j|^2)) + output bias, in centre order{plus}. */\n\
          static {ty} fogcal_network({ty} u_v, {ty} t_c)\n{{\n\
          \x20   const {ty} x0 = (u_v - fogcal_offset[0]) / fogcal_half_range[0];\n\
          \x20   const {ty} x1 = (t_c - fogcal_offset[1]) / fogcal_half_range[1];\n\
@@ -290,7 +310,7 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
          \x20       const {ty} d1 = x1 - fogcal_centres[j][1];\n\
          \x20       acc += fogcal_weights[j] * {exp}(-(b2 * (d0 * d0 + d1 * d1)));\n\
          \x20   }}\n\
-         \x20   return acc + fogcal_output_bias;\n}}\n\n\
+         \x20   return {network_sum};\n}}\n\n\
          {ty} fogcal_omega_c_dps({ty} u_v)\n{{\n\
          \x20   return (u_v - fogcal_u0_v) / fogcal_k0_v_per_dps;\n}}\n\n",
     );
@@ -313,6 +333,66 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
          \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C;\n}}\n"
     );
     s
+}
+
+/// The polynomial trend's constants and `fogcal_trend(u_v, t_c)`: the operations, in
+/// the order, of [`PolyModel::predict`] (double) and [`PolyModel::predict_f32`] (float).
+fn trend(s: &mut String, p: &PolyModel, precision: Precision) {
+    let ty = precision.c_type();
+    let lit = |x: f64| precision.literal(x);
+    let d = p.degree();
+    let terms = basis_terms(d);
+    let (u, t) = (p.u_range_v(), p.t_range_c());
+    let _ = write!(
+        s,
+        "/* Polynomial trend of total degree {d}: sum of c_k T_i(u') T_j(t') over the terms\n \
+         * k = (i, j), i + j <= {d}, T_n the Chebyshev polynomials and u' = (2u - (max +\n \
+         * min))/(max - min) by the modelling range (likewise t'; 0 for a constant input). */\n\
+         #define FOGCAL_TREND_DEGREE {d}\n\
+         #define FOGCAL_TREND_TERMS {n}\n\
+         static const {ty} fogcal_trend_sum[2] = {{{su}, {st}}};\n\
+         static const {ty} fogcal_trend_width[2] = {{{wu}, {wt}}};\n\
+         static const unsigned char fogcal_trend_i[FOGCAL_TREND_TERMS] = {{{ii}}};\n\
+         static const unsigned char fogcal_trend_j[FOGCAL_TREND_TERMS] = {{{jj}}};\n\
+         static const {ty} fogcal_trend_coef[FOGCAL_TREND_TERMS] = {{\n",
+        n = terms.len(),
+        su = lit(u[1] + u[0]),
+        st = lit(t[1] + t[0]),
+        wu = lit(u[1] - u[0]),
+        wt = lit(t[1] - t[0]),
+        ii = terms.iter().map(|(i, _)| i.to_string()).collect::<Vec<_>>().join(", "),
+        jj = terms.iter().map(|(_, j)| j.to_string()).collect::<Vec<_>>().join(", "),
+    );
+    for &c in p.coefficients() {
+        let _ = writeln!(s, "    {},", lit(c));
+    }
+    let (zero, one, two) = (lit(0.0), lit(1.0), lit(2.0));
+    let _ = write!(
+        s,
+        "}};\n\n\
+         static void fogcal_chebyshev({ty} x, {ty} *t)\n{{\n\
+         \x20   int k;\n\
+         \x20   t[0] = {one};\n\
+         \x20   if (FOGCAL_TREND_DEGREE >= 1) {{\n\
+         \x20       t[1] = x;\n\
+         \x20   }}\n\
+         \x20   for (k = 2; k <= FOGCAL_TREND_DEGREE; ++k) {{\n\
+         \x20       t[k] = {two} * x * t[k - 1] - t[k - 2];\n\
+         \x20   }}\n}}\n\n\
+         static {ty} fogcal_trend({ty} u_v, {ty} t_c)\n{{\n\
+         \x20   {ty} cu[FOGCAL_TREND_DEGREE + 1];\n\
+         \x20   {ty} ct[FOGCAL_TREND_DEGREE + 1];\n\
+         \x20   {ty} acc = {zero};\n\
+         \x20   int k;\n\
+         \x20   fogcal_chebyshev(fogcal_trend_width[0] > {zero}\n\
+         \x20       ? ({two} * u_v - fogcal_trend_sum[0]) / fogcal_trend_width[0] : {zero}, cu);\n\
+         \x20   fogcal_chebyshev(fogcal_trend_width[1] > {zero}\n\
+         \x20       ? ({two} * t_c - fogcal_trend_sum[1]) / fogcal_trend_width[1] : {zero}, ct);\n\
+         \x20   for (k = 0; k < FOGCAL_TREND_TERMS; ++k) {{\n\
+         \x20       acc += cu[fogcal_trend_i[k]] * ct[fogcal_trend_j[k]] * fogcal_trend_coef[k];\n\
+         \x20   }}\n\
+         \x20   return acc;\n}}\n\n"
+    );
 }
 
 /// Write `fogcal_model.h` and `fogcal_model.c` into `dir` (created if missing).

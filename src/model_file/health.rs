@@ -146,6 +146,7 @@ impl F32Model {
                 &n.centres,
                 &n.weights,
                 n.output_bias,
+                model.trend(),
             ),
         }
     }

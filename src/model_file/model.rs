@@ -8,6 +8,7 @@ use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
 use crate::calib::Nominal;
+use crate::poly::PolyModel;
 use crate::rbf::kernel::{dist2, radbas_sq};
 use crate::rbf::{InputMode, InputScaling, RbfModel};
 
@@ -182,6 +183,9 @@ pub struct CalibrationModel {
     pub(super) target: Target,
     pub(super) inputs: Inputs,
     pub(super) network: Network,
+    /// The polynomial trend under the network (absent: none, as in `newrb`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) trend: Option<PolyModel>,
     pub(super) nominal: Nominal,
     pub(super) provenance: Provenance,
     /// Numerical health, measured when the model was made (absent in older files).
@@ -198,6 +202,7 @@ impl CalibrationModel {
         target: Target,
         inputs: Inputs,
         network: Network,
+        trend: Option<PolyModel>,
         nominal: Nominal,
         provenance: Provenance,
     ) -> Result<Self, ModelError> {
@@ -207,6 +212,7 @@ impl CalibrationModel {
             target,
             inputs,
             network,
+            trend,
             nominal,
             provenance,
             health: None,
@@ -243,6 +249,7 @@ impl CalibrationModel {
             target,
             Inputs::from_scaling(fit.scaling()),
             Network::from_rbf(fit),
+            fit.trend().cloned(),
             nominal,
             provenance,
         )
@@ -273,11 +280,22 @@ impl CalibrationModel {
         &self.provenance
     }
 
-    /// The raw network output at (u in V, T in °C), target units (deg/s).
+    /// The polynomial trend under the network, if any.
+    pub fn trend(&self) -> Option<&PolyModel> {
+        self.trend.as_ref()
+    }
+
+    /// The raw output at (u in V, T in °C), target units (deg/s): the trend, if any,
+    /// plus the network, as [`RbfModel::predict`] computes it.
     #[inline]
     pub fn network_output(&self, voltage_v: f64, temperature_c: f64) -> f64 {
-        self.network
-            .output(self.inputs.to_network(voltage_v, temperature_c))
+        let network = self
+            .network
+            .output(self.inputs.to_network(voltage_v, temperature_c));
+        match &self.trend {
+            Some(p) => p.predict(voltage_v, temperature_c) + network,
+            None => network,
+        }
     }
 
     /// Nominal rate `ω_c = (u − u0)/K0`, deg/s (paper Eq. 2).

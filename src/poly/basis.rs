@@ -41,7 +41,7 @@ impl InputScale {
 
 /// The exponent pairs (i, j) of the basis `T_i(u')·T_j(T')`, `i + j ≤ degree`,
 /// ordered by total degree, then by rising j.
-pub(super) fn terms(degree: usize) -> Vec<(usize, usize)> {
+pub(crate) fn terms(degree: usize) -> Vec<(usize, usize)> {
     (0..=degree)
         .flat_map(|total| (0..=total).map(move |j| (total - j, j)))
         .collect()
@@ -57,6 +57,20 @@ fn chebyshev(x: f64, n: usize) -> Vec<f64> {
     }
     for k in 2..=n {
         t.push(2.0 * x * t[k - 1] - t[k - 2]);
+    }
+    t
+}
+
+/// [`chebyshev`] into a fixed array (no allocation), `n ≤ MAX_DEGREE`; entries past
+/// `n` are 0.
+pub(super) fn chebyshev_array(x: f64, n: usize) -> [f64; super::MAX_DEGREE + 1] {
+    let mut t = [0.0; super::MAX_DEGREE + 1];
+    t[0] = 1.0;
+    if n >= 1 {
+        t[1] = x;
+    }
+    for k in 2..=n.min(super::MAX_DEGREE) {
+        t[k] = 2.0 * x * t[k - 1] - t[k - 2];
     }
     t
 }

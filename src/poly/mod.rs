@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::rbf::min_norm::{RANK_TOL, lstsq};
 use basis::{InputScale, terms};
+pub(crate) use basis::terms as basis_terms;
 pub use degree::{DegreeChoice, choose_degree};
 
 /// Highest total degree accepted: beyond it the model is an interpolant, not a
@@ -277,14 +278,24 @@ impl PolyModel {
     /// The prediction p(u, T) for an output voltage `u_v` (V) and temperature
     /// `temp_c` (°C), in the targets' unit. Outside the modelling ranges it
     /// extrapolates (see [`in_range`](Self::in_range)).
+    ///
+    /// The sum runs over the terms in the order of the coefficients, from 0, each
+    /// term `(T_i(u')·T_j(T'))·c_ij`: the operations, in the order, of
+    /// [`predict_f32`](Self::predict_f32) and of the exported C code. It allocates
+    /// nothing (the trainer evaluates a trend at every sample of every fold).
     pub fn predict(&self, u_v: f64, temp_c: f64) -> f64 {
         let us = InputScale::from_range(self.u_range_v);
         let ts = InputScale::from_range(self.t_range_c);
-        basis::row(self.degree, us.apply(u_v), ts.apply(temp_c))
-            .iter()
-            .zip(&self.coefficients)
-            .map(|(a, c)| a * c)
-            .sum()
+        let cu = basis::chebyshev_array(us.apply(u_v), self.degree);
+        let ct = basis::chebyshev_array(ts.apply(temp_c), self.degree);
+        let mut acc = 0.0;
+        let mut c = self.coefficients.iter();
+        for total in 0..=self.degree {
+            for j in 0..=total {
+                acc += cu[total - j] * ct[j] * c.next().copied().unwrap_or(0.0);
+            }
+        }
+        acc
     }
 
     /// Whether (u, T) lies within the modelling ranges of both inputs.
@@ -322,6 +333,41 @@ impl PolyModel {
     /// Root mean square of the training residuals, in the targets' unit.
     pub fn train_rms(&self) -> f64 {
         self.train_rms
+    }
+
+    /// [`predict`](Self::predict) in single precision, as float-only firmware (and the
+    /// `--precision f32` C export) evaluates it: every constant rounded to `f32`
+    /// (the range sums and widths computed in `f64` first), the same operations in
+    /// the same order.
+    pub fn predict_f32(&self, u_v: f32, temp_c: f32) -> f32 {
+        let scale = |x: f32, [lo, hi]: [f64; 2]| {
+            if hi <= lo {
+                0.0
+            } else {
+                (2.0 * x - (hi + lo) as f32) / (hi - lo) as f32
+            }
+        };
+        let chebyshev = |x: f32| {
+            let mut t = [0.0f32; MAX_DEGREE + 1];
+            t[0] = 1.0;
+            if self.degree >= 1 {
+                t[1] = x;
+            }
+            for k in 2..=self.degree {
+                t[k] = 2.0 * x * t[k - 1] - t[k - 2];
+            }
+            t
+        };
+        let cu = chebyshev(scale(u_v, self.u_range_v));
+        let ct = chebyshev(scale(temp_c, self.t_range_c));
+        let mut acc = 0.0f32;
+        let mut c = self.coefficients.iter();
+        for total in 0..=self.degree {
+            for j in 0..=total {
+                acc += cu[total - j] * ct[j] * c.next().map_or(0.0, |&c| c as f32);
+            }
+        }
+        acc
     }
 }
 

@@ -15,6 +15,9 @@ pub enum ParamError {
     /// `regularization` must be a finite ridge parameter `λ ≥ 0`.
     #[error("regularization = {0}: expected a finite ridge parameter λ ≥ 0 (0: exact newrb)")]
     Regularization(f64),
+    /// The trend's degree is beyond the polynomial's limit.
+    #[error("trend degree {0}: expected 0 to {max}", max = crate::poly::MAX_DEGREE)]
+    Trend(usize),
 }
 
 /// Why a network could not be trained.
@@ -23,6 +26,9 @@ pub enum FitError {
     /// There is nothing to train on.
     #[error("no training samples")]
     NoSamples,
+    /// The polynomial trend could not be fitted.
+    #[error("polynomial trend: {0}")]
+    Trend(#[from] crate::poly::PolyError),
     /// Inputs and targets differ in length.
     #[error("{inputs} inputs but {targets} targets: expected one target per input")]
     LengthMismatch {

@@ -1,11 +1,12 @@
-//! A trained network: `y(u, T) = Σ_j w_j·exp(−b²‖x − c_j‖²) + b2`, `x` the scaled
-//! input.
+//! A trained network: `y(u, T) = p(u, T) + Σ_j w_j·exp(−b²‖x − c_j‖²) + b2`, `x` the
+//! scaled input and `p` the optional polynomial trend (0 without one).
 
 use serde::{Deserialize, Serialize};
 
 use super::kernel::{dist2, radbas_sq};
 use super::scaling::{Input, InputScaling};
 use super::train::StopReason;
+use crate::poly::PolyModel;
 
 /// How a network was trained (kept with the model and in its file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -65,6 +66,7 @@ pub struct RbfModel {
     centres: Vec<[f64; 2]>,
     weights: Vec<f64>,
     bias: f64,
+    trend: Option<PolyModel>,
     training: TrainingRecord,
 }
 
@@ -77,6 +79,7 @@ impl RbfModel {
         centres: Vec<[f64; 2]>,
         weights: Vec<f64>,
         bias: f64,
+        trend: Option<PolyModel>,
         training: TrainingRecord,
     ) -> Self {
         debug_assert_eq!(centres.len(), weights.len());
@@ -87,22 +90,34 @@ impl RbfModel {
             centres,
             weights,
             bias,
+            trend,
             training,
         }
     }
 
-    /// The network output for gyro voltage `voltage_v` (V) and temperature
-    /// `temperature_c` (°C), in target units (deg/s).
+    /// The model's output for gyro voltage `voltage_v` (V) and temperature
+    /// `temperature_c` (°C), in target units (deg/s): the trend, if any, plus the
+    /// network.
     pub fn predict(&self, voltage_v: f64, temperature_c: f64) -> f64 {
         self.predict_input(Input::new(voltage_v, temperature_c))
     }
 
     /// [`predict`](Self::predict) for an [`Input`].
     pub fn predict_input(&self, input: Input) -> f64 {
-        self.predict_network(self.scaling.apply(input))
+        let network = self.predict_network(self.scaling.apply(input));
+        match &self.trend {
+            Some(p) => p.predict(input.voltage_v, input.temperature_c) + network,
+            None => network,
+        }
     }
 
-    /// The output at network coordinates `x` (after scaling).
+    /// The polynomial trend under the network, if it was trained with one.
+    pub fn trend(&self) -> Option<&PolyModel> {
+        self.trend.as_ref()
+    }
+
+    /// The network's output alone (without the trend) at network coordinates `x`
+    /// (after scaling).
     pub fn predict_network(&self, x: [f64; 2]) -> f64 {
         network_output(self.b2, &self.centres, &self.weights, self.bias, x)
     }

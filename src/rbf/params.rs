@@ -40,6 +40,8 @@ pub struct RbfParams {
     inputs: InputMode,
     #[serde(default)]
     regularization: f64,
+    #[serde(default)]
+    trend: Option<usize>,
 }
 
 impl Default for RbfParams {
@@ -50,6 +52,7 @@ impl Default for RbfParams {
             max_neurons: None,
             inputs: InputMode::Scaled,
             regularization: 0.0,
+            trend: None,
         }
     }
 }
@@ -105,6 +108,21 @@ impl RbfParams {
         self
     }
 
+    /// A polynomial trend of total degree `degree` under the network (`None`, the
+    /// default: none, as in `newrb`). Training first fits the bivariate Chebyshev
+    /// polynomial of that degree by least squares ([`PolyParams`](crate::poly::PolyParams)),
+    /// then selects the network's neurons on its residuals; the model's output is the
+    /// sum of both, and the goal is the MSE of that sum.
+    ///
+    /// A Gaussian network that must build a smooth, polynomial-like surface (the
+    /// arcsine of the open-loop output) out of wide neurons needs huge weights of
+    /// opposite sign, which single precision cannot add up; with the trend taking that
+    /// part, the neurons only model what the polynomial misses, with small weights.
+    pub fn trend(mut self, degree: Option<usize>) -> Self {
+        self.trend = degree;
+        self
+    }
+
     /// Check every setting once; the result can train any number of networks.
     pub fn check(self) -> Result<CheckedParams, ParamError> {
         if !(self.spread.is_finite() && self.spread > 0.0) {
@@ -118,6 +136,9 @@ impl RbfParams {
         }
         if !(self.regularization.is_finite() && self.regularization >= 0.0) {
             return Err(ParamError::Regularization(self.regularization));
+        }
+        if let Some(d) = self.trend.filter(|&d| d > crate::poly::MAX_DEGREE) {
+            return Err(ParamError::Trend(d));
         }
         Ok(CheckedParams(self))
     }
@@ -172,6 +193,11 @@ impl CheckedParams {
     /// The ridge parameter λ (0: exact `newrb`).
     pub fn regularization(&self) -> f64 {
         self.0.regularization
+    }
+
+    /// The degree of the polynomial trend under the network, if any.
+    pub fn trend(&self) -> Option<usize> {
+        self.0.trend
     }
 
     /// The settings as they were given.

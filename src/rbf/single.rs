@@ -3,9 +3,11 @@
 //! Every constant is rounded to `f32` and every operation is done in `f32`, in the
 //! order of the double-precision model and of the `--precision f32` C export:
 //! `x = (input − offset)/half_range`, `b² = b·b`, `Σ_j w_j·exp(−(b²·‖x − c_j‖²))` in
-//! centre order, then the output bias.
+//! centre order, then the output bias, and the polynomial trend (if any,
+//! [`PolyModel::predict_f32`]) plus that.
 
 use super::model::RbfModel;
+use crate::poly::PolyModel;
 
 /// Largest deviation of the `f32` evaluation from the `f64` one over the modelling
 /// range, deg/s, for a model to count as float32-safe.
@@ -20,11 +22,12 @@ pub struct F32Network {
     output_bias: f32,
     centres: Vec<[f32; 2]>,
     weights: Vec<f32>,
+    trend: Option<PolyModel>,
 }
 
 impl F32Network {
     /// The network with scaling `offset`, `half_range` ([u, T]), shared neuron bias
-    /// `b`, centres, weights and output bias, each rounded to `f32`.
+    /// `b`, centres, weights, output bias and polynomial trend, each rounded to `f32`.
     pub fn new(
         offset: [f64; 2],
         half_range: [f64; 2],
@@ -32,6 +35,7 @@ impl F32Network {
         centres: &[[f64; 2]],
         weights: &[f64],
         output_bias: f64,
+        trend: Option<&PolyModel>,
     ) -> Self {
         let b = b as f32;
         Self {
@@ -41,6 +45,7 @@ impl F32Network {
             output_bias: output_bias as f32,
             centres: centres.iter().map(|c| [c[0] as f32, c[1] as f32]).collect(),
             weights: weights.iter().map(|&w| w as f32).collect(),
+            trend: trend.cloned(),
         }
     }
 
@@ -54,6 +59,7 @@ impl F32Network {
             model.centres(),
             model.weights(),
             model.output_bias(),
+            model.trend(),
         )
     }
 
@@ -67,7 +73,11 @@ impl F32Network {
             let d1 = x1 - c[1];
             acc += w * (-(self.b2 * (d0 * d0 + d1 * d1))).exp();
         }
-        acc + self.output_bias
+        let network = acc + self.output_bias;
+        match &self.trend {
+            Some(p) => p.predict_f32(u_v, t_c) + network,
+            None => network,
+        }
     }
 }
 

@@ -34,6 +34,7 @@ use super::model::{RbfModel, TrainingRecord};
 use super::params::{CheckedParams, MAX_SAMPLES, TrainProgress};
 use super::scaling::{Input, InputScaling};
 use super::select::{Candidates, Rule};
+use crate::poly::{PolyModel, PolyParams};
 use crate::progress::CancelToken;
 
 /// Why training stopped.
@@ -303,8 +304,9 @@ fn snapshot(
     }
 }
 
-/// Check the data, scale the inputs, train and assemble one model per goal (behind
-/// [`CheckedParams::fit`] and [`CheckedParams::fit_goals`]).
+/// Check the data, fit the trend the settings ask for, scale the inputs, train and
+/// assemble one model per goal (behind [`CheckedParams::fit`] and
+/// [`CheckedParams::fit_goals`]).
 pub(super) fn fit_goals(
     params: &CheckedParams,
     goals: &[f64],
@@ -313,6 +315,14 @@ pub(super) fn fit_goals(
     progress: &mut dyn FnMut(TrainProgress),
     cancel: &CancelToken,
 ) -> Result<Vec<RbfModel>, FitError> {
+    check_samples(goals, inputs, targets)?;
+    let trend = params.trend().map(|d| fit_trend(d, inputs, targets)).transpose()?;
+    fit_goals_on(params, trend, goals, inputs, targets, progress, cancel)
+}
+
+/// The checks every training runs first: finite, non-negative goals; one target per
+/// input; 1 to [`MAX_SAMPLES`] samples; finite numbers.
+fn check_samples(goals: &[f64], inputs: &[Input], targets: &[f64]) -> Result<(), FitError> {
     if let Some(&goal) = goals.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
         return Err(FitError::InvalidGoal { goal });
     }
@@ -346,6 +356,47 @@ pub(super) fn fit_goals(
             }
         }
     }
+    Ok(())
+}
+
+/// The polynomial trend of total degree `degree` fitted to `inputs` → `targets`.
+pub(crate) fn fit_trend(
+    degree: usize,
+    inputs: &[Input],
+    targets: &[f64],
+) -> Result<PolyModel, FitError> {
+    let xy: Vec<[f64; 2]> = inputs
+        .iter()
+        .map(|p| [p.voltage_v, p.temperature_c])
+        .collect();
+    Ok(PolyParams::new(degree).fit(&xy, targets)?)
+}
+
+/// [`fit_goals`] on a trend already fitted to these samples (the settings' trend
+/// degree is not used): the search fits each fold's trend once for all its settings.
+pub(crate) fn fit_goals_on(
+    params: &CheckedParams,
+    trend: Option<PolyModel>,
+    goals: &[f64],
+    inputs: &[Input],
+    targets: &[f64],
+    progress: &mut dyn FnMut(TrainProgress),
+    cancel: &CancelToken,
+) -> Result<Vec<RbfModel>, FitError> {
+    check_samples(goals, inputs, targets)?;
+    // The network learns what the trend leaves.
+    let residuals: Vec<f64>;
+    let targets = match &trend {
+        Some(p) => {
+            residuals = inputs
+                .iter()
+                .zip(targets)
+                .map(|(x, t)| t - p.predict(x.voltage_v, x.temperature_c))
+                .collect();
+            &residuals
+        }
+        None => targets,
+    };
     let scaling = InputScaling::fit(params.input_mode(), inputs);
     let x: Vec<[f64; 2]> = inputs.iter().map(|&p| scaling.apply(p)).collect();
     if let Some(index) = x
@@ -378,7 +429,15 @@ pub(super) fn fit_goals(
                 regularization: lambda,
                 dependent_picks: run.dependent_picks,
             };
-            RbfModel::new(scaling, b, centres, run.weights, run.bias, training)
+            RbfModel::new(
+                scaling,
+                b,
+                centres,
+                run.weights,
+                run.bias,
+                trend.clone(),
+                training,
+            )
         })
         .collect())
 }

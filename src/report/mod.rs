@@ -18,7 +18,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-pub use pipeline::{FitOutcome, fit_and_report, training_samples};
+pub use pipeline::{FitOutcome, fit_and_report, training_samples, trend_degree, tune_params};
 pub use spec::{
     FitStage, ModelSettings, NominalSource, PAPER_GOAL, PAPER_SPREAD, POLY_MAX_DEGREE, ReportError,
     Sources,
@@ -111,6 +111,85 @@ impl fmt::Display for Setting {
     }
 }
 
+/// The polynomial trend under the network: a degree, none, or `auto`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TrendSetting {
+    /// The degree chosen by cross-validation on the modelling set, as the polynomial
+    /// baseline's ([`choose_degree`](crate::poly::choose_degree), up to
+    /// [`POLY_MAX_DEGREE`]); none with `regularization = 0`, exact `newrb`.
+    #[default]
+    Auto,
+    /// No trend: the network alone, as in the paper.
+    None,
+    /// This total degree.
+    Degree(usize),
+}
+
+impl Serialize for TrendSetting {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Degree(d) => s.serialize_u64(*d as u64),
+            other => s.serialize_str(&other.to_string()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for TrendSetting {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Number(u64),
+            Text(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::Number(n) => n.to_string().parse().map_err(serde::de::Error::custom),
+            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+impl FromStr for TrendSetting {
+    type Err = String;
+
+    /// `auto`, `none`, or a degree from 0 to [`POLY_MAX_DEGREE`].
+    fn from_str(s: &str) -> Result<Self, String> {
+        let t = s.trim();
+        if t.eq_ignore_ascii_case("auto") {
+            return Ok(Self::Auto);
+        }
+        if t.eq_ignore_ascii_case("none") {
+            return Ok(Self::None);
+        }
+        match t.parse::<usize>() {
+            Ok(d) if d <= POLY_MAX_DEGREE => Ok(Self::Degree(d)),
+            _ => Err(format!(
+                "'{s}': expected 'auto', 'none' or a degree from 0 to {POLY_MAX_DEGREE}"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for TrendSetting {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Auto => write!(f, "auto"),
+            Self::None => write!(f, "none"),
+            Self::Degree(d) => write!(f, "{d}"),
+        }
+    }
+}
+
+impl TrendSetting {
+    /// `given` or `auto`, as recorded in reports.
+    pub fn source(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::None | Self::Degree(_) => "given",
+        }
+    }
+}
+
 /// The trained model, as the report's `model` section.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModelSummary {
@@ -128,6 +207,12 @@ pub struct ModelSummary {
     /// `given` or `auto`.
     #[serde(default)]
     pub regularization_source: String,
+    /// Total degree of the polynomial trend under the network (`None`: no trend).
+    #[serde(default)]
+    pub trend_degree: Option<usize>,
+    /// `given` or `auto`.
+    #[serde(default)]
+    pub trend_source: String,
     /// Hidden neurons.
     pub neurons: usize,
     /// Training MSE, (deg/s)².

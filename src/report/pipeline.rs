@@ -4,7 +4,7 @@ use super::spec::{FitStage, ModelSettings, NominalSource, POLY_MAX_DEGREE, Repor
 use super::target_value_dps;
 use super::{
     Method, MethodReport, ModelSummary, NominalSummary, Report, ReportProvenance, SetReport,
-    Setting, TuningReport,
+    Setting, TrendSetting, TuningReport,
 };
 use crate::calib::{ErrorStats, Nominal, Reduction};
 use crate::model_file::{CalibrationModel, Provenance, Target};
@@ -62,6 +62,38 @@ fn residuals(model: &CalibrationModel, points: &[CalibrationPoint]) -> Vec<f64> 
         .collect()
 }
 
+/// The search `spec` asks for, trend aside: a given setting is a one-value grid, an
+/// `auto` one the default grid.
+pub fn tune_params(spec: &ModelSettings) -> TuneParams {
+    let only = |s: Setting| match s {
+        Setting::Given(v) => Some(vec![v]),
+        Setting::Auto => None,
+    };
+    TuneParams {
+        spreads: only(spec.spread),
+        goals: only(spec.goal),
+        regularizations: only(spec.regularization),
+        folds: Some(spec.folds),
+        max_neurons: spec.max_neurons,
+        inputs: spec.inputs,
+        ..TuneParams::default()
+    }
+}
+
+/// The trend degree `spec` asks for on the samples `x` → `t` (see [`TrendSetting`]).
+pub fn trend_degree(spec: &ModelSettings, x: &[Input], t: &[f64]) -> Result<Option<usize>, ReportError> {
+    Ok(match spec.trend {
+        TrendSetting::None => None,
+        TrendSetting::Degree(d) => Some(d),
+        TrendSetting::Auto if spec.regularization == Setting::Given(0.0) => None,
+        TrendSetting::Auto => {
+            let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
+            let folds = spec.folds.min(x.len());
+            Some(choose_degree(&xy, t, POLY_MAX_DEGREE, folds)?.degree)
+        }
+    })
+}
+
 /// One target's network, trained (after a search if a setting is `auto`).
 struct Trained {
     fit: RbfModel,
@@ -90,6 +122,7 @@ fn train_target(
         sources,
     } = *data;
     let (x, t) = training_samples(modelling, target, &nominal);
+    let trend = trend_degree(spec, &x, &t)?;
     let (spread, goal, regularization, tuning) = match (spec.spread, spec.goal, spec.regularization)
     {
         (Setting::Given(spread), Setting::Given(goal), lambda) => {
@@ -99,20 +132,11 @@ fn train_target(
             };
             (spread, goal, lambda, None)
         }
-        (spread, goal, regularization) => {
+        _ => {
             let (xv, tv) = training_samples(verification, target, &nominal);
-            let only = |s: Setting| match s {
-                Setting::Given(v) => Some(vec![v]),
-                Setting::Auto => None,
-            };
             let params = TuneParams {
-                spreads: only(spread),
-                goals: only(goal),
-                regularizations: only(regularization),
-                folds: Some(spec.folds),
-                max_neurons: spec.max_neurons,
-                inputs: spec.inputs,
-                ..TuneParams::default()
+                trend,
+                ..tune_params(spec)
             };
             let result = tune(
                 &params,
@@ -139,7 +163,8 @@ fn train_target(
         .spread(spread)
         .goal(goal)
         .regularization(regularization)
-        .inputs(spec.inputs);
+        .inputs(spec.inputs)
+        .trend(trend);
     if let Some(n) = spec.max_neurons {
         params = params.max_neurons(n);
     }
@@ -285,6 +310,8 @@ pub fn fit_and_report(
             goal_source: spec.goal.source().into(),
             regularization: tr.regularization,
             regularization_source: spec.regularization.source().into(),
+            trend_degree: main.fit.trend().map(|p| p.degree()),
+            trend_source: spec.trend.source().into(),
             health: main.model.health().copied(),
         },
         nominal: NominalSummary {
@@ -327,6 +354,7 @@ pub fn fit_and_report(
         m.target(),
         m.inputs().clone(),
         m.network().clone(),
+        m.trend().cloned(),
         *m.nominal(),
         provenance,
     )?;

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Setting;
+use super::{Setting, TrendSetting};
 use crate::calib::{NominalError, SplitStrategy, StatsError};
 use crate::model_file::{InputFile, ModelError, Target, TemperatureInput};
 use crate::poly::PolyError;
@@ -35,6 +35,9 @@ pub struct ModelSettings {
     /// posed (no numerically dependent neuron). `0` is MATLAB's exact `newrb`, the
     /// paper's method.
     pub regularization: Setting,
+    /// The polynomial trend under the network ([`RbfParams::trend`](crate::rbf::RbfParams::trend)):
+    /// `auto` (by cross-validation; none for exact `newrb`), `none`, or a degree.
+    pub trend: TrendSetting,
     /// Neuron limit (`None`: one per modelling point).
     pub max_neurons: Option<usize>,
     /// Input scaling.
@@ -56,6 +59,7 @@ impl Default for ModelSettings {
             spread: Setting::Given(PAPER_SPREAD),
             goal: Setting::Given(PAPER_GOAL),
             regularization: Setting::Auto,
+            trend: TrendSetting::Auto,
             max_neurons: None,
             inputs: InputMode::Scaled,
             target: Target::Error,

@@ -39,9 +39,14 @@ pub fn render_table(r: &Report) -> String {
     );
     let _ = writeln!(
         o,
-        "Regularisation λ = {:e} ({}); stop: {}",
+        "Regularisation λ = {:e} ({}); {} ({}); stop: {}",
         m.regularization,
         m.regularization_source,
+        match m.trend_degree {
+            Some(d) => format!("polynomial trend of degree {d}"),
+            None => "no polynomial trend".into(),
+        },
+        m.trend_source,
         m.stop.describe()
     );
     if let Some(h) = &m.health {

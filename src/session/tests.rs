@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::*;
 use crate::calib::SplitStrategy;
 use crate::progress::CancelToken;
-use crate::report::Setting;
+use crate::report::{Setting, TrendSetting};
 
 fn sample(name: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -40,6 +40,8 @@ fn small_model() -> ModelSettings {
     ModelSettings {
         spread: Setting::Given(0.96),
         goal: Setting::Given(1e-3),
+        // The network alone, so that a smaller goal needs more neurons.
+        trend: TrendSetting::None,
         ..ModelSettings::default()
     }
 }

@@ -107,12 +107,15 @@ fn assert_close(c: f64, rust: f64, what: &str, u: f64, t: f64) {
 fn the_exported_c_model_predicts_what_the_rust_model_does_inside_and_outside_the_range() {
     let Some(cc) = c_compiler() else { return };
     let cases = [
-        (Target::Error, InputMode::Scaled),
-        (Target::Rate, InputMode::Scaled),
-        (Target::Error, InputMode::Raw),
+        (Target::Error, InputMode::Scaled, None),
+        (Target::Rate, InputMode::Scaled, None),
+        (Target::Error, InputMode::Raw, None),
+        (Target::Error, InputMode::Scaled, Some(4)),
+        (Target::Rate, InputMode::Raw, Some(3)),
     ];
-    for (target, mode) in cases {
-        let model = model_support::trained(target, mode);
+    for (target, mode, trend) in cases {
+        let model = model_support::trained_with(target, mode, trend);
+        assert_eq!(model.trend().map(|p| p.degree()), trend);
         let dir = tempfile::tempdir().unwrap();
         let points = grid(&model);
         let output = run_in_c(cc, &model, &points, dir.path());

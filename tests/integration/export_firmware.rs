@@ -113,11 +113,14 @@ fn compile_and_run(cc: &str, points: &[(f32, f32)], dir: &Path) -> Vec<(f64, f64
 #[test]
 fn the_float_export_uses_no_double_and_matches_the_single_precision_model() {
     let Some(cc) = c_compiler() else { return };
-    for (target, mode) in [
-        (Target::Error, InputMode::Scaled),
-        (Target::Rate, InputMode::Scaled),
+    for (target, mode, trend) in [
+        (Target::Error, InputMode::Scaled, None),
+        (Target::Rate, InputMode::Scaled, None),
+        (Target::Error, InputMode::Scaled, Some(4)),
+        (Target::Rate, InputMode::Raw, Some(3)),
     ] {
-        let model = model_support::trained(target, mode);
+        let model = model_support::trained_with(target, mode, trend);
+        assert_eq!(model.trend().map(|p| p.degree()), trend);
         let code = c_source_with(&model, Precision::F32);
         assert!(!code.source.contains("double") && !code.header.contains("double"));
         assert!(code.source.contains("expf("));

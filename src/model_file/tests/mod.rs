@@ -39,5 +39,5 @@ pub(super) fn example_model(target: Target) -> CalibrationModel {
     }];
     let mut provenance = Provenance::new(files, 5e-6, 135, 4e-6);
     provenance.statistics = serde_json::json!({"verification": {"after": {"rms_dps": 0.07}}});
-    CalibrationModel::from_parts(target, inputs, network, nominal, provenance).unwrap()
+    CalibrationModel::from_parts(target, inputs, network, None, nominal, provenance).unwrap()
 }

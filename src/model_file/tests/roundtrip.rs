@@ -29,6 +29,7 @@ prop_compose! {
         output_bias in finite(),
         k0 in prop_oneof![1e-4..1e-1f64, -1e-1..-1e-4f64],
         u0 in -1.0..1.0f64,
+        trend in prop::option::of((0usize..5, -50.0..50.0f64)),
     ) -> CalibrationModel {
         let (mode, offset, half_range) = if scaled {
             (InputMode::Scaled, offset, half_range)
@@ -47,7 +48,18 @@ prop_compose! {
         };
         let provenance = Provenance::new(Vec::new(), 1e-6, neurons.len(), 0.5e-6);
         let nominal = Nominal::new(k0, u0).unwrap();
-        CalibrationModel::from_parts(target, inputs, network, nominal, provenance).unwrap()
+        // A trend of the given degree, fitted to a curved surface over the range.
+        let trend = trend.map(|(degree, scale)| {
+            let xy: Vec<[f64; 2]> = (0..49)
+                .map(|i| {
+                    let f = |k: usize, j: usize| lo[k] + width[k] * j as f64 / 6.0;
+                    [f(0, i % 7), f(1, i / 7)]
+                })
+                .collect();
+            let y: Vec<f64> = xy.iter().map(|p| scale * (0.1 * p[0]).sin() + 1e-3 * p[1] * p[1]).collect();
+            crate::poly::PolyParams::new(degree).fit(&xy, &y).unwrap()
+        });
+        CalibrationModel::from_parts(target, inputs, network, trend, nominal, provenance).unwrap()
     }
 }
 
@@ -107,7 +119,7 @@ fn one_neuron(target: Target) -> CalibrationModel {
     };
     let nominal = Nominal::new(0.01, 0.0).unwrap();
     let provenance = Provenance::new(Vec::new(), 0.0, 1, 0.0);
-    CalibrationModel::from_parts(target, inputs, network, nominal, provenance).unwrap()
+    CalibrationModel::from_parts(target, inputs, network, None, nominal, provenance).unwrap()
 }
 
 #[test]
@@ -176,6 +188,7 @@ fn building_a_model_with_a_nan_weight_names_the_weight() {
         m.target(),
         m.inputs().clone(),
         network,
+        None,
         *m.nominal(),
         m.provenance().clone(),
     )

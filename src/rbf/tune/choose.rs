@@ -1,56 +1,63 @@
-//! Which cell of a search is chosen: the one-standard-error rule.
+//! Which cell of a search is chosen: float32-safe first, then the one-standard-error
+//! rule (see the module docs of [`tune`](super)).
 
-use super::{F32_CHECK_GRID, Samples, TuneCell, TuneError};
-use crate::progress::CancelToken;
-use crate::rbf::params::RbfParams;
-use crate::rbf::single::{F32_SAFE_DPS, f32_max_deviation};
-
-/// At most this many of the simplest settings are trained again for the float32 check.
-const F32_CHECK_CANDIDATES: usize = 16;
+use super::{F32_SCREEN_DPS, TuneCell};
 
 /// The index of the smallest CV RMS; ties to the earlier cell (smaller spread, then
 /// smaller λ, then larger goal).
 pub(super) fn min_cv(cells: &[TuneCell]) -> usize {
-    let mut best = 0;
-    for (i, c) in cells.iter().enumerate() {
-        if c.cv_rms < cells[best].cv_rms {
-            best = i;
-        }
-    }
-    best
+    min_cv_of(cells, 0..cells.len()).unwrap_or(0)
 }
 
-/// The chosen cell (see the module docs of [`tune`](super)) and whether its network
-/// is float32-safe.
-pub(super) fn one_standard_error(
-    cells: &[TuneCell],
-    base: RbfParams,
-    modelling: Samples<'_>,
-    cancel: &CancelToken,
-) -> Result<(usize, bool), TuneError> {
-    let min = &cells[min_cv(cells)];
-    let limit = min.cv_rms + min.cv_se;
-    let mut within: Vec<usize> = (0..cells.len())
-        .filter(|&i| cells[i].cv_rms <= limit)
-        .collect();
-    within.sort_by(|&a, &b| {
-        let (ca, cb) = (&cells[a], &cells[b]);
-        ca.neurons
-            .cmp(&cb.neurons)
-            .then(ca.weight_norm.total_cmp(&cb.weight_norm))
-            .then(ca.cv_rms.total_cmp(&cb.cv_rms))
-            .then(a.cmp(&b))
-    });
-    for &i in within.iter().take(F32_CHECK_CANDIDATES) {
-        let p = cells[i]
-            .params(base)
-            .check()
-            .map_err(|e| TuneError::Grid(e.to_string()))?;
-        let model = p.fit(modelling.inputs, modelling.targets, |_| {}, cancel)?;
-        if f32_max_deviation(&model, F32_CHECK_GRID) <= F32_SAFE_DPS {
-            return Ok((i, true));
+fn min_cv_of(cells: &[TuneCell], pool: impl Iterator<Item = usize>) -> Option<usize> {
+    pool.reduce(|best, i| {
+        if cells[i].cv_rms < cells[best].cv_rms {
+            i
+        } else {
+            best
         }
+    })
+}
+
+/// The outcome of the choice over a search's cells.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Choice {
+    /// The chosen cell.
+    pub chosen: usize,
+    /// The smallest CV RMS among the competing cells (the float32-safe ones, if any).
+    pub best_competing: usize,
+    /// Whether any cell, and so the chosen one, is float32-safe.
+    pub f32_safe: bool,
+}
+
+/// Choose among `cells` (at least one).
+pub(super) fn choose(cells: &[TuneCell]) -> Choice {
+    let safe: Vec<usize> = (0..cells.len())
+        .filter(|&i| cells[i].f32_deviation <= F32_SCREEN_DPS)
+        .collect();
+    let f32_safe = !safe.is_empty();
+    let pool: Vec<usize> = if f32_safe {
+        safe
+    } else {
+        (0..cells.len()).collect()
+    };
+    let best = min_cv_of(cells, pool.iter().copied()).unwrap_or(0);
+    let limit = cells[best].cv_rms + cells[best].cv_se;
+    let chosen = pool
+        .into_iter()
+        .filter(|&i| cells[i].cv_rms <= limit)
+        .min_by(|&a, &b| {
+            let (ca, cb) = (&cells[a], &cells[b]);
+            ca.neurons
+                .cmp(&cb.neurons)
+                .then(ca.weight_norm.total_cmp(&cb.weight_norm))
+                .then(ca.cv_rms.total_cmp(&cb.cv_rms))
+                .then(a.cmp(&b))
+        })
+        .unwrap_or(best);
+    Choice {
+        chosen,
+        best_competing: best,
+        f32_safe,
     }
-    // `within` holds at least the smallest CV RMS itself.
-    Ok((within.first().copied().unwrap_or(0), false))
 }

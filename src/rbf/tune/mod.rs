@@ -7,19 +7,24 @@
 //! its RMS error is computed for display only. One training per spread, λ and fold
 //! serves all goals ([`CheckedParams::fit_goals`]).
 //!
-//! The grids ([`grid`]) widen when the best CV RMS sits at an edge of a default grid,
-//! up to documented limits; [`TuneResult::widening`] says what happened.
+//! The grids ([`grid`]) widen when the best CV RMS of the competing settings (see
+//! below) sits at an edge of a default grid, up to documented limits;
+//! [`TuneResult::widening`] says what happened.
 //!
 //! Held-out samples outside the box of their fold's training inputs are trained on
 //! instead of scored (unless [`TuneParams::score_extrapolation`]): verification points
 //! inside the modelling range test interpolation, and so does the CV score then.
 //!
-//! The chosen setting follows the one-standard-error rule: among the settings whose
-//! CV RMS is within one standard error of the smallest (the standard error of the
-//! per-fold RMS values of that best setting), the simplest, that is the fewest
-//! neurons, then the smallest weight norm `‖w‖₂`, then the smaller CV RMS; and of
-//! those, the first whose network is float32-safe ([`F32_SAFE_DPS`] on a
-//! [`F32_CHECK_GRID`]² grid over the modelling range), if any is.
+//! The chosen setting is deployable first, then simple:
+//! - Only settings whose network (trained on the whole modelling set) is float32-safe
+//!   compete, when any is: [`F32_SCREEN_DPS`] on a [`F32_CHECK_GRID`]² grid over the
+//!   modelling range. Firmware evaluates the model in single precision, and a network
+//!   accurate only in double precision is not a deliverable, however small its CV RMS.
+//!   When no setting is safe, all compete and [`TuneResult::f32_safe`] is `false`.
+//! - Among those, the one-standard-error rule: of the settings whose CV RMS is within
+//!   one standard error of the smallest (the standard error of the per-fold RMS values
+//!   of that best setting), the simplest, that is the fewest neurons, then the
+//!   smallest weight norm `‖w‖₂`, then the smaller CV RMS.
 
 mod choose;
 pub mod folds;
@@ -33,6 +38,9 @@ use serde::{Deserialize, Serialize};
 use super::error::FitError;
 use super::params::{CheckedParams, RbfParams};
 use super::scaling::{Input, InputMode};
+use super::single::f32_max_deviation;
+use super::train;
+use crate::poly::PolyModel;
 use crate::progress::{CancelToken, Progress};
 
 pub use folds::FoldGrouping;
@@ -45,7 +53,13 @@ pub use grid::{
 pub const DEFAULT_FOLDS: usize = 5;
 
 /// Points per input of the grid the float32 check of the chosen network uses.
-pub const F32_CHECK_GRID: usize = 24;
+pub const F32_CHECK_GRID: usize = 16;
+
+/// The largest float32 deviation a setting may show on the search's
+/// [`F32_CHECK_GRID`]² grid to compete: half of [`F32_SAFE_DPS`], a margin for the
+/// coarser grid (the model file's health is measured on a 48² grid) and for the
+/// nominal part of the compensated rate, which the network's check leaves out.
+pub const F32_SCREEN_DPS: f64 = 0.5 * F32_SAFE_DPS;
 
 pub use super::single::F32_SAFE_DPS;
 
@@ -75,6 +89,10 @@ pub struct TuneParams {
     /// modelling range does).
     #[serde(default)]
     pub score_extrapolation: bool,
+    /// Degree of the polynomial trend under every network ([`RbfParams::trend`]);
+    /// each fold fits its own trend on its training samples.
+    #[serde(default)]
+    pub trend: Option<usize>,
 }
 
 /// Why a search could not run.
@@ -131,6 +149,10 @@ pub struct TuneCell {
     pub weight_norm: f64,
     /// RMS residual of that network on the verification set (display only), if given.
     pub verification_rms: Option<f64>,
+    /// Largest `|output_f32 − output_f64|` of that network over the modelling range,
+    /// target units ([`f32_max_deviation`] on a [`F32_CHECK_GRID`]² grid).
+    #[serde(default)]
+    pub f32_deviation: f64,
 }
 
 impl TuneCell {
@@ -163,10 +185,10 @@ pub struct TuneResult {
     pub cells: Vec<TuneCell>,
     /// Index of the chosen cell (the one-standard-error rule, see the module docs).
     pub best: usize,
-    /// Index of the cell with the smallest CV RMS.
+    /// Index of the cell with the smallest CV RMS, float32-safe or not.
     #[serde(default)]
     pub min_cv: usize,
-    /// Whether the chosen network is float32-safe (checked on the chosen cell only).
+    /// Whether the chosen network is float32-safe (whether any cell is).
     #[serde(default)]
     pub f32_safe: bool,
     /// What the search did at the edges of its grids.
@@ -203,6 +225,16 @@ fn rms_of(sum_sq: f64, n: usize) -> f64 {
     (sum_sq / n.max(1) as f64).sqrt()
 }
 
+/// One fold of the cross-validation: its training samples, the indices of the
+/// modelling samples it holds out, and the trend fitted to its training samples (each
+/// fold fits its own once, for every setting).
+struct Fold {
+    x: Vec<Input>,
+    y: Vec<f64>,
+    held: Vec<usize>,
+    trend: Option<PolyModel>,
+}
+
 /// The scores of one (spread, λ) pair for each goal.
 struct PairScores {
     cells: Vec<TuneCell>,
@@ -213,7 +245,8 @@ struct PairScores {
 fn score_pair(
     p: &CheckedParams,
     goals: &[f64],
-    folds_data: &[(Vec<Input>, Vec<f64>, Vec<usize>)],
+    folds_data: &[Fold],
+    full_trend: Option<&PolyModel>,
     modelling: Samples<'_>,
     verification: Option<Samples<'_>>,
     progress: &mut dyn FnMut(),
@@ -222,8 +255,8 @@ fn score_pair(
     let k = folds_data.len();
     let mut sse = vec![0.0; goals.len()];
     let mut fold_rms = vec![Vec::with_capacity(k); goals.len()];
-    for (x, y, held) in folds_data {
-        let models = p.fit_goals(goals, x, y, |_| {}, cancel)?;
+    for Fold { x, y, held, trend } in folds_data {
+        let models = train::fit_goals_on(p, trend.clone(), goals, x, y, &mut |_| {}, cancel)?;
         for (g, m) in models.iter().enumerate() {
             let s: f64 = held
                 .iter()
@@ -234,9 +267,17 @@ fn score_pair(
         }
         progress();
     }
-    let full = p.fit_goals(goals, modelling.inputs, modelling.targets, |_| {}, cancel)?;
+    let full = train::fit_goals_on(
+        p,
+        full_trend.cloned(),
+        goals,
+        modelling.inputs,
+        modelling.targets,
+        &mut |_| {},
+        cancel,
+    )?;
     progress();
-    let q: usize = folds_data.iter().map(|(_, _, held)| held.len()).sum();
+    let q: usize = folds_data.iter().map(|f| f.held.len()).sum();
     let cells = full
         .iter()
         .enumerate()
@@ -260,6 +301,7 @@ fn score_pair(
                 train_mse: m.training().train_mse,
                 weight_norm: m.weights().iter().map(|w| w * w).sum::<f64>().sqrt(),
                 verification_rms,
+                f32_deviation: f32_max_deviation(m, F32_CHECK_GRID),
             }
         })
         .collect();
@@ -305,7 +347,20 @@ pub fn tune(
         &|| default_spreads(modelling.inputs, params.inputs),
         false,
     );
-    let mut goals = axis(&params.goals, &|| default_goals(modelling.targets), true);
+    // With a trend, the networks model (and the goals measure) what it leaves.
+    let left = match params.trend {
+        Some(degree) => {
+            let trend = train::fit_trend(degree, modelling.inputs, modelling.targets)?;
+            modelling
+                .inputs
+                .iter()
+                .zip(modelling.targets)
+                .map(|(x, t)| t - trend.predict(x.voltage_v, x.temperature_c))
+                .collect()
+        }
+        None => modelling.targets.to_vec(),
+    };
+    let mut goals = axis(&params.goals, &|| default_goals(&left), true);
     let mut lambdas = axis(&params.regularizations, &default_regularizations, false);
     if spreads.values.is_empty() || goals.values.is_empty() || lambdas.values.is_empty() {
         return Err(TuneError::Grid(
@@ -344,8 +399,22 @@ pub fn tune(
             samples: q,
         });
     }
+    let folds_data: Vec<Fold> = folds_data
+        .into_iter()
+        .map(|(x, y, held)| {
+            let trend = params
+                .trend
+                .map(|d| train::fit_trend(d, &x, &y))
+                .transpose()?;
+            Ok(Fold { x, y, held, trend })
+        })
+        .collect::<Result<_, FitError>>()?;
+    let full_trend = params
+        .trend
+        .map(|d| train::fit_trend(d, modelling.inputs, modelling.targets))
+        .transpose()?;
     let base = {
-        let p = RbfParams::new().inputs(params.inputs);
+        let p = RbfParams::new().inputs(params.inputs).trend(params.trend);
         match params.max_neurons {
             Some(n) => p.max_neurons(n),
             None => p,
@@ -356,14 +425,26 @@ pub fn tune(
     let mut done = 0u64;
     loop {
         let goal_values: Vec<f64> = goals.values.iter().rev().copied().collect();
-        let pairs: Vec<(f64, f64)> = spreads
+        // Each (spread, λ) pair is trained for the goals it lacks: all of them when it
+        // is new, the added ones after the goal grid widened. A fit is bitwise the
+        // same whichever goals it trains with (`fit_goals`), so only the added goals'
+        // (smaller) trainings run again.
+        let work: Vec<((f64, f64), Vec<f64>)> = spreads
             .values
             .iter()
             .flat_map(|&s| lambdas.values.iter().map(move |&l| (s, l)))
-            .filter(|key| !scored.iter().any(|(k2, _)| k2 == key))
+            .filter_map(|key| {
+                let have = scored.iter().find(|(k2, _)| *k2 == key).map(|(_, s)| s);
+                let missing: Vec<f64> = goal_values
+                    .iter()
+                    .copied()
+                    .filter(|g| !have.is_some_and(|s| s.cells.iter().any(|c| c.goal == *g)))
+                    .collect();
+                (!missing.is_empty()).then_some((key, missing))
+            })
             .collect();
-        let total = done + (pairs.len() * (k + 1)) as u64;
-        for (s, l) in pairs {
+        let total = done + (work.len() * (k + 1)) as u64;
+        for ((s, l), missing) in work {
             let p = base
                 .spread(s)
                 .regularization(l)
@@ -371,8 +452,9 @@ pub fn tune(
                 .map_err(|e| TuneError::Grid(e.to_string()))?;
             let scores = score_pair(
                 &p,
-                &goal_values,
+                &missing,
                 &folds_data,
+                full_trend.as_ref(),
                 modelling,
                 verification,
                 &mut || {
@@ -384,19 +466,20 @@ pub fn tune(
                 },
                 cancel,
             )?;
-            scored.push(((s, l), scores));
+            match scored.iter_mut().find(|(k2, _)| *k2 == (s, l)) {
+                Some((_, have)) => have.cells.extend(scores.cells),
+                None => scored.push(((s, l), scores)),
+            }
         }
         let cells = ordered_cells(&scored);
         let min = choose::min_cv(&cells);
-        let best = cells[min];
-        let mut widened = spreads.widen_at(best.spread) | lambdas.widen_at(best.regularization);
-        if goals.widen_at(best.goal) {
-            // Every pair is scored again for the new goals.
-            scored.clear();
-            widened = true;
-        }
+        let choice = choose::choose(&cells);
+        // The grids widen around the best of the cells that compete.
+        let best = cells[choice.best_competing];
+        let widened = spreads.widen_at(best.spread)
+            | lambdas.widen_at(best.regularization)
+            | goals.widen_at(best.goal);
         if !widened {
-            let (chosen, f32_safe) = choose::one_standard_error(&cells, base, modelling, cancel)?;
             return Ok(TuneResult {
                 folds: k,
                 grouping: params.grouping,
@@ -408,9 +491,9 @@ pub fn tune(
                 spreads: spreads.values,
                 goals: goal_values,
                 regularizations: lambdas.values,
-                best: chosen,
+                best: choice.chosen,
                 min_cv: min,
-                f32_safe,
+                f32_safe: choice.f32_safe,
                 cells,
             });
         }

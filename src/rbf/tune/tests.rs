@@ -32,7 +32,7 @@ fn run(params: &TuneParams, x: &[Input], t: &[f64]) -> TuneResult {
 }
 
 #[test]
-fn the_chosen_cell_is_the_simplest_within_one_standard_error_of_the_best() {
+fn the_chosen_cell_is_the_simplest_float32_safe_one_within_one_standard_error() {
     let (x, t) = data();
     let r = run(&TuneParams::default(), &x, &t);
     let min = r
@@ -43,28 +43,139 @@ fn the_chosen_cell_is_the_simplest_within_one_standard_error_of_the_best() {
     assert_eq!(r.cells[r.min_cv].cv_rms, min);
     // Held-out error can't beat the noise floor by much, nor be worse than the spread of t.
     assert!(min > 0.02 && min < 1.0, "{min}");
-    let limit = min + r.cells[r.min_cv].cv_se;
-    let chosen = r.best_cell();
-    assert!(chosen.cv_rms <= limit);
     assert!(r.f32_safe);
-    // No cell within one standard error has fewer neurons, or as many and a smaller
-    // weight norm, and is float32-safe (the rule's first key decides here).
-    for c in r.cells.iter().filter(|c| c.cv_rms <= limit) {
+    let chosen = r.best_cell();
+    // The cell's float32 figure is what the network trained with its settings shows.
+    let m = chosen
+        .params(RbfParams::new())
+        .check()
+        .unwrap()
+        .fit(&x, &t, |_| {}, &CancelToken::new())
+        .unwrap();
+    assert_eq!(
+        crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID),
+        chosen.f32_deviation
+    );
+    assert!(chosen.f32_deviation <= F32_SCREEN_DPS);
+    let safe = || r.cells.iter().filter(|c| c.f32_deviation <= F32_SCREEN_DPS);
+    let best_safe = safe().map(|c| c.cv_rms).fold(f64::INFINITY, f64::min);
+    let se = safe().find(|c| c.cv_rms == best_safe).unwrap().cv_se;
+    assert!(chosen.cv_rms <= best_safe + se);
+    // No safe cell within one standard error has fewer neurons, or as many and a
+    // smaller weight norm.
+    for c in safe().filter(|c| c.cv_rms <= best_safe + se) {
         assert!(
             c.neurons > chosen.neurons
-                || (c.neurons == chosen.neurons && c.weight_norm >= chosen.weight_norm)
-                || {
-                    let m = c
-                        .params(RbfParams::new())
-                        .check()
-                        .unwrap()
-                        .fit(&x, &t, |_| {}, &CancelToken::new())
-                        .unwrap();
-                    crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID) > F32_SAFE_DPS
-                },
+                || (c.neurons == chosen.neurons && c.weight_norm >= chosen.weight_norm),
             "{c:?} is simpler than the chosen {chosen:?}"
         );
     }
+}
+
+fn cell(cv_rms: f64, cv_se: f64, neurons: usize, weight_norm: f64, f32_deviation: f64) -> TuneCell {
+    TuneCell {
+        spread: 1.0,
+        goal: 1e-3,
+        regularization: 1e-6,
+        cv_rms,
+        cv_se,
+        neurons,
+        train_mse: 0.0,
+        weight_norm,
+        verification_rms: None,
+        f32_deviation,
+    }
+}
+
+#[test]
+fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
+    let unsafe_dev = 10.0 * F32_SCREEN_DPS;
+    let cells = [
+        // The smallest CV RMS, but not float32-safe.
+        cell(0.010, 0.001, 30, 1e6, unsafe_dev),
+        // Safe; the best of the safe ones, with a standard error of 0.004.
+        cell(0.020, 0.004, 40, 50.0, 1e-5),
+        // Safe, within one standard error of 0.020, fewer neurons: the choice.
+        cell(0.023, 0.002, 20, 80.0, 1e-5),
+        // Safe, as few neurons, larger norm.
+        cell(0.022, 0.002, 20, 90.0, 1e-5),
+        // Safe and simplest, but outside one standard error.
+        cell(0.025, 0.001, 5, 10.0, 1e-5),
+        // Unsafe and simpler still.
+        cell(0.021, 0.001, 3, 1e5, unsafe_dev),
+    ];
+    let c = choose::choose(&cells);
+    assert_eq!(
+        c,
+        choose::Choice {
+            chosen: 2,
+            best_competing: 1,
+            f32_safe: true
+        }
+    );
+    assert_eq!(choose::min_cv(&cells), 0);
+    // With no safe cell, all compete and the choice says so.
+    let none_safe: Vec<TuneCell> = cells
+        .iter()
+        .map(|c| TuneCell {
+            f32_deviation: unsafe_dev,
+            ..*c
+        })
+        .collect();
+    let c = choose::choose(&none_safe);
+    assert_eq!((c.best_competing, c.f32_safe), (0, false));
+    // Within 0.010 + 0.001: only the best itself.
+    assert_eq!(c.chosen, 0);
+}
+
+#[test]
+fn with_a_trend_every_fold_fits_its_own_and_the_goals_measure_what_it_leaves() {
+    let (x, t) = data();
+    let params = TuneParams {
+        spreads: Some(vec![0.7]),
+        regularizations: Some(vec![1e-6]),
+        folds: Some(3),
+        score_extrapolation: true,
+        trend: Some(2),
+        ..TuneParams::default()
+    };
+    let r = run(&params, &x, &t);
+    // The default goals are var(residual of the degree-2 trend)·10⁻ᵏ, k = 2…8 (the
+    // grid may have widened beyond them).
+    let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
+    let p = crate::poly::PolyParams::new(2).fit(&xy, &t).unwrap();
+    let left: Vec<f64> = xy.iter().zip(&t).map(|(a, b)| b - p.predict(a[0], a[1])).collect();
+    for g in default_goals(&left) {
+        assert!(
+            r.goals.iter().any(|h| (h / g - 1.0).abs() < 1e-12),
+            "goal {g} missing from {:?}",
+            r.goals
+        );
+    }
+    // A cell's CV RMS is that of networks whose trend was fitted on the fold's
+    // training samples alone.
+    let cell = r.best_cell();
+    let fit = cell
+        .params(RbfParams::new().trend(Some(2)))
+        .check()
+        .unwrap();
+    let mut sse = 0.0;
+    for f in 0..3 {
+        let keep: Vec<usize> = (0..x.len()).filter(|i| i % 3 != f).collect();
+        let xs: Vec<Input> = keep.iter().map(|&i| x[i]).collect();
+        let ts: Vec<f64> = keep.iter().map(|&i| t[i]).collect();
+        let m = fit.fit(&xs, &ts, |_| {}, &CancelToken::new()).unwrap();
+        assert_eq!(m.trend().map(|p| p.degree()), Some(2));
+        sse += (f..x.len())
+            .step_by(3)
+            .map(|i| (t[i] - m.predict_input(x[i])).powi(2))
+            .sum::<f64>();
+    }
+    approx::assert_relative_eq!(
+        cell.cv_rms,
+        (sse / x.len() as f64).sqrt(),
+        max_relative = 1e-12
+    );
 }
 
 #[test]

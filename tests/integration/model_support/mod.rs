@@ -38,6 +38,11 @@ pub fn points() -> Vec<(f64, f64, f64)> {
 /// A model of `target` trained on [`points`] with `newrb` (spread 0.5 in scaled mode,
 /// 30 in raw mode; goal 1e-4 (deg/s)²).
 pub fn trained(target: Target, mode: InputMode) -> CalibrationModel {
+    trained_with(target, mode, None)
+}
+
+/// [`trained`] on a polynomial trend of degree `trend`, if given.
+pub fn trained_with(target: Target, mode: InputMode, trend: Option<usize>) -> CalibrationModel {
     let pts = points();
     let inputs: Vec<Input> = pts.iter().map(|&(_, t, u)| Input::new(u, t)).collect();
     let n = nominal();
@@ -56,6 +61,7 @@ pub fn trained(target: Target, mode: InputMode) -> CalibrationModel {
         .spread(spread)
         .goal(1e-4)
         .inputs(mode)
+        .trend(trend)
         .check()
         .unwrap()
         .fit(&inputs, &targets, |_| {}, &CancelToken::new())
