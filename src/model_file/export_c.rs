@@ -18,8 +18,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::model::{CalibrationModel, Target};
-use crate::poly::{PolyModel, basis_terms};
 use crate::fsio::{Overwrite, WriteError, ensure_writable, write_atomic};
+use crate::poly::{PolyModel, basis_terms};
 
 /// File name of the generated header.
 pub const HEADER_NAME: &str = "fogcal_model.h";
@@ -360,8 +360,16 @@ fn trend(s: &mut String, p: &PolyModel, precision: Precision) {
         st = lit(t[1] + t[0]),
         wu = lit(u[1] - u[0]),
         wt = lit(t[1] - t[0]),
-        ii = terms.iter().map(|(i, _)| i.to_string()).collect::<Vec<_>>().join(", "),
-        jj = terms.iter().map(|(_, j)| j.to_string()).collect::<Vec<_>>().join(", "),
+        ii = terms
+            .iter()
+            .map(|(i, _)| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        jj = terms
+            .iter()
+            .map(|(_, j)| j.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
     );
     for &c in p.coefficients() {
         let _ = writeln!(s, "    {},", lit(c));

@@ -21,8 +21,8 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::rbf::min_norm::{RANK_TOL, lstsq};
-use basis::{InputScale, terms};
 pub(crate) use basis::terms as basis_terms;
+use basis::{InputScale, terms};
 pub use degree::{DegreeChoice, choose_degree};
 
 /// Highest total degree accepted: beyond it the model is an interpolant, not a

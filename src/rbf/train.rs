@@ -316,7 +316,10 @@ pub(super) fn fit_goals(
     cancel: &CancelToken,
 ) -> Result<Vec<RbfModel>, FitError> {
     check_samples(goals, inputs, targets)?;
-    let trend = params.trend().map(|d| fit_trend(d, inputs, targets)).transpose()?;
+    let trend = params
+        .trend()
+        .map(|d| fit_trend(d, inputs, targets))
+        .transpose()?;
     fit_goals_on(params, trend, goals, inputs, targets, progress, cancel)
 }
 

@@ -81,7 +81,11 @@ pub fn tune_params(spec: &ModelSettings) -> TuneParams {
 }
 
 /// The trend degree `spec` asks for on the samples `x` → `t` (see [`TrendSetting`]).
-pub fn trend_degree(spec: &ModelSettings, x: &[Input], t: &[f64]) -> Result<Option<usize>, ReportError> {
+pub fn trend_degree(
+    spec: &ModelSettings,
+    x: &[Input],
+    t: &[f64],
+) -> Result<Option<usize>, ReportError> {
     Ok(match spec.trend {
         TrendSetting::None => None,
         TrendSetting::Degree(d) => Some(d),

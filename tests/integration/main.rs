@@ -18,6 +18,7 @@ mod gui;
 mod gui_data;
 mod import_dialects;
 mod job_cli;
+mod model_accuracy;
 mod nominal_cli;
 mod paper_result;
 mod plot_export;

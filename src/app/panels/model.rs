@@ -17,7 +17,7 @@ use crate::app::widgets::hint::hint_beside;
 use crate::app::workbench::WorkbenchApp;
 use crate::model_file::Target;
 use crate::rbf::InputMode;
-use crate::report::Setting;
+use crate::report::{POLY_MAX_DEGREE, Setting, TrendSetting};
 
 /// What a control change asks for: nothing, a debounced retrain (dragging) or an
 /// immediate one (released, typed, clicked).
@@ -150,6 +150,28 @@ impl WorkbenchApp {
             }
         });
         ui.horizontal(|ui| {
+            ui.label("trend")
+                .on_hover_text("A polynomial in (u, T) under the network: the neurons model what it leaves, with small weights that single precision can add up");
+            let label = |t: TrendSetting| match t {
+                TrendSetting::Auto => "auto (cross-validated degree)".to_owned(),
+                TrendSetting::None => "none (the paper)".to_owned(),
+                TrendSetting::Degree(d) => format!("degree {d}"),
+            };
+            let choices = [TrendSetting::Auto, TrendSetting::None]
+                .into_iter()
+                .chain((0..=POLY_MAX_DEGREE).map(TrendSetting::Degree));
+            egui::ComboBox::from_id_salt("trend")
+                .selected_text(label(s.trend))
+                .show_ui(ui, |ui| {
+                    for t in choices {
+                        if ui.selectable_label(s.trend == t, label(t)).clicked() && s.trend != t {
+                            s.trend = t;
+                            note(Some(true));
+                        }
+                    }
+                });
+        });
+        ui.horizontal(|ui| {
             let tuning = self.model.job.as_ref().is_some_and(|j| j.tune);
             if ui
                 .add_enabled(!tuning, egui::Button::new("Auto-tune"))
@@ -166,6 +188,7 @@ impl WorkbenchApp {
                 s.spread = Setting::Given(PAPER_SPREAD);
                 s.goal = Setting::Given(PAPER_GOAL);
                 s.regularization = Setting::Given(0.0);
+                s.trend = TrendSetting::None;
                 note(Some(true));
             }
         });
@@ -189,9 +212,13 @@ impl WorkbenchApp {
             Some(t) => {
                 verification_rms_ui(ui, t, palette);
                 let tr = t.network().training();
+                let trend = match t.network().trend() {
+                    Some(p) => format!(" on a degree-{} trend", p.degree()),
+                    None => String::new(),
+                };
                 ui.label(
                     RichText::new(format!(
-                        "{} neurons, training MSE {:.3e} (deg/s)²",
+                        "{} neurons{trend}, training MSE {:.3e} (deg/s)²",
                         t.network().neurons(),
                         tr.train_mse
                     ))

@@ -144,7 +144,11 @@ fn with_a_trend_every_fold_fits_its_own_and_the_goals_measure_what_it_leaves() {
     // grid may have widened beyond them).
     let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
     let p = crate::poly::PolyParams::new(2).fit(&xy, &t).unwrap();
-    let left: Vec<f64> = xy.iter().zip(&t).map(|(a, b)| b - p.predict(a[0], a[1])).collect();
+    let left: Vec<f64> = xy
+        .iter()
+        .zip(&t)
+        .map(|(a, b)| b - p.predict(a[0], a[1]))
+        .collect();
     for g in default_goals(&left) {
         assert!(
             r.goals.iter().any(|h| (h / g - 1.0).abs() < 1e-12),

@@ -24,7 +24,13 @@ pub fn model(o: &mut String, i: &ReportInputs<'_>) {
         &[
             (
                 "network",
-                "radial basis functions, trained like MATLAB newrb".into(),
+                if m.regularization == 0.0 {
+                    "Gaussian radial basis functions, trained exactly as MATLAB newrb".into()
+                } else {
+                    "Gaussian radial basis functions, chosen one by one as MATLAB newrb does, \
+                     by regularised orthogonal least squares (Chen, Chng & Alkadhimi 1996)"
+                        .into()
+                },
             ),
             ("learns", target.into()),
             (
@@ -38,6 +44,29 @@ pub fn model(o: &mut String, i: &ReportInputs<'_>) {
             (
                 "MSE goal",
                 format!("{} (deg/s)² ({})", sig(m.goal), esc(&m.goal_source)),
+            ),
+            (
+                "regularisation λ",
+                format!(
+                    "{} ({}{})",
+                    sig(m.regularization),
+                    esc(&m.regularization_source),
+                    if m.regularization == 0.0 {
+                        "; exact newrb"
+                    } else {
+                        ""
+                    }
+                ),
+            ),
+            (
+                "polynomial trend",
+                match m.trend_degree {
+                    Some(d) => format!(
+                        "total degree {d} in (u, T), under the network ({})",
+                        esc(&m.trend_source)
+                    ),
+                    None => format!("none: the network alone ({})", esc(&m.trend_source)),
+                },
             ),
             (
                 "neurons",
