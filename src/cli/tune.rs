@@ -95,7 +95,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The grid: one line per spread and goal, the best marked. `write!` into a String
+/// The grid: one line per spread, λ and goal, the chosen one marked. `write!` into a String
 /// cannot fail.
 fn render(r: &TuneResult, target: Target) -> String {
     let mut o = String::new();
@@ -107,8 +107,8 @@ fn render(r: &TuneResult, target: Target) -> String {
     );
     let _ = writeln!(
         o,
-        "  {:>10} {:>10} {:>10} {:>8} {:>12} {:>12}",
-        "spread", "goal", "CV RMS", "neurons", "train MSE", "verif. RMS"
+        "  {:>10} {:>8} {:>10} {:>10} {:>9} {:>8} {:>12} {:>12} {:>10}",
+        "spread", "λ", "goal", "CV RMS", "CV SE", "neurons", "train MSE", "verif. RMS", "float32"
     );
     for (i, c) in r.cells.iter().enumerate() {
         let v = c
@@ -117,15 +117,27 @@ fn render(r: &TuneResult, target: Target) -> String {
         let mark = if i == r.best { "  <- best" } else { "" };
         let _ = writeln!(
             o,
-            "  {:>10.4} {:>10.2e} {:>10.5} {:>8} {:>12.3e} {:>12}{mark}",
-            c.spread, c.goal, c.cv_rms, c.neurons, c.train_mse, v
+            "  {:>10.4} {:>8.0e} {:>10.2e} {:>10.5} {:>9.5} {:>8} {:>12.3e} {:>12} {:>10.1e}{mark}",
+            c.spread,
+            c.regularization,
+            c.goal,
+            c.cv_rms,
+            c.cv_se,
+            c.neurons,
+            c.train_mse,
+            v,
+            c.f32_deviation
         );
     }
     let b = r.best_cell();
     let _ = writeln!(
         o,
-        "best: spread {} goal {:e} (CV RMS {:.5} deg/s, {} neurons)",
-        b.spread, b.goal, b.cv_rms, b.neurons
+        "best: spread {} goal {:e} (CV RMS {:.5} deg/s, {} neurons), λ {:e}",
+        b.spread, b.goal, b.cv_rms, b.neurons, b.regularization
     );
+    let _ = writeln!(o, "search: {}", r.summary());
+    for w in r.warnings() {
+        let _ = writeln!(o, "warning: {w}");
+    }
     o
 }

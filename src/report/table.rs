@@ -68,6 +68,17 @@ pub fn render_table(r: &Report) -> String {
             let _ = writeln!(o, "warning: {w}");
         }
     }
+    for t in &r.tuning {
+        let _ = writeln!(
+            o,
+            "Search ({} target): {}",
+            t.target.as_str(),
+            t.result.summary()
+        );
+        for w in t.result.warnings() {
+            let _ = writeln!(o, "warning: {w}");
+        }
+    }
     let _ = writeln!(o);
     let _ = writeln!(
         o,

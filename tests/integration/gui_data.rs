@@ -138,3 +138,36 @@ fn after_a_failed_import_the_path_field_and_preview_show_the_file_in_use() {
         Some(PathBuf::from("sample_data/modelling_turntable.csv"))
     );
 }
+
+#[test]
+fn a_path_longer_than_its_field_is_shown_whole_below_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = dir
+        .path()
+        .join("calibration-lab/2026/gyro-SN-0042/thermal-chamber-run-03/turntable-logs");
+    std::fs::create_dir_all(&deep).unwrap();
+    let good = log(
+        &deep,
+        "modelling_turntable_long_name.csv",
+        HEADER,
+        3000,
+        None,
+    );
+    let mut h = workbench();
+    settle(&mut h);
+    h.state_mut()
+        .choose_file(RunKind::Modelling, LogKind::Turntable, good.clone());
+    settle(&mut h);
+    h.get_by_label("Data").click();
+    h.run();
+    let whole = good.display().to_string();
+    assert_eq!(
+        h.state().path_field(RunKind::Modelling, LogKind::Turntable),
+        whole
+    );
+    // The field shows the path's start; a label below it holds the whole path.
+    assert!(
+        h.query_by_label(&whole).is_some(),
+        "no label shows {whole} in full"
+    );
+}

@@ -94,6 +94,27 @@ impl WorkbenchApp {
             .hint_text("path to a CSV log, then Enter")
             .desired_width(f32::INFINITY);
         let response = ui.add(edit).on_hover_text(hint);
+        // A path longer than the field is shown whole below it, wrapped (the field
+        // itself shows its start only).
+        let shown_width = ui.fonts_mut(|f| {
+            f.layout_no_wrap(
+                text.clone(),
+                egui::TextStyle::Body.resolve(ui.style()),
+                egui::Color32::WHITE,
+            )
+            .size()
+            .x
+        });
+        if !response.has_focus() && shown_width > response.rect.width() - 8.0 {
+            ui.add(
+                egui::Label::new(
+                    RichText::new(text.as_str())
+                        .small()
+                        .color(Palette::of(ui.ctx()).weak),
+                )
+                .wrap(),
+            );
+        }
         if response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
             let t = text.trim().to_owned();
             let current = self.data.specs[run.index()]

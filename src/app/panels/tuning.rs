@@ -108,5 +108,15 @@ impl WorkbenchApp {
             best.cv_rms,
             best.verification_rms.map(|v| format!(", verification RMS {v:.4} deg/s")).unwrap_or_default()
         ));
+        ui.add(
+            egui::Label::new(RichText::new(format!("Search: {}", r.summary())).color(palette.weak))
+                .wrap(),
+        );
+        for w in r.warnings() {
+            ui.add(
+                egui::Label::new(RichText::new(format!("Warning: {w}")).color(palette.warning))
+                    .wrap(),
+            );
+        }
     }
 }

@@ -185,9 +185,15 @@ impl Axis {
             new.extend((1..=WIDEN_STEPS).map(|k| (last * r.powi(k as i32)).min(self.limit[1])));
         }
         let before = self.values.len();
-        self.values.extend(new);
+        // A value within rounding of one already in the grid (the defaults are powers,
+        // the widened values products) is not a new point.
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+        for v in new {
+            if !self.values.iter().any(|&w| near(v, w)) {
+                self.values.push(v);
+            }
+        }
         self.values.sort_by(f64::total_cmp);
-        self.values.dedup();
         self.added += self.values.len() - before;
         self.values.len() > before
     }

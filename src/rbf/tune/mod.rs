@@ -202,6 +202,66 @@ impl TuneResult {
         &self.cells[self.best]
     }
 
+    /// What the search did, for people: each parameter's grid (given, inside,
+    /// widened, at its limit) and how the float32 rule weighed on the choice.
+    pub fn summary(&self) -> String {
+        let edge = |name: &str, e: Edge| match e {
+            Edge::Given => format!("{name} given"),
+            Edge::Inside => format!("{name} inside its default grid"),
+            Edge::Widened { steps } => format!("{name} inside its grid widened by {steps}"),
+            Edge::AtLimit { steps } => {
+                format!("{name} at the documented limit of its grid (widened by {steps})")
+            }
+        };
+        let w = &self.widening;
+        let chosen = self.best_cell();
+        let min = &self.cells[self.min_cv];
+        let safety = if !self.f32_safe {
+            "no setting is float32-safe".to_owned()
+        } else if self.min_cv == self.best || min.f32_deviation <= F32_SCREEN_DPS {
+            "float32-safe".to_owned()
+        } else {
+            format!(
+                "float32-safe; the smallest CV RMS, {:.3e} against the chosen {:.3e}, was not \
+                 (float32 off by {:.1e})",
+                min.cv_rms, chosen.cv_rms, min.f32_deviation
+            )
+        };
+        format!(
+            "{}-fold CV ({}), {} settings: {}; {}; {}; choice {}",
+            self.folds,
+            self.grouping.as_str(),
+            self.cells.len(),
+            edge("spread", w.spread),
+            edge("goal", w.goal),
+            edge("λ", w.regularization),
+            safety
+        )
+    }
+
+    /// Warnings for people: a best setting at a grid's limit, a float32 rule that cost
+    /// more than one standard error of CV RMS, or no float32-safe setting at all.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.widening.warning().into_iter().collect();
+        let chosen = self.best_cell();
+        let min = &self.cells[self.min_cv];
+        if !self.f32_safe {
+            out.push(
+                "no setting of the search is float32-safe; give a polynomial trend \
+                 (--trend auto) or export with --precision f64 or --format lut"
+                    .into(),
+            );
+        } else if chosen.cv_rms > min.cv_rms + min.cv_se {
+            out.push(format!(
+                "float32 safety costs accuracy here: the chosen setting's CV RMS is {:.3e}, \
+                 the best one's {:.3e} (not float32-safe); a polynomial trend (--trend auto) \
+                 usually keeps both",
+                chosen.cv_rms, min.cv_rms
+            ));
+        }
+        out
+    }
+
     /// The cells of goal index `g` at the chosen λ, in order of spread: one curve.
     pub fn curve(&self, g: usize) -> impl Iterator<Item = &TuneCell> {
         let goal = self.goals.get(g).copied().unwrap_or(f64::NAN);

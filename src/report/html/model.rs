@@ -92,6 +92,10 @@ pub fn model(o: &mut String, i: &ReportInputs<'_>) {
             t.result.folds
         );
         figure(o, &paper::cv_curve(&t.result, unit), FIGURE_PX[1], &caption);
+        let _ = write!(o, "<p>Search: {}.</p>", esc(&t.result.summary()));
+        for w in t.result.warnings() {
+            let _ = write!(o, "<p class=\"warning\">Warning: {}.</p>", esc(&w));
+        }
     }
     if i.report.tuning.is_empty() {
         o.push_str("<p>Spread and goal were given, so no settings search ran.</p>");
