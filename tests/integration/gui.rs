@@ -177,6 +177,12 @@ fn moving_the_spread_slider_retrains_and_changes_the_neurons_and_the_table() {
     settle(&mut h);
     h.get_by_label("Model").click();
     h.run();
+    // The network alone: with a trend under it, the trend carries this smooth gyro
+    // and the neuron count hardly depends on the spread.
+    let mut s = h.state().model_settings();
+    s.trend = fogcal::report::TrendSetting::None;
+    h.state_mut().set_model_settings(s, true);
+    settle(&mut h);
     // A goal the noisy sample data can reach and a wide spread, so that the neuron
     // count depends on the spread (with the paper's goal 5e-6, or with a spread so
     // narrow that neurons barely overlap, every point becomes a neuron).
@@ -594,6 +600,11 @@ fn the_model_step_shows_the_live_verification_rms_and_the_models_health() {
     settle(&mut h);
     h.get_by_label("Model").click();
     h.run();
+    // The network alone, so that a change of spread and goal changes the result.
+    let mut s = h.state().model_settings();
+    s.trend = fogcal::report::TrendSetting::None;
+    h.state_mut().set_model_settings(s, true);
+    settle(&mut h);
     let shown = |h: &Harness<'static, WorkbenchApp>| {
         let t = h.state().trained().unwrap();
         let rms = t.table.verification.of(t.primary()).unwrap().stats.rms_dps;

@@ -150,8 +150,6 @@ impl WorkbenchApp {
             }
         });
         ui.horizontal(|ui| {
-            ui.label("trend")
-                .on_hover_text("A polynomial in (u, T) under the network: the neurons model what it leaves, with small weights that single precision can add up");
             let label = |t: TrendSetting| match t {
                 TrendSetting::Auto => "auto (cross-validated degree)".to_owned(),
                 TrendSetting::None => "none (the paper)".to_owned(),
@@ -160,7 +158,7 @@ impl WorkbenchApp {
             let choices = [TrendSetting::Auto, TrendSetting::None]
                 .into_iter()
                 .chain((0..=POLY_MAX_DEGREE).map(TrendSetting::Degree));
-            egui::ComboBox::from_id_salt("trend")
+            egui::ComboBox::from_label("polynomial trend")
                 .selected_text(label(s.trend))
                 .show_ui(ui, |ui| {
                     for t in choices {
@@ -169,7 +167,9 @@ impl WorkbenchApp {
                             note(Some(true));
                         }
                     }
-                });
+                })
+                .response
+                .on_hover_text("A polynomial in (u, T) under the network: the neurons model what it leaves, with small weights that single precision can add up");
         });
         ui.horizontal(|ui| {
             let tuning = self.model.job.as_ref().is_some_and(|j| j.tune);

@@ -48,8 +48,12 @@ impl WorkbenchApp {
             let s = &t.settings;
             ui.label(
                 RichText::new(format!(
-                    "Model: {} neurons, spread {}, goal {:.1e} (deg/s)², {} inputs, target {}",
+                    "Model: {} neurons{}, spread {}, goal {:.1e} (deg/s)², {} inputs, target {}",
                     t.network().neurons(),
+                    t.network()
+                        .trend()
+                        .map(|p| format!(" on a degree-{} trend", p.degree()))
+                        .unwrap_or_default(),
                     crate::app::plots::figure::short(t.outcome.report.model.spread),
                     t.outcome.report.model.goal,
                     s.inputs.as_str(),

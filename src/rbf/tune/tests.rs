@@ -126,6 +126,39 @@ fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
     assert_eq!((c.best_competing, c.f32_safe), (0, false));
     // Within 0.010 + 0.001: only the best itself.
     assert_eq!(c.chosen, 0);
+
+    // What the result says about it.
+    let result = |cells: Vec<TuneCell>, best: usize, f32_safe: bool| TuneResult {
+        folds: 5,
+        grouping: FoldGrouping::default(),
+        spreads: vec![1.0],
+        goals: vec![1e-3],
+        regularizations: vec![1e-6],
+        cells,
+        best,
+        min_cv: 0,
+        f32_safe,
+        widening: Widening {
+            spread: Edge::AtLimit { steps: 2 },
+            ..Widening::default()
+        },
+    };
+    let r = result(cells.to_vec(), 2, true);
+    let w = r.warnings();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].contains("spread is at the limit"), "{w:?}");
+    assert!(w[1].contains("float32 safety costs accuracy") && w[1].contains("2.300e-2"));
+    assert!(
+        r.summary()
+            .contains("at the documented limit of its grid (widened by 2)")
+    );
+    let r = result(none_safe, 0, false);
+    assert!(
+        r.warnings()
+            .iter()
+            .any(|w| w.contains("no setting of the search is float32-safe"))
+    );
+    assert!(r.summary().ends_with("choice no setting is float32-safe"));
 }
 
 #[test]
