@@ -198,6 +198,11 @@ impl Axis {
         self.values.len() > before
     }
 
+    /// Whether `v` is the first or last value of a grid of at least two.
+    pub fn is_end(&self, v: f64) -> bool {
+        self.values.len() >= 2 && (v == self.values[0] || v == self.values[self.values.len() - 1])
+    }
+
     /// The outcome at the end of the search, `best` the best setting's value.
     pub fn edge(&self, best: f64) -> Edge {
         if !self.widen {

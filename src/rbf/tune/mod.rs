@@ -534,8 +534,27 @@ pub fn tune(
         let cells = ordered_cells(&scored);
         let min = choose::min_cv(&cells);
         let choice = choose::choose(&cells);
-        // The grids widen around the best of the cells that compete.
+        // The grids widen around the best of the cells that compete. Of settings tied
+        // with it (the same network: at goals above what two neurons reach, or λ too
+        // small to matter), one inside every grid says the optimum is inside.
         let best = cells[choice.best_competing];
+        let at_end = |c: &TuneCell| {
+            spreads.is_end(c.spread) || lambdas.is_end(c.regularization) || goals.is_end(c.goal)
+        };
+        let best = if at_end(&best) {
+            cells
+                .iter()
+                .find(|c| {
+                    c.cv_rms == best.cv_rms
+                        && c.neurons == best.neurons
+                        && c.f32_deviation <= F32_SCREEN_DPS.max(best.f32_deviation)
+                        && !at_end(c)
+                })
+                .copied()
+                .unwrap_or(best)
+        } else {
+            best
+        };
         let widened = spreads.widen_at(best.spread)
             | lambdas.widen_at(best.regularization)
             | goals.widen_at(best.goal);
