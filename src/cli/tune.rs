@@ -28,7 +28,7 @@ pub struct TuneArgs {
     pub plateau: PlateauArgs,
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Spreads to try, comma-separated [default: 16 on a log grid from 2 % to 200 %
+    /// Spreads to try, comma-separated [default: 10 on a log grid from 2 % to 200 %
     /// of the modelling inputs' diagonal].
     #[arg(long, value_name = "S,S,…", value_delimiter = ',')]
     pub spreads: Option<Vec<f64>>,
@@ -110,6 +110,10 @@ fn render(r: &TuneResult, target: Target) -> String {
         "  {:>10} {:>8} {:>10} {:>10} {:>9} {:>8} {:>12} {:>12} {:>10}",
         "spread", "λ", "goal", "CV RMS", "CV SE", "neurons", "train MSE", "verif. RMS", "float32"
     );
+    let _ = writeln!(
+        o,
+        "  (float32: the network's largest single-precision deviation, measured only where the choice depends on it)"
+    );
     for (i, c) in r.cells.iter().enumerate() {
         let v = c
             .verification_rms
@@ -117,7 +121,7 @@ fn render(r: &TuneResult, target: Target) -> String {
         let mark = if i == r.best { "  <- best" } else { "" };
         let _ = writeln!(
             o,
-            "  {:>10.4} {:>8.0e} {:>10.2e} {:>10.5} {:>9.5} {:>8} {:>12.3e} {:>12} {:>10.1e}{mark}",
+            "  {:>10.4} {:>8.0e} {:>10.2e} {:>10.5} {:>9.5} {:>8} {:>12.3e} {:>12} {:>10}{mark}",
             c.spread,
             c.regularization,
             c.goal,
@@ -127,6 +131,7 @@ fn render(r: &TuneResult, target: Target) -> String {
             c.train_mse,
             v,
             c.f32_deviation
+                .map_or_else(|| "-".into(), |d| format!("{d:.1e}"))
         );
     }
     let b = r.best_cell();

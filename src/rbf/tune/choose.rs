@@ -6,17 +6,14 @@ use super::{F32_SCREEN_DPS, TuneCell};
 /// The index of the smallest CV RMS; ties to the earlier cell (smaller spread, then
 /// smaller λ, then larger goal).
 pub(super) fn min_cv(cells: &[TuneCell]) -> usize {
-    min_cv_of(cells, 0..cells.len()).unwrap_or(0)
+    by_cv(cells).first().copied().unwrap_or(0)
 }
 
-fn min_cv_of(cells: &[TuneCell], pool: impl Iterator<Item = usize>) -> Option<usize> {
-    pool.reduce(|best, i| {
-        if cells[i].cv_rms < cells[best].cv_rms {
-            i
-        } else {
-            best
-        }
-    })
+/// Cell indices by ascending CV RMS, ties in cell order.
+fn by_cv(cells: &[TuneCell]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..cells.len()).collect();
+    order.sort_by(|&a, &b| cells[a].cv_rms.total_cmp(&cells[b].cv_rms).then(a.cmp(&b)));
+    order
 }
 
 /// The outcome of the choice over a search's cells.
@@ -30,22 +27,31 @@ pub(super) struct Choice {
     pub f32_safe: bool,
 }
 
-/// Choose among `cells` (at least one).
-pub(super) fn choose(cells: &[TuneCell]) -> Choice {
-    let safe: Vec<usize> = (0..cells.len())
-        .filter(|&i| cells[i].f32_deviation <= F32_SCREEN_DPS)
-        .collect();
-    let f32_safe = !safe.is_empty();
-    let pool: Vec<usize> = if f32_safe {
-        safe
-    } else {
-        (0..cells.len()).collect()
+/// Choose among `cells` (at least one). A cell's float32 deviation is measured by
+/// `measure(index)` when the choice depends on it and it is not known yet, and stored
+/// in the cell: in CV order up to the first safe cell, then the cells within one
+/// standard error of it, tens of networks instead of every one of the grid.
+pub(super) fn choose(cells: &mut [TuneCell], mut measure: impl FnMut(usize) -> f64) -> Choice {
+    let mut safe = |cells: &mut [TuneCell], i: usize| {
+        let d = *cells[i].f32_deviation.get_or_insert_with(|| measure(i));
+        d <= F32_SCREEN_DPS
     };
-    let best = min_cv_of(cells, pool.iter().copied()).unwrap_or(0);
+    let order = by_cv(cells);
+    let best_safe = order.iter().copied().find(|&i| safe(cells, i));
+    let f32_safe = best_safe.is_some();
+    let best = best_safe.unwrap_or_else(|| order.first().copied().unwrap_or(0));
     let limit = cells[best].cv_rms + cells[best].cv_se;
+    let within: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|&i| cells[i].cv_rms <= limit)
+        .collect();
+    let pool: Vec<usize> = within
+        .into_iter()
+        .filter(|&i| !f32_safe || safe(cells, i))
+        .collect();
     let chosen = pool
         .into_iter()
-        .filter(|&i| cells[i].cv_rms <= limit)
         .min_by(|&a, &b| {
             let (ca, cb) = (&cells[a], &cells[b]);
             ca.neurons

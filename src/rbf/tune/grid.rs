@@ -16,8 +16,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::rbf::scaling::{Input, InputMode, InputScaling};
 
-/// Spreads in the default grid.
-pub const DEFAULT_SPREADS: usize = 16;
+/// Spreads in the default grid. Ten (a factor of 1.67 apart) rather than sixteen:
+/// on the bundled session and the `default`, `alt` and `rough` simulated gyros the
+/// verification RMS of the choice was equal or better (alt 0.0233 → 0.0206, rough
+/// 0.0278 → 0.0268 deg/s), and 100 auto-tuned jobs took 62.8 s of CPU instead of 95.6 s.
+pub const DEFAULT_SPREADS: usize = 10;
 
 /// Grid points added at an edge per widening.
 pub const WIDEN_STEPS: usize = 2;

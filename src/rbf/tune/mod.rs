@@ -36,6 +36,7 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 use super::error::FitError;
+use super::model::RbfModel;
 use super::params::{CheckedParams, RbfParams};
 use super::scaling::{Input, InputMode};
 use super::single::f32_max_deviation;
@@ -150,9 +151,10 @@ pub struct TuneCell {
     /// RMS residual of that network on the verification set (display only), if given.
     pub verification_rms: Option<f64>,
     /// Largest `|output_f32 − output_f64|` of that network over the modelling range,
-    /// target units ([`f32_max_deviation`] on a [`F32_CHECK_GRID`]² grid).
+    /// target units ([`f32_max_deviation`] on a [`F32_CHECK_GRID`]² grid); `None`
+    /// where the choice did not depend on it, so it was not measured.
     #[serde(default)]
-    pub f32_deviation: f64,
+    pub f32_deviation: Option<f64>,
 }
 
 impl TuneCell {
@@ -194,6 +196,10 @@ pub struct TuneResult {
     /// What the search did at the edges of its grids.
     #[serde(default)]
     pub widening: Widening,
+    /// Index of the cell the grids' edges were judged by: the smallest CV RMS of the
+    /// competing (float32-safe) cells, or a goal tied with it inside every grid.
+    #[serde(default)]
+    pub edge_cell: usize,
 }
 
 impl TuneResult {
@@ -218,14 +224,15 @@ impl TuneResult {
         let min = &self.cells[self.min_cv];
         let safety = if !self.f32_safe {
             "no setting is float32-safe".to_owned()
-        } else if self.min_cv == self.best || min.f32_deviation <= F32_SCREEN_DPS {
-            "float32-safe".to_owned()
         } else {
-            format!(
-                "float32-safe; the smallest CV RMS, {:.3e} against the chosen {:.3e}, was not \
-                 (float32 off by {:.1e})",
-                min.cv_rms, chosen.cv_rms, min.f32_deviation
-            )
+            match min.f32_deviation {
+                Some(d) if self.min_cv != self.best && d > F32_SCREEN_DPS => format!(
+                    "float32-safe; the smallest CV RMS, {:.3e} against the chosen {:.3e}, was \
+                     not (float32 off by {d:.1e})",
+                    min.cv_rms, chosen.cv_rms
+                ),
+                _ => "float32-safe".to_owned(),
+            }
         };
         format!(
             "{}-fold CV ({}), {} settings: {}; {}; {}; choice {}",
@@ -295,9 +302,11 @@ struct Fold {
     trend: Option<PolyModel>,
 }
 
-/// The scores of one (spread, λ) pair for each goal.
+/// The scores of one (spread, λ) pair for each goal, and the networks trained on the
+/// whole modelling set (kept for the float32 check the choice may ask for).
 struct PairScores {
     cells: Vec<TuneCell>,
+    models: Vec<RbfModel>,
 }
 
 /// Train and score one (spread, λ) pair for every goal.
@@ -361,11 +370,14 @@ fn score_pair(
                 train_mse: m.training().train_mse,
                 weight_norm: m.weights().iter().map(|w| w * w).sum::<f64>().sqrt(),
                 verification_rms,
-                f32_deviation: f32_max_deviation(m, F32_CHECK_GRID),
+                f32_deviation: None,
             }
         })
         .collect();
-    Ok(PairScores { cells })
+    Ok(PairScores {
+        cells,
+        models: full,
+    })
 }
 
 /// `sd(x)/√n` with the `n − 1` denominator (0 for fewer than two values).
@@ -527,34 +539,46 @@ pub fn tune(
                 cancel,
             )?;
             match scored.iter_mut().find(|(k2, _)| *k2 == (s, l)) {
-                Some((_, have)) => have.cells.extend(scores.cells),
+                Some((_, have)) => {
+                    have.cells.extend(scores.cells);
+                    have.models.extend(scores.models);
+                }
                 None => scored.push(((s, l), scores)),
             }
         }
-        let cells = ordered_cells(&scored);
+        let order = ordered_cells(&scored);
+        let mut cells: Vec<TuneCell> = order.iter().map(|&(p, g)| scored[p].1.cells[g]).collect();
         let min = choose::min_cv(&cells);
-        let choice = choose::choose(&cells);
-        // The grids widen around the best of the cells that compete. Of settings tied
-        // with it (the same network: at goals above what two neurons reach, or λ too
-        // small to matter), one inside every grid says the optimum is inside.
+        let choice = choose::choose(&mut cells, |i| {
+            let (p, g) = order[i];
+            f32_max_deviation(&scored[p].1.models[g], F32_CHECK_GRID)
+        });
+        // What was measured is kept for the next round.
+        for (c, &(p, g)) in cells.iter().zip(&order) {
+            scored[p].1.cells[g].f32_deviation = c.f32_deviation;
+        }
+        // The grids widen around the best of the cells that compete. Of the goals tied
+        // with it (the same network: goals above what its first neurons reach), one
+        // inside every grid says the optimum is inside.
         let best = cells[choice.best_competing];
         let at_end = |c: &TuneCell| {
             spreads.is_end(c.spread) || lambdas.is_end(c.regularization) || goals.is_end(c.goal)
         };
-        let best = if at_end(&best) {
-            cells
-                .iter()
-                .find(|c| {
-                    c.cv_rms == best.cv_rms
+        let best_index = if at_end(&best) {
+            (0..cells.len())
+                .find(|&i| {
+                    let c = &cells[i];
+                    c.spread == best.spread
+                        && c.regularization == best.regularization
+                        && c.cv_rms == best.cv_rms
                         && c.neurons == best.neurons
-                        && c.f32_deviation <= F32_SCREEN_DPS.max(best.f32_deviation)
                         && !at_end(c)
                 })
-                .copied()
-                .unwrap_or(best)
+                .unwrap_or(choice.best_competing)
         } else {
-            best
+            choice.best_competing
         };
+        let best = cells[best_index];
         let widened = spreads.widen_at(best.spread)
             | lambdas.widen_at(best.regularization)
             | goals.widen_at(best.goal);
@@ -572,6 +596,7 @@ pub fn tune(
                 regularizations: lambdas.values,
                 best: choice.chosen,
                 min_cv: min,
+                edge_cell: best_index,
                 f32_safe: choice.f32_safe,
                 cells,
             });
@@ -613,14 +638,20 @@ fn interpolation_folds(
         .collect()
 }
 
-/// All scored cells ordered by spread, then λ, then goal descending.
-fn ordered_cells(scored: &[((f64, f64), PairScores)]) -> Vec<TuneCell> {
-    let mut cells: Vec<TuneCell> = scored.iter().flat_map(|(_, s)| s.cells.clone()).collect();
-    cells.sort_by(|a, b| {
+/// Where every scored cell is (pair index, goal index), ordered by spread, then λ,
+/// then goal descending.
+fn ordered_cells(scored: &[((f64, f64), PairScores)]) -> Vec<(usize, usize)> {
+    let mut order: Vec<(usize, usize)> = scored
+        .iter()
+        .enumerate()
+        .flat_map(|(p, (_, s))| (0..s.cells.len()).map(move |g| (p, g)))
+        .collect();
+    order.sort_by(|&(pa, ga), &(pb, gb)| {
+        let (a, b) = (&scored[pa].1.cells[ga], &scored[pb].1.cells[gb]);
         a.spread
             .total_cmp(&b.spread)
             .then(a.regularization.total_cmp(&b.regularization))
             .then(b.goal.total_cmp(&a.goal))
     });
-    cells
+    order
 }

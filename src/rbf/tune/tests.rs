@@ -53,11 +53,25 @@ fn the_chosen_cell_is_the_simplest_float32_safe_one_within_one_standard_error() 
         .fit(&x, &t, |_| {}, &CancelToken::new())
         .unwrap();
     assert_eq!(
-        crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID),
+        Some(crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID)),
         chosen.f32_deviation
     );
-    assert!(chosen.f32_deviation <= F32_SCREEN_DPS);
-    let safe = || r.cells.iter().filter(|c| c.f32_deviation <= F32_SCREEN_DPS);
+    assert!(chosen.f32_deviation.unwrap() <= F32_SCREEN_DPS);
+    // Every cell the choice depends on was measured: those with a smaller CV RMS than
+    // the best safe one are all unsafe, and the safe cells within one standard error
+    // of it were compared.
+    let f32_of = |c: &TuneCell| {
+        c.f32_deviation.unwrap_or_else(|| {
+            let m = c
+                .params(RbfParams::new())
+                .check()
+                .unwrap()
+                .fit(&x, &t, |_| {}, &CancelToken::new())
+                .unwrap();
+            crate::rbf::single::f32_max_deviation(&m, F32_CHECK_GRID)
+        })
+    };
+    let safe = || r.cells.iter().filter(|c| f32_of(c) <= F32_SCREEN_DPS);
     let best_safe = safe().map(|c| c.cv_rms).fold(f64::INFINITY, f64::min);
     let se = safe().find(|c| c.cv_rms == best_safe).unwrap().cv_se;
     assert!(chosen.cv_rms <= best_safe + se);
@@ -83,7 +97,7 @@ fn cell(cv_rms: f64, cv_se: f64, neurons: usize, weight_norm: f64, f32_deviation
         train_mse: 0.0,
         weight_norm,
         verification_rms: None,
-        f32_deviation,
+        f32_deviation: Some(f32_deviation),
     }
 }
 
@@ -104,7 +118,8 @@ fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
         // Unsafe and simpler still.
         cell(0.021, 0.001, 3, 1e5, unsafe_dev),
     ];
-    let c = choose::choose(&cells);
+    let mut cells = cells;
+    let c = choose::choose(&mut cells, |_| unreachable!("every cell is measured"));
     assert_eq!(
         c,
         choose::Choice {
@@ -118,14 +133,36 @@ fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
     let none_safe: Vec<TuneCell> = cells
         .iter()
         .map(|c| TuneCell {
-            f32_deviation: unsafe_dev,
+            f32_deviation: Some(unsafe_dev),
             ..*c
         })
         .collect();
-    let c = choose::choose(&none_safe);
+    let mut none_safe = none_safe;
+    let c = choose::choose(&mut none_safe, |_| unreachable!("every cell is measured"));
     assert_eq!((c.best_competing, c.f32_safe), (0, false));
     // Within 0.010 + 0.001: only the best itself.
     assert_eq!(c.chosen, 0);
+
+    // Measured lazily: only the cells the choice depends on.
+    let devs: Vec<f64> = cells.iter().map(|c| c.f32_deviation.unwrap()).collect();
+    let mut unknown: Vec<TuneCell> = cells
+        .iter()
+        .map(|c| TuneCell {
+            f32_deviation: None,
+            ..*c
+        })
+        .collect();
+    let mut measured = Vec::new();
+    let lazy = choose::choose(&mut unknown, |i| {
+        measured.push(i);
+        devs[i]
+    });
+    assert_eq!(lazy.chosen, 2);
+    measured.sort_unstable();
+    // CV order 0 (unsafe), 5 (unsafe), 1 (the best safe), then 3 and 2 within 0.020 +
+    // 0.004; 4 (0.025) is outside and never measured.
+    assert_eq!(measured, vec![0, 1, 2, 3, 5]);
+    assert_eq!(unknown[4].f32_deviation, None);
 
     // What the result says about it.
     let result = |cells: Vec<TuneCell>, best: usize, f32_safe: bool| TuneResult {
@@ -138,6 +175,7 @@ fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
         best,
         min_cv: 0,
         f32_safe,
+        edge_cell: 0,
         widening: Widening {
             spread: Edge::AtLimit { steps: 2 },
             ..Widening::default()
@@ -299,7 +337,7 @@ fn a_grid_widens_at_the_edge_holding_the_best_up_to_its_limit() {
 fn the_search_ends_with_the_best_inside_every_default_grid_or_at_its_limit() {
     let (x, t) = data();
     let r = run(&TuneParams::default(), &x, &t);
-    let best = r.cells[r.min_cv];
+    let best = r.cells[r.edge_cell];
     let default_spreads = default_spreads(&x, InputMode::Scaled);
     for (edge, values, v, default_len) in [
         (
