@@ -90,6 +90,43 @@ impl Evaluated {
         }
     }
 
+    /// The points of a split pool that have a set, in pool order, grouped by
+    /// temperature (within [`DEFAULT_GROUP_TOL_C`]), with `rate_est` the model's ω̂.
+    pub fn from_pool(
+        pool: &[CalibrationPoint],
+        nominal: Nominal,
+        rate_est: impl Fn(&CalibrationPoint) -> Option<f64>,
+    ) -> Self {
+        let in_sets: Vec<CalibrationPoint> =
+            pool.iter().filter(|p| p.set.is_some()).cloned().collect();
+        let groups = group_by_temperature(&in_sets, DEFAULT_GROUP_TOL_C);
+        let mut group_of = vec![0; in_sets.len()];
+        for (g, group) in groups.iter().enumerate() {
+            for &i in &group.indices {
+                group_of[i] = g;
+            }
+        }
+        let points = in_sets
+            .iter()
+            .zip(group_of)
+            .filter_map(|(p, group)| {
+                Some(EvaluatedPoint {
+                    set: p.set?,
+                    group,
+                    temp_c: p.temperature_c,
+                    rate_dps: p.rate_dps,
+                    voltage_v: p.voltage_v,
+                    omega_c_dps: nominal.omega_c_dps(p.voltage_v),
+                    rate_est_dps: rate_est(p),
+                })
+            })
+            .collect();
+        Self {
+            points,
+            temps_c: groups.iter().map(|g| g.temp_c).collect(),
+        }
+    }
+
     /// Lowest and highest group temperature, °C (the colour ramp's ends).
     pub fn temp_range_c(&self) -> (f64, f64) {
         let lo = self.temps_c.first().copied().unwrap_or(0.0);

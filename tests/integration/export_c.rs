@@ -29,18 +29,7 @@ fn c_compiler() -> Option<&'static str> {
 /// A grid over the modelling range of u and T widened by 10% on each side, so that
 /// some points extrapolate.
 fn grid(model: &CalibrationModel) -> Vec<(f64, f64)> {
-    let [u, t] = &model.inputs().variables;
-    let widen = |lo: f64, hi: f64, i: u32, n: u32| {
-        let w = hi - lo;
-        lo - 0.1 * w + 1.2 * w * f64::from(i) / f64::from(n)
-    };
-    let mut out = Vec::new();
-    for i in 0..=14 {
-        for k in 0..=10 {
-            out.push((widen(u.min, u.max, i, 14), widen(t.min, t.max, k, 10)));
-        }
-    }
-    out
+    model_support::widened_grid(model, 14, 10)
 }
 
 /// A C program printing ω_c, Δω̂, ω̂ and the range check at each grid point.

@@ -24,18 +24,10 @@ fn c_compiler() -> Option<&'static str> {
 
 /// A grid over the modelling range widened by 10 % on each side, as floats.
 fn grid(model: &CalibrationModel) -> Vec<(f32, f32)> {
-    let [u, t] = &model.inputs().variables;
-    let at = |lo: f64, hi: f64, i: u32, n: u32| {
-        let w = hi - lo;
-        (lo - 0.1 * w + 1.2 * w * f64::from(i) / f64::from(n)) as f32
-    };
-    let mut out = Vec::new();
-    for i in 0..=40 {
-        for k in 0..=12 {
-            out.push((at(u.min, u.max, i, 40), at(t.min, t.max, k, 12)));
-        }
-    }
-    out
+    model_support::widened_grid(model, 40, 12)
+        .into_iter()
+        .map(|(u, t)| (u as f32, t as f32))
+        .collect()
 }
 
 /// A float-only driver printing Δω̂, ω̂ and the range flag at each grid point.

@@ -116,7 +116,7 @@ pub fn train(
     let table = ResultsTable::of_report(&outcome.report)?;
     let model = &outcome.model;
     let nominal = job.nominal;
-    let points = ResultPoints::new(&pool, nominal, |p| {
+    let points = ResultPoints::from_pool(&pool, nominal, |p| {
         Some(model.rate_est_dps(p.voltage_v, p.temperature_c))
     });
     let (u_box, t_box) = points.input_box().unwrap_or(([0.0, 1.0], [0.0, 1.0]));

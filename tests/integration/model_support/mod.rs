@@ -76,3 +76,16 @@ pub fn save(model: &CalibrationModel, dir: &Path, name: &str) -> std::path::Path
     model.save(&path, fogcal::fsio::Overwrite::Refuse).unwrap();
     path
 }
+
+/// A grid of `(nu + 1) × (nt + 1)` points (u outer, T inner) over the modelling range
+/// widened by 10 % on each side, so that some points extrapolate.
+pub fn widened_grid(model: &CalibrationModel, nu: u32, nt: u32) -> Vec<(f64, f64)> {
+    let [u, t] = &model.inputs().variables;
+    let at = |lo: f64, hi: f64, i: u32, n: u32| {
+        let w = hi - lo;
+        lo - 0.1 * w + 1.2 * w * f64::from(i) / f64::from(n)
+    };
+    (0..=nu)
+        .flat_map(|i| (0..=nt).map(move |k| (at(u.min, u.max, i, nu), at(t.min, t.max, k, nt))))
+        .collect()
+}
