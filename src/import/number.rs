@@ -43,6 +43,19 @@ pub(crate) fn parse_number(cell: &[u8], decimal_comma: bool) -> Result<f64, Numb
 /// result; `None` sends the cell to the slow path (which also finds the errors).
 #[inline(always)]
 fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
+    match scan_number(s, sep)? {
+        (x, n) if n == s.len() => Some(x),
+        _ => None,
+    }
+}
+
+/// The number at the start of `s` and its length in bytes: the longest prefix of the
+/// form `[+-]digits[sep digits][(e|E)[+-]digits]`, when it has few enough digits
+/// for Clinger's fast path (else `None`). What follows the number is not looked at,
+/// so a row can be read cell by cell without first being split at its delimiters.
+/// The value is bit for bit the one [`parse_number`] gives for the same text.
+#[inline(always)]
+pub(crate) fn scan_number(s: &[u8], sep: u8) -> Option<(f64, usize)> {
     let mut i = 0;
     let negative = match s.first()? {
         b'-' => {
@@ -107,7 +120,7 @@ fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
         }
         exp10 += if exp_negative { -e } else { e };
     }
-    if i != s.len() || mantissa >= MAX_EXACT {
+    if mantissa >= MAX_EXACT {
         return None;
     }
     let m = mantissa as f64;
@@ -117,7 +130,7 @@ fn fast_path(s: &[u8], sep: u8) -> Option<f64> {
         -22..=-1 => m / POW10[(-exp10) as usize],
         _ => return None,
     };
-    Some(if negative { -x } else { x })
+    Some((if negative { -x } else { x }, i))
 }
 
 /// The standard library's parser; a decimal comma is first mapped to a point in a

@@ -89,6 +89,18 @@ impl<R: Read> Records<R> {
 
     /// Advance to the next record; `Ok(false)` at the end of the file.
     pub(crate) fn next_record(&mut self) -> Result<bool, ImportError> {
+        if !self.next_unsplit()? {
+            return Ok(false);
+        }
+        self.split()?;
+        Ok(true)
+    }
+
+    /// Advance to the next record's line without splitting it into fields; `Ok(false)`
+    /// at the end of the file. Until [`split`](Self::split) is called only
+    /// [`raw_line`](Self::raw_line), [`line_no`](Self::line_no) and
+    /// [`terminated`](Self::terminated) describe the new record.
+    pub(crate) fn next_unsplit(&mut self) -> Result<bool, ImportError> {
         loop {
             if !self.next_line()? {
                 return Ok(false);
@@ -106,7 +118,6 @@ impl<R: Read> Records<R> {
                 None | Some(b'#') => continue,
                 Some(_) => {}
             }
-            self.split()?;
             return Ok(true);
         }
     }
@@ -175,8 +186,9 @@ impl<R: Read> Records<R> {
         }
     }
 
-    /// Split the current line into fields.
-    fn split(&mut self) -> Result<(), ImportError> {
+    /// Split the current line into fields (done by [`next_record`](Self::next_record);
+    /// after [`next_unsplit`](Self::next_unsplit), before reading fields).
+    pub(crate) fn split(&mut self) -> Result<(), ImportError> {
         let (a, b) = self.line;
         let line = &self.buf[a..b];
         self.spans.clear();
