@@ -18,7 +18,8 @@ use std::sync::mpsc;
 
 use super::error::ImportError;
 use super::header::Conversion;
-use super::number::{NumberError, parse_number, scan_number};
+use super::number::{NumberError, parse_number};
+use super::plain_row::{Slots, plain_row};
 use super::records::{MAX_LINE_BYTES, Records};
 use super::roles::Found;
 use super::time::{TimeError, TimeParser};
@@ -368,104 +369,13 @@ fn parse_rows(bytes: &[u8], name: &Path, spec: &RowSpec, chunk: &mut Chunk) {
     chunk.lines = records.line_no();
 }
 
-/// What [`plain_row`] does with a field.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Slot {
-    /// Not read.
-    Skip,
-    /// The time, in the column's unit.
-    Time(Conversion),
-    /// `values[k]`, in the column's unit.
-    Value(usize, Conversion),
-}
-
-/// The [`Slot`] of every field of a row, with the decimal separator; `None` when the
-/// time column is not numeric or the separator is also the delimiter, so that
-/// [`plain_row`] cannot be used.
-#[derive(Clone, Debug)]
-struct Slots {
-    slots: Vec<Slot>,
-    sep: u8,
-}
-
-impl Slots {
-    fn of(spec: &RowSpec) -> Option<Self> {
-        let sep = if spec.decimal_comma { b',' } else { b'.' };
-        if spec.time_parser != TimeParser::Seconds || sep == spec.delimiter || spec.fields == 0 {
-            return None;
-        }
-        let mut slots = vec![Slot::Skip; spec.fields];
-        let mut assign = |index: usize, slot: Slot| match slots.get_mut(index) {
-            // A column read for two roles is left to `parse_row`.
-            Some(s) if *s == Slot::Skip => {
-                *s = slot;
-                Some(())
-            }
-            _ => None,
-        };
-        assign(spec.time.index, Slot::Time(spec.time.conversion))?;
-        for (k, col) in spec.values.iter().enumerate() {
-            if let Some(c) = col {
-                assign(c.index, Slot::Value(k, c.conversion))?;
-            }
-        }
-        Some(Self { slots, sep })
-    }
-}
-
-/// The time and values of `line` when it is a plain row: exactly `spec.fields`
-/// fields, no quote or NUL byte, every used cell a number that
-/// [`scan_number`] reads whole, with no surrounding space. `None` for anything else,
-/// and such a line goes through [`Records::split`] and [`parse_row`]; a plain row
-/// gets the same numbers from both ways.
-///
-/// Reading the cells while looking for the delimiters, in one pass over the line,
-/// rather than splitting the line and then trimming and reading each cell, takes
-/// about 30 % off the time of `fogcal points` on the 10 M-row benchmark log
-/// (`benches/import.rs`).
-#[inline]
-fn plain_row(line: &[u8], spec: &RowSpec, slots: &Slots) -> Option<(f64, [f64; 4])> {
-    let mut time_s = f64::NAN;
-    let mut values = [f64::NAN; 4];
-    let mut rest = line;
-    let last = slots.slots.len() - 1;
-    for (i, slot) in slots.slots.iter().enumerate() {
-        let len = match *slot {
-            Slot::Skip => match memchr::memchr3(spec.delimiter, b'"', 0, rest) {
-                Some(at) if rest[at] == spec.delimiter => at,
-                Some(_) => return None,
-                None => rest.len(),
-            },
-            Slot::Time(conversion) => {
-                let (x, n) = scan_number(rest, slots.sep)?;
-                time_s = conversion.apply(x);
-                n
-            }
-            Slot::Value(k, conversion) => {
-                let (x, n) = scan_number(rest, slots.sep)?;
-                *values.get_mut(k)? = conversion.apply(x);
-                n
-            }
-        };
-        rest = &rest[len..];
-        if i == last {
-            if !rest.is_empty() {
-                return None;
-            }
-        } else {
-            match rest.split_first() {
-                Some((&c, tail)) if c == spec.delimiter => rest = tail,
-                _ => return None,
-            }
-        }
-    }
-    Some((time_s, values))
-}
-
 /// The time and values of the current record, or the first bad cell (column and
 /// what it should hold).
 #[inline]
-fn parse_row(r: &Records<&[u8]>, spec: &RowSpec) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
+pub(super) fn parse_row(
+    r: &Records<&[u8]>,
+    spec: &RowSpec,
+) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
     let t = spec.time;
     let time_s = spec
         .time_parser

@@ -18,6 +18,7 @@ mod dialect;
 mod error;
 mod header;
 mod number;
+mod plain_row;
 mod probe;
 mod records;
 mod roles;
