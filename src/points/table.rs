@@ -150,37 +150,88 @@ pub fn write_points(
             writeln!(w, "# {line}")?;
         }
     }
-    let mut csv = csv::Writer::from_writer(w);
+    let mut csv = csv::Writer::from_writer(&mut *w);
     csv.write_record(COLUMNS)?;
-    for p in points {
-        csv.write_record([
-            fmt_f64(p.temperature_c),
-            fmt_f64(p.rate_dps),
-            fmt_f64(p.voltage_v),
-            fmt_known(p.voltage_std_v),
-            p.samples.to_string(),
-            fmt_known(p.t_start_s),
-            fmt_known(p.t_end_s),
-            p.command_dps.map(fmt_f64).unwrap_or_default(),
-            fmt_f64(p.temp_span_c),
-            p.temp_stable.to_string(),
-            p.set.map(|s| s.as_str().to_owned()).unwrap_or_default(),
-        ])?;
+    csv.flush()?;
+    drop(csv);
+    for rows in formatted_rows(points)? {
+        w.write_all(&rows)?;
     }
-    csv.flush()
+    Ok(())
 }
 
-/// Shortest text that reads back to the same `f64` (Rust's `Display` round-trips).
-fn fmt_f64(x: f64) -> String {
-    format!("{x}")
+/// Points below which [`formatted_rows`] uses one thread.
+const POINTS_PER_THREAD: usize = 4096;
+
+/// The CSV rows of `points`, in order, formatted in parts on up to all cores when
+/// there are many (the shortest round-trip text of an `f64` is slow to find).
+///
+/// `fogcal points` writes once the log is read, when the other cores are idle: on 2
+/// cores this takes writing the 40,248 points of the 10 M-row benchmark log
+/// (`benches/import.rs`) from about 36 ms to 20-27 ms.
+fn formatted_rows(points: &[CalibrationPoint]) -> io::Result<Vec<Vec<u8>>> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(points.len() / POINTS_PER_THREAD)
+        .max(1);
+    if threads == 1 {
+        return Ok(vec![rows(points)?]);
+    }
+    std::thread::scope(|s| {
+        let parts: Vec<_> = points
+            .chunks(points.len().div_ceil(threads))
+            .map(|part| s.spawn(move || rows(part)))
+            .collect();
+        parts
+            .into_iter()
+            .map(|part| {
+                part.join()
+                    .map_err(|_| io::Error::other("formatting the points failed"))?
+            })
+            .collect()
+    })
 }
 
-/// Like [`fmt_f64`], but an unknown value (NaN) is an empty cell.
-fn fmt_known(x: f64) -> String {
-    if x.is_nan() {
-        String::new()
-    } else {
-        fmt_f64(x)
+/// The CSV rows of `points`, without a header. Numbers are written with `Display`,
+/// the shortest text that reads back to the same `f64`; an unknown value (NaN, or
+/// `None`) is an empty cell.
+fn rows(points: &[CalibrationPoint]) -> io::Result<Vec<u8>> {
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    // One cell buffer for all instead of a `String` per cell: writing the 40,248
+    // points of the 10 M-row benchmark log on one core takes about 36 ms, not 47.
+    let mut cell = String::new();
+    let mut field = |csv: &mut csv::Writer<Vec<u8>>, value: &dyn std::fmt::Display| {
+        cell.clear();
+        std::fmt::Write::write_fmt(&mut cell, format_args!("{value}")).map_err(io::Error::other)?;
+        csv.write_field(&cell).map_err(io::Error::from)
+    };
+    let known = |x: f64| (!x.is_nan()).then_some(x);
+    for p in points {
+        field(&mut csv, &p.temperature_c)?;
+        field(&mut csv, &p.rate_dps)?;
+        field(&mut csv, &p.voltage_v)?;
+        field(&mut csv, &Cell(known(p.voltage_std_v)))?;
+        field(&mut csv, &p.samples)?;
+        field(&mut csv, &Cell(known(p.t_start_s)))?;
+        field(&mut csv, &Cell(known(p.t_end_s)))?;
+        field(&mut csv, &Cell(p.command_dps))?;
+        field(&mut csv, &p.temp_span_c)?;
+        field(&mut csv, &p.temp_stable)?;
+        field(&mut csv, &Cell(p.set.map(|s| s.as_str())))?;
+        csv.write_record(None::<&[u8]>)?;
+    }
+    csv.into_inner().map_err(|e| e.into_error())
+}
+
+/// A value or an empty cell.
+struct Cell<T>(Option<T>);
+
+impl<T: std::fmt::Display> std::fmt::Display for Cell<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            Some(x) => x.fmt(f),
+            None => Ok(()),
+        }
     }
 }
 
@@ -410,6 +461,19 @@ mod tests {
             p.set = if stable { None } else { Some(SetRole::Verification) };
             prop_assert_eq!(roundtrip(std::slice::from_ref(&p)), vec![p]);
         }
+    }
+
+    #[test]
+    fn many_points_formatted_in_parts_come_out_in_order() {
+        let points: Vec<_> = (0..3 * POINTS_PER_THREAD)
+            .map(|i| point(i as f64 / 7.0, i as f64, -(i as f64) / 3.0))
+            .collect();
+        let mut buf = Vec::new();
+        write_points(&mut buf, &points, &[]).unwrap();
+        let mut one_part = format!("{}\n", COLUMNS.join(",")).into_bytes();
+        one_part.extend(rows(&points).unwrap());
+        assert_eq!(buf, one_part);
+        assert_eq!(roundtrip(&points), points);
     }
 
     #[test]
