@@ -4,8 +4,18 @@
 //!
 //! `cargo bench --no-default-features --bench import -- --warm-up-time 1 --measurement-time 3`
 //!
-//! With `FOGCAL_BENCH_LOG=path` the same extraction also runs on that file (e.g. a
-//! 10 M-row log, to compare with `polars.read_csv` on the same file and machine).
+//! With `FOGCAL_BENCH_LOG=path` the same extraction also runs on that file, reported
+//! as `import_big/file_to_points` with its time per run and throughput in bytes/s, to
+//! compare with `polars.read_csv` reading the same file on the same machine:
+//!
+//! `FOGCAL_BENCH_LOG=t10m.csv cargo bench --no-default-features --bench import -- --warm-up-time 1 --measurement-time 5`
+//!
+//! Reference figure: on the 10 M-row, 5-column, 465 MB log `t10m.csv` (the simulator's
+//! turntable log), `df = polars.read_csv(path)` with polars 2.2.0 under Python 3,
+//! timed with `time.perf_counter()` around the call, warm page cache, best of 3 runs
+//! (0.69, 0.62, 0.58 s): **0.58 s**, on the 2-core development VM on 2026-12-17
+//! 06:46 UTC, 1-minute load 0.8-1.1. fogcal's figure covers more work: the checks of
+//! every row and the plateau detection.
 
 // Benchmark code: a failed setup step should stop the run with its message.
 #![allow(clippy::expect_used)]
@@ -68,7 +78,9 @@ fn import(c: &mut Criterion) {
     group.finish();
     if let Ok(path) = std::env::var("FOGCAL_BENCH_LOG") {
         let big = LogSource::file(&path);
+        let bytes = std::fs::metadata(&path).expect("the big log exists").len();
         let mut group = c.benchmark_group("import_big");
+        group.throughput(Throughput::Bytes(bytes));
         group.sample_size(10);
         group.bench_function("file_to_points", |b| {
             b.iter(|| black_box(extract_any(&big)))
