@@ -13,9 +13,11 @@
 //! Reference figure: on the 10 M-row, 5-column, 465 MB log `t10m.csv` (the simulator's
 //! turntable log), `df = polars.read_csv(path)` with polars 2.2.0 under Python 3,
 //! timed with `time.perf_counter()` around the call, warm page cache, best of 3 runs
-//! (0.69, 0.62, 0.58 s): **0.58 s**, on the 2-core development VM on 2026-12-17
-//! 06:46 UTC, 1-minute load 0.8-1.1. fogcal's figure covers more work: the checks of
-//! every row and the plateau detection.
+//! (0.69, 0.63, 0.56 s): **0.56 s**, on the 2-core development VM on 2026-12-17
+//! 08:10 UTC, 1-minute load 1.2-1.4. In the same session this benchmark gave
+//! 431 ms (424-439 ms, 1.0 GiB/s) and `fogcal points` on the file 0.45 s best of 5.
+//! fogcal's figure covers more work: the checks of every row and the plateau
+//! detection.
 
 // Benchmark code: a failed setup step should stop the run with its message.
 #![allow(clippy::expect_used)]
