@@ -6,7 +6,7 @@
 //! exactly one chunk and the cut needs no look at the neighbours. Worker `w` of `W`
 //! parses chunks `w, w + W, …` into numbers and sends them down its own bounded
 //! channel; the caller takes chunk `k` from worker `k mod W`, so chunks arrive in
-//! order and at most two per worker are in memory. Line numbers are counted inside
+//! order and at most [`QUEUED_CHUNKS`] + 1 per worker are in memory. Line numbers are counted inside
 //! each chunk and made absolute by the caller, which knows how many lines came before.
 
 use std::borrow::Cow;
@@ -19,6 +19,7 @@ use std::sync::mpsc;
 use super::error::ImportError;
 use super::header::Conversion;
 use super::number::{NumberError, parse_number};
+use super::plain_row::{Slots, plain_row};
 use super::records::{MAX_LINE_BYTES, Records};
 use super::roles::Found;
 use super::time::{TimeError, TimeParser};
@@ -26,6 +27,13 @@ use crate::location::Location;
 
 /// Bytes per chunk (before moving the cut to a line end).
 pub(crate) const CHUNK_BYTES: u64 = 1 << 20;
+
+/// Parsed chunks a worker may have waiting for the caller. With more than one, a
+/// worker that got ahead keeps parsing while the caller waits for the other's chunk:
+/// on 2 cores (2 workers and the caller) the workers' time blocked on a full
+/// channel over the 10 M-row benchmark log drops from 160-260 ms to 100-120 ms,
+/// for about 5 MB more memory.
+const QUEUED_CHUNKS: usize = 4;
 
 /// Bytes read past a chunk's end to find the line end there.
 const PAD_BYTES: usize = 64 * 1024;
@@ -153,7 +161,7 @@ pub(crate) fn for_each_chunk<E>(
     std::thread::scope(|s| {
         let mut receivers = Vec::new();
         for w in 0..workers {
-            let (tx, rx) = mpsc::sync_channel::<Chunk>(1);
+            let (tx, rx) = mpsc::sync_channel::<Chunk>(QUEUED_CHUNKS);
             receivers.push(rx);
             let stop = &stop;
             s.spawn(move || {
@@ -303,11 +311,15 @@ fn chunk_bytes<'a>(
 }
 
 /// Parse the lines of `bytes` into `chunk`.
+///
+/// A line is first tried on [`plain_row`]; only when that gives up is it split into
+/// fields and read cell by cell, which also finds what is wrong with it.
 fn parse_rows(bytes: &[u8], name: &Path, spec: &RowSpec, chunk: &mut Chunk) {
     let mut records = Records::new(bytes, name, spec.delimiter);
     chunk.rows.reserve(bytes.len() / 32);
+    let slots = Slots::of(spec);
     loop {
-        match records.next_record() {
+        match records.next_unsplit() {
             Ok(true) => {}
             Ok(false) => break,
             Err(e) => {
@@ -316,6 +328,21 @@ fn parse_rows(bytes: &[u8], name: &Path, spec: &RowSpec, chunk: &mut Chunk) {
             }
         }
         let line = records.line_no() as u32;
+        if let Some(slots) = &slots
+            && records.terminated()
+            && let Some((time_s, values)) = plain_row(records.raw_line(), spec, slots)
+        {
+            chunk.rows.push(Row {
+                line,
+                time_s,
+                values,
+            });
+            continue;
+        }
+        if let Err(e) = records.split() {
+            chunk.error = Some(ChunkError::Records(e));
+            break;
+        }
         if !records.terminated() {
             chunk.unterminated = Some(line);
             break;
@@ -352,7 +379,10 @@ fn parse_rows(bytes: &[u8], name: &Path, spec: &RowSpec, chunk: &mut Chunk) {
 /// The time and values of the current record, or the first bad cell (column and
 /// what it should hold).
 #[inline]
-fn parse_row(r: &Records<&[u8]>, spec: &RowSpec) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
+pub(super) fn parse_row(
+    r: &Records<&[u8]>,
+    spec: &RowSpec,
+) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
     let t = spec.time;
     let time_s = spec
         .time_parser
