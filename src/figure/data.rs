@@ -58,36 +58,16 @@ impl Evaluated {
         nominal: Nominal,
         rate_est: impl Fn(&CalibrationPoint) -> Option<f64>,
     ) -> Self {
-        let all: Vec<(SetRole, &CalibrationPoint)> = modelling
+        let pool: Vec<CalibrationPoint> = modelling
             .iter()
             .map(|p| (SetRole::Modelling, p))
             .chain(verification.iter().map(|p| (SetRole::Verification, p)))
-            .collect();
-        let pool: Vec<CalibrationPoint> = all.iter().map(|(_, p)| (*p).clone()).collect();
-        let groups = group_by_temperature(&pool, DEFAULT_GROUP_TOL_C);
-        let mut group_of = vec![0; pool.len()];
-        for (g, group) in groups.iter().enumerate() {
-            for &i in &group.indices {
-                group_of[i] = g;
-            }
-        }
-        let points = all
-            .iter()
-            .zip(group_of)
-            .map(|(&(set, p), group)| EvaluatedPoint {
-                set,
-                group,
-                temp_c: p.temperature_c,
-                rate_dps: p.rate_dps,
-                voltage_v: p.voltage_v,
-                omega_c_dps: nominal.omega_c_dps(p.voltage_v),
-                rate_est_dps: rate_est(p),
+            .map(|(set, p)| CalibrationPoint {
+                set: Some(set),
+                ..p.clone()
             })
             .collect();
-        Self {
-            points,
-            temps_c: groups.iter().map(|g| g.temp_c).collect(),
-        }
+        Self::from_pool(&pool, nominal, rate_est)
     }
 
     /// The points of a split pool that have a set, in pool order, grouped by

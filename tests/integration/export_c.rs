@@ -15,15 +15,8 @@ use fogcal::model_file::{CalibrationModel, InputMode, Target};
 /// exactly, but another libm's `exp` may differ in the last bit.
 const REL_TOL: f64 = 1e-12;
 
-/// The system C compiler, or `None` (with a message) when there is none.
 fn c_compiler() -> Option<&'static str> {
-    let found = Command::new("cc").arg("--version").output();
-    if found.is_ok_and(|o| o.status.success()) {
-        Some("cc")
-    } else {
-        eprintln!("skipping the C export check: no C compiler `cc` on this machine");
-        None
-    }
+    model_support::c_compiler("the C export check")
 }
 
 /// A grid over the modelling range of u and T widened by 10% on each side, so that

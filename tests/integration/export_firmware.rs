@@ -13,13 +13,7 @@ use fogcal::model_file::export_lut::{CSV_NAME, LutParams, lut, write_lut};
 use fogcal::model_file::{CalibrationModel, F32Model, InputMode, Target};
 
 fn c_compiler() -> Option<&'static str> {
-    let found = Command::new("cc").arg("--version").output();
-    if found.is_ok_and(|o| o.status.success()) {
-        Some("cc")
-    } else {
-        eprintln!("skipping the firmware export check: no C compiler `cc` on this machine");
-        None
-    }
+    model_support::c_compiler("the firmware export check")
 }
 
 /// A grid over the modelling range widened by 10 % on each side, as floats.

@@ -29,6 +29,7 @@
 mod choose;
 pub mod folds;
 pub mod grid;
+mod score;
 
 #[cfg(test)]
 mod tests;
@@ -36,13 +37,12 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 use super::error::FitError;
-use super::model::RbfModel;
-use super::params::{CheckedParams, RbfParams};
+use super::params::RbfParams;
 use super::scaling::{Input, InputMode};
 use super::single::f32_max_deviation;
 use super::train;
-use crate::poly::PolyModel;
 use crate::progress::{CancelToken, Progress};
+use score::{Fold, PairScores, interpolation_folds, score_pair};
 
 pub use folds::FoldGrouping;
 pub use grid::{
@@ -288,109 +288,6 @@ pub struct Samples<'a> {
     pub targets: &'a [f64],
 }
 
-fn rms_of(sum_sq: f64, n: usize) -> f64 {
-    (sum_sq / n.max(1) as f64).sqrt()
-}
-
-/// One fold of the cross-validation: its training samples, the indices of the
-/// modelling samples it holds out, and the trend fitted to its training samples (each
-/// fold fits its own once, for every setting).
-struct Fold {
-    x: Vec<Input>,
-    y: Vec<f64>,
-    held: Vec<usize>,
-    trend: Option<PolyModel>,
-}
-
-/// The scores of one (spread, λ) pair for each goal, and the networks trained on the
-/// whole modelling set (kept for the float32 check the choice may ask for).
-struct PairScores {
-    cells: Vec<TuneCell>,
-    models: Vec<RbfModel>,
-}
-
-/// Train and score one (spread, λ) pair for every goal.
-#[allow(clippy::too_many_arguments)]
-fn score_pair(
-    p: &CheckedParams,
-    goals: &[f64],
-    folds_data: &[Fold],
-    full_trend: Option<&PolyModel>,
-    modelling: Samples<'_>,
-    verification: Option<Samples<'_>>,
-    progress: &mut dyn FnMut(),
-    cancel: &CancelToken,
-) -> Result<PairScores, TuneError> {
-    let k = folds_data.len();
-    let mut sse = vec![0.0; goals.len()];
-    let mut fold_rms = vec![Vec::with_capacity(k); goals.len()];
-    for Fold { x, y, held, trend } in folds_data {
-        let models = train::fit_goals_on(p, trend.clone(), goals, x, y, &mut |_| {}, cancel)?;
-        for (g, m) in models.iter().enumerate() {
-            let s: f64 = held
-                .iter()
-                .map(|&i| (modelling.targets[i] - m.predict_input(modelling.inputs[i])).powi(2))
-                .sum();
-            sse[g] += s;
-            fold_rms[g].push(rms_of(s, held.len()));
-        }
-        progress();
-    }
-    let full = train::fit_goals_on(
-        p,
-        full_trend.cloned(),
-        goals,
-        modelling.inputs,
-        modelling.targets,
-        &mut |_| {},
-        cancel,
-    )?;
-    progress();
-    let q: usize = folds_data.iter().map(|f| f.held.len()).sum();
-    let cells = full
-        .iter()
-        .enumerate()
-        .map(|(g, m)| {
-            let verification_rms = verification.map(|v| {
-                let s: f64 = v
-                    .inputs
-                    .iter()
-                    .zip(v.targets)
-                    .map(|(p, t)| (t - m.predict_input(*p)).powi(2))
-                    .sum();
-                rms_of(s, v.inputs.len())
-            });
-            TuneCell {
-                spread: p.spread(),
-                goal: goals[g],
-                regularization: p.regularization(),
-                cv_rms: rms_of(sse[g], q),
-                cv_se: standard_error(&fold_rms[g]),
-                neurons: m.neurons(),
-                train_mse: m.training().train_mse,
-                weight_norm: m.weights().iter().map(|w| w * w).sum::<f64>().sqrt(),
-                verification_rms,
-                f32_deviation: None,
-            }
-        })
-        .collect();
-    Ok(PairScores {
-        cells,
-        models: full,
-    })
-}
-
-/// `sd(x)/√n` with the `n − 1` denominator (0 for fewer than two values).
-fn standard_error(x: &[f64]) -> f64 {
-    let n = x.len();
-    if n < 2 {
-        return 0.0;
-    }
-    let mean = x.iter().sum::<f64>() / n as f64;
-    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-    (var / n as f64).sqrt()
-}
-
 /// Search the grid (see the module docs). `progress` counts trainings done of the
 /// total known so far (widening adds to it); `cancel` is checked between and inside
 /// trainings.
@@ -420,16 +317,17 @@ pub fn tune(
         false,
     );
     // With a trend, the networks model (and the goals measure) what it leaves.
-    let left = match params.trend {
-        Some(degree) => {
-            let trend = train::fit_trend(degree, modelling.inputs, modelling.targets)?;
-            modelling
-                .inputs
-                .iter()
-                .zip(modelling.targets)
-                .map(|(x, t)| t - trend.predict(x.voltage_v, x.temperature_c))
-                .collect()
-        }
+    let full_trend = params
+        .trend
+        .map(|d| train::fit_trend(d, modelling.inputs, modelling.targets))
+        .transpose()?;
+    let left: Vec<f64> = match &full_trend {
+        Some(trend) => modelling
+            .inputs
+            .iter()
+            .zip(modelling.targets)
+            .map(|(x, t)| t - trend.predict(x.voltage_v, x.temperature_c))
+            .collect(),
         None => modelling.targets.to_vec(),
     };
     let mut goals = axis(&params.goals, &|| default_goals(&left), true);
@@ -481,10 +379,6 @@ pub fn tune(
             Ok(Fold { x, y, held, trend })
         })
         .collect::<Result<_, FitError>>()?;
-    let full_trend = params
-        .trend
-        .map(|d| train::fit_trend(d, modelling.inputs, modelling.targets))
-        .transpose()?;
     let base = {
         let p = RbfParams::new().inputs(params.inputs).trend(params.trend);
         match params.max_neurons {
@@ -602,40 +496,6 @@ pub fn tune(
             });
         }
     }
-}
-
-/// Folds whose held-out samples all lie inside the box (in u and T) of their training
-/// inputs: a held-out sample outside it joins the training set instead.
-fn interpolation_folds(
-    folds: Vec<(Vec<Input>, Vec<f64>, Vec<usize>)>,
-    modelling: Samples<'_>,
-) -> Vec<(Vec<Input>, Vec<f64>, Vec<usize>)> {
-    folds
-        .into_iter()
-        .map(|(mut x, mut y, held)| {
-            let lo_hi = |f: fn(&Input) -> f64| {
-                x.iter()
-                    .map(f)
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                        (lo.min(v), hi.max(v))
-                    })
-            };
-            let (u_lo, u_hi) = lo_hi(|p| p.voltage_v);
-            let (t_lo, t_hi) = lo_hi(|p| p.temperature_c);
-            let mut kept = Vec::with_capacity(held.len());
-            for i in held {
-                let p = modelling.inputs[i];
-                if (u_lo..=u_hi).contains(&p.voltage_v) && (t_lo..=t_hi).contains(&p.temperature_c)
-                {
-                    kept.push(i);
-                } else {
-                    x.push(p);
-                    y.push(modelling.targets[i]);
-                }
-            }
-            (x, y, kept)
-        })
-        .collect()
 }
 
 /// Where every scored cell is (pair index, goal index), ordered by spread, then λ,

@@ -89,3 +89,15 @@ pub fn widened_grid(model: &CalibrationModel, nu: u32, nt: u32) -> Vec<(f64, f64
         .flat_map(|i| (0..=nt).map(move |k| (at(u.min, u.max, i, nu), at(t.min, t.max, k, nt))))
         .collect()
 }
+
+/// The system C compiler, or `None` (with a message naming `what` is skipped) when
+/// there is none.
+pub fn c_compiler(what: &str) -> Option<&'static str> {
+    let found = std::process::Command::new("cc").arg("--version").output();
+    if found.is_ok_and(|o| o.status.success()) {
+        Some("cc")
+    } else {
+        eprintln!("skipping {what}: no C compiler `cc` on this machine");
+        None
+    }
+}
