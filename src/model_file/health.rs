@@ -104,9 +104,9 @@ impl Health {
         Some(format!(
             "not float32-safe: in single precision the model is off by up to {:.3e} deg/s \
              (limit {F32_SAFE_DPS:e}), because its neurons' contributions (sum |w| = \
-             {:.3e} deg/s) cancel each other by a factor of {:.3e}. Retrain with \
-             --regularization auto (or a larger λ) or a smaller spread, or export with \
-             --precision f64 or --format lut",
+             {:.3e} deg/s) cancel each other by a factor of {:.3e}. Retrain with a \
+             polynomial trend (--trend auto), --regularization auto (or a larger λ) or a \
+             smaller spread, or export with --precision f64 or --format lut",
             self.f32_max_deviation_dps, self.weight_abs_sum, self.condition
         ))
     }
