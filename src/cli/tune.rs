@@ -32,7 +32,7 @@ pub struct TuneArgs {
     /// of the modelling inputs' diagonal].
     #[arg(long, value_name = "S,S,…", value_delimiter = ',')]
     pub spreads: Option<Vec<f64>>,
-    /// Goals to try, (deg/s)², comma-separated [default: var(target)·10⁻ᵏ, k = 2…8].
+    /// Goals to try, (deg/s)², comma-separated [default: var(target)·{1, ½, ¼, 10⁻¹, …, 10⁻⁸}].
     #[arg(long, value_name = "G,G,…", value_delimiter = ',')]
     pub goals: Option<Vec<f64>>,
     /// Also write the grid and the choice as JSON to this file.

@@ -3,8 +3,16 @@
 //! - Spreads: [`DEFAULT_SPREADS`] values spaced logarithmically from 2 % to 200 % of
 //!   the diagonal of the modelling inputs' box in network coordinates (the same
 //!   fractions in raw and scaled mode); widened down to 0.2 % and up to 2,000 %.
-//! - Goals: `var(t)·10⁻ᵏ`, k = 2…8, `var(t)` the variance of the targets; widened up
-//!   to `var(t)·10⁻¹` and down to `var(t)·10⁻¹²`.
+//! - Goals: `var(t)·{1, ½, ¼}` and `var(t)·10⁻ᵏ`, k = 1…8, `var(t)` the variance of
+//!   the targets (of what the trend leaves, with one); widened down to
+//!   `var(t)·10⁻¹²`. The top, `var(t)`, is the network's smallest (two neurons that
+//!   add next to nothing): with a trend, that cell is the trend alone, which the
+//!   one-standard-error rule then weighs against every network on it. A larger goal
+//!   gives the same model, so the grid never widens upwards, and a best setting there
+//!   is not at a limit. The halving steps under it are where a network on a trend
+//!   models the last of what the trend leaves; on the seed-1 `alt` gyro they took
+//!   the verification RMS of the choice from 0.0206 to 0.0196 deg/s (the polynomial's),
+//!   on `rough` from 0.0268 to 0.0261.
 //! - Regularisation λ: `10⁻¹⁰, 10⁻⁸, …, 10⁰`; widened down to `10⁻¹⁴` and up to
 //!   `10²`. λ = 0 (exact `newrb`) is never in the default grid.
 //!
@@ -45,10 +53,15 @@ fn box_diagonal(inputs: &[Input], mode: InputMode) -> f64 {
     if diag > 0.0 { diag } else { 1.0 }
 }
 
-/// The default goal grid for `targets`: `var(t)·10⁻ᵏ`, k = 2…8.
+/// The default goal grid for `targets`: `var(t)·{1, ½, ¼}` and `var(t)·10⁻ᵏ`,
+/// k = 1…8, descending.
 pub fn default_goals(targets: &[f64]) -> Vec<f64> {
     let var = variance(targets);
-    (2..=8).map(|k| var * 10f64.powi(-k)).collect()
+    [1.0, 0.5, 0.25]
+        .into_iter()
+        .chain((1..=8).map(|k| 10f64.powi(-k)))
+        .map(|f| var * f)
+        .collect()
 }
 
 fn variance(targets: &[f64]) -> f64 {
@@ -131,6 +144,8 @@ pub(super) struct Axis {
     widen: bool,
     limit: [f64; 2],
     added: usize,
+    /// Values beyond the top give the same model: the top is no limit to report.
+    closed_top: bool,
 }
 
 impl Axis {
@@ -143,6 +158,7 @@ impl Axis {
             widen: false,
             limit: [f64::NAN; 2],
             added: 0,
+            closed_top: false,
         }
     }
 
@@ -156,13 +172,17 @@ impl Axis {
             widen: true,
             limit: [lo / WIDEN_LIMIT_FACTOR, hi * WIDEN_LIMIT_FACTOR],
             added: 0,
+            closed_top: false,
         }
     }
 
-    /// A default goal grid, which may widen by 10 upwards and 10⁴ downwards.
+    /// A default goal grid, which may widen by 10⁴ downwards and never upwards (its
+    /// top is the network's smallest, see the module docs).
     pub fn default_goals(values: Vec<f64>) -> Self {
         let mut a = Self::default(values);
         a.limit[0] /= 1e3;
+        a.limit[1] = a.values[a.values.len() - 1];
+        a.closed_top = true;
         a
     }
 
@@ -201,9 +221,11 @@ impl Axis {
         self.values.len() > before
     }
 
-    /// Whether `v` is the first or last value of a grid of at least two.
+    /// Whether `v` is the first or last value of a grid of at least two (a closed top
+    /// excepted: see [`Axis::default_goals`]).
     pub fn is_end(&self, v: f64) -> bool {
-        self.values.len() >= 2 && (v == self.values[0] || v == self.values[self.values.len() - 1])
+        let n = self.values.len();
+        n >= 2 && (v == self.values[0] || (v == self.values[n - 1] && !self.closed_top))
     }
 
     /// The outcome at the end of the search, `best` the best setting's value.
@@ -211,9 +233,7 @@ impl Axis {
         if !self.widen {
             return Edge::Given;
         }
-        let at_end = self.values.len() >= 2
-            && (best == self.values[0] || best == self.values[self.values.len() - 1]);
-        if at_end {
+        if self.is_end(best) {
             Edge::AtLimit { steps: self.added }
         } else if self.added > 0 {
             Edge::Widened { steps: self.added }

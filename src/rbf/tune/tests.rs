@@ -211,8 +211,8 @@ fn with_a_trend_every_fold_fits_its_own_and_the_goals_measure_what_it_leaves() {
         ..TuneParams::default()
     };
     let r = run(&params, &x, &t);
-    // The default goals are var(residual of the degree-2 trend)·10⁻ᵏ, k = 2…8 (the
-    // grid may have widened beyond them).
+    // The default goals are those of the residual of the degree-2 trend (the grid may
+    // have widened beyond them).
     let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
     let p = crate::poly::PolyParams::new(2).fit(&xy, &t).unwrap();
     let left: Vec<f64> = xy
@@ -331,6 +331,29 @@ fn a_grid_widens_at_the_edge_holding_the_best_up_to_its_limit() {
     let mut g = grid::Axis::given(vec![4.0, 1.0]);
     assert!(!g.widen_at(4.0));
     assert_eq!(g.edge(4.0), Edge::Given);
+}
+
+#[test]
+fn the_goal_grid_reaches_the_trend_alone_and_widens_only_downwards() {
+    let t = [0.0, 1.0, 2.0, 3.0];
+    let var = 1.25;
+    let goals = default_goals(&t);
+    // From the network's smallest (var(t): the trend alone) down to var(t)·10⁻⁸.
+    assert_eq!(goals[0], var);
+    assert_eq!(goals[1], var / 2.0);
+    assert!((goals[goals.len() - 1] / (var * 1e-8) - 1.0).abs() < 1e-12);
+    assert!(goals.windows(2).all(|w| w[1] < w[0]), "{goals:?}");
+    let mut a = grid::Axis::default_goals(goals);
+    // At the top nothing lies beyond (a larger goal trains the same network), so the
+    // grid does not grow there and the best there is no limit to report.
+    assert!(!a.widen_at(var));
+    assert!(!a.is_end(var));
+    assert_eq!(a.edge(var), Edge::Inside);
+    // At the bottom it widens by decades.
+    let bottom = a.values[0];
+    assert!(a.is_end(bottom));
+    assert!(a.widen_at(bottom));
+    assert!((a.values[0] / (bottom / 100.0) - 1.0).abs() < 1e-12);
 }
 
 #[test]
