@@ -11,7 +11,7 @@ use super::state::Step;
 use super::theme::ThemeChoice;
 use crate::import::{ImportSettings, Role};
 use crate::points::PlateauOptions;
-use crate::session::{ModelSettings, NominalSettings, SplitSettings};
+use crate::session::{FirmwareSettings, ModelSettings, NominalSettings, SplitSettings};
 
 /// A request from the UI, applied after layout by the workbench.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,4 +55,6 @@ pub enum Command {
     AutoTune,
     /// New RBF settings; `true`: retrain now (released, typed), `false`: debounced.
     SetModel(ModelSettings, bool),
+    /// New firmware export settings (nothing is retrained).
+    SetFirmware(FirmwareSettings),
 }

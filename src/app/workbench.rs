@@ -259,6 +259,11 @@ impl WorkbenchApp {
                 self.set_settings(s, true);
             }
             Command::SetModel(s, immediate) => self.set_model(s, immediate),
+            Command::SetFirmware(firmware) => {
+                let mut s = self.session.settings().clone();
+                s.firmware = firmware;
+                self.set_settings(s, false);
+            }
             Command::AutoTune => self.auto_tune(),
         }
     }

@@ -1,5 +1,5 @@
 //! `fogcal export --model M.json --format c|lut --out DIR [--precision f32|f64]
-//! [--max-error-dps E] [--max-nodes N] [--force]`: the model as C99 source for
+//! [--max-error-dps E] [--max-nodes N] [--lut-trend table|code] [--force]`: the model as C99 source for
 //! firmware, evaluating the network or interpolating a lookup table.
 
 use std::path::PathBuf;
@@ -8,7 +8,7 @@ use anyhow::Context as _;
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::CalibrationModel;
 use fogcal::model_file::export_c::{Precision, write_c_with};
-use fogcal::model_file::export_lut::{DEFAULT_MAX_NODES, LutParams, lut, write_lut};
+use fogcal::model_file::export_lut::{DEFAULT_MAX_NODES, LutParams, LutTrend, lut, write_lut};
 
 /// Target languages of `fogcal export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -29,6 +29,25 @@ pub enum PrecisionArg {
     F32,
     /// `double`: bit for bit fogcal's results.
     F64,
+}
+
+/// Where `--format lut` puts the model's polynomial trend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LutTrendArg {
+    /// Into the table: the table is Δω̂ and the code only interpolates.
+    Table,
+    /// Into the code: the trend is evaluated in float (no libm) and the table holds
+    /// the rest, far smaller where the trend is steep.
+    Code,
+}
+
+impl From<LutTrendArg> for LutTrend {
+    fn from(t: LutTrendArg) -> Self {
+        match t {
+            LutTrendArg::Table => LutTrend::Table,
+            LutTrendArg::Code => LutTrend::Code,
+        }
+    }
 }
 
 impl From<PrecisionArg> for Precision {
@@ -59,6 +78,9 @@ pub struct ExportArgs {
     /// `--format lut`: most table nodes (rows × columns).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
     pub max_nodes: usize,
+    /// `--format lut`: where a model's polynomial trend goes [default: table].
+    #[arg(long, value_enum)]
+    pub lut_trend: Option<LutTrendArg>,
     /// Directory for the generated files (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -75,6 +97,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
         ExportFormat::C => {
             if args.max_error_dps.is_some() {
                 anyhow::bail!("--max-error-dps belongs to --format lut, not --format c");
+            }
+            if args.lut_trend.is_some() {
+                anyhow::bail!("--lut-trend belongs to --format lut, not --format c");
             }
             let precision: Precision = args.precision.map(Into::into).unwrap_or_default();
             let written = write_c_with(&model, &args.out, precision, overwrite)?;
@@ -111,18 +136,26 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
             let params = LutParams {
                 max_error_dps,
                 max_nodes: args.max_nodes,
+                trend: args.lut_trend.map(Into::into).unwrap_or_default(),
             };
             let table = lut(&model, params)?;
             let written = write_lut(&model, &table, &args.out, overwrite)?;
             println!(
                 "{}: {} target, {n} neurons → bilinear table of {} × {} = {} nodes \
-                 (u × T), largest interpolation error {:.3e} deg/s (bound {:e}) \
+                 (u × T){}, largest interpolation error {:.3e} deg/s (bound {:e}) \
                  ({}, {} and {})",
                 args.model.display(),
                 model.target().as_str(),
                 table.cols,
                 table.rows,
                 table.cols * table.rows,
+                match &table.trend {
+                    Some(p) => format!(
+                        " of Δω̂ less the polynomial trend (degree {}, evaluated in the code)",
+                        p.degree()
+                    ),
+                    None => String::new(),
+                },
                 table.achieved_error_dps,
                 max_error_dps,
                 written[0].display(),

@@ -214,6 +214,7 @@ impl JobArgs {
             nominal: self.model.nominal_settings(),
             split: Default::default(),
             model: self.model.model_settings(),
+            firmware: Default::default(),
         }
     }
 

@@ -337,7 +337,7 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
 
 /// The polynomial trend's constants and `fogcal_trend(u_v, t_c)`: the operations, in
 /// the order, of [`PolyModel::predict`] (double) and [`PolyModel::predict_f32`] (float).
-fn trend(s: &mut String, p: &PolyModel, precision: Precision) {
+pub(super) fn trend(s: &mut String, p: &PolyModel, precision: Precision) {
     let ty = precision.c_type();
     let lit = |x: f64| precision.literal(x);
     let d = p.degree();

@@ -19,13 +19,21 @@
 //! Outside the modelling range the inputs are clamped to it (the table is not
 //! extrapolated); `fogcal_in_range` says, as in the other export, whether they were
 //! inside.
+//!
+//! With [`LutTrend::Code`], the model's polynomial trend is not tabulated but
+//! evaluated in `float` by the generated code (the Chebyshev recurrence of the C
+//! export), and the table holds the rest, `Δω̂ − trend`. Where the trend is steep
+//! and curved (a gyro whose output saturates), the rest is far smoother than Δω̂: on
+//! the simulated `rough` gyro a table within 5e-3 deg/s took 57 × 42 = 2,394 nodes
+//! instead of more than 16,384.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::export_c::{ExportError, HEADER_NAME, SOURCE_NAME};
+use super::export_c::{ExportError, HEADER_NAME, Precision, SOURCE_NAME};
 use super::model::CalibrationModel;
 use crate::fsio::{Overwrite, ensure_writable, write_atomic};
+use crate::poly::PolyModel;
 
 /// File name of the table as CSV.
 pub const CSV_NAME: &str = "fogcal_lut.csv";
@@ -36,21 +44,59 @@ pub const DEFAULT_MAX_NODES: usize = 16_384;
 /// The check grid has this many points per table cell along each axis.
 pub const CHECK_SUBDIVISION: usize = 8;
 
-/// Settings of a lookup-table export.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Where a model's polynomial trend goes (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LutTrend {
+    /// Into the table: the table is Δω̂, and the code only interpolates.
+    #[default]
+    Table,
+    /// Into the code: the trend is evaluated in `float`, the table holds the rest.
+    Code,
+}
+
+impl LutTrend {
+    /// The flag value, as `--lut-trend` takes it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Table => "table",
+            Self::Code => "code",
+        }
+    }
+}
+
+/// The largest interpolation error of a table when none is given (the job file, the
+/// workbench), deg/s.
+pub const DEFAULT_MAX_ERROR_DPS: f64 = 0.005;
+
+/// Settings of a lookup-table export (`fogcal export --format lut`'s flags, the job
+/// file's `[settings.firmware.lut]`, the workbench's Export step).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LutParams {
     /// Largest interpolation error allowed over the modelling range, deg/s (> 0).
     pub max_error_dps: f64,
     /// Most table nodes (rows × columns) allowed, at least 4.
     pub max_nodes: usize,
+    /// Where the model's polynomial trend goes.
+    pub trend: LutTrend,
+}
+
+impl Default for LutParams {
+    /// A table of Δω̂ within [`DEFAULT_MAX_ERROR_DPS`] of the model.
+    fn default() -> Self {
+        Self::new(DEFAULT_MAX_ERROR_DPS)
+    }
 }
 
 impl LutParams {
-    /// A table within `max_error_dps` of the model and at most [`DEFAULT_MAX_NODES`].
+    /// A table of Δω̂ within `max_error_dps` of the model and at most
+    /// [`DEFAULT_MAX_NODES`].
     pub fn new(max_error_dps: f64) -> Self {
         Self {
             max_error_dps,
             max_nodes: DEFAULT_MAX_NODES,
+            trend: LutTrend::Table,
         }
     }
 }
@@ -68,7 +114,12 @@ pub enum LutError {
     #[error(
         "a bilinear table within {max_error_dps:e} deg/s needs more than {max_nodes} nodes \
          (the last grid tried, {cols} × {rows} = {tried} nodes, is off by {achieved_dps:.3e} \
-         deg/s); nothing was written. Allow more with --max-nodes, or a larger --max-error-dps"
+         deg/s); nothing was written. Allow more with --max-nodes, or a larger --max-error-dps{}",
+        with_code.map(|(c, r, e)| format!(
+            ", or --lut-trend code: with the polynomial trend evaluated in the code, the \
+             table of the rest takes {c} × {r} = {} nodes ({e:.3e} deg/s)",
+            c * r
+        )).unwrap_or_default()
     )]
     TooManyNodes {
         /// The bound asked for, deg/s.
@@ -83,7 +134,16 @@ pub enum LutError {
         tried: usize,
         /// Its measured error, deg/s.
         achieved_dps: f64,
+        /// The table with [`LutTrend::Code`] (columns, rows, error), when the table
+        /// of Δω̂ was asked for and the model's trend in code makes it fit.
+        with_code: Option<(usize, usize, f64)>,
     },
+    /// [`LutTrend::Code`] for a model without a trend.
+    #[error(
+        "--lut-trend code: the model has no polynomial trend (it was fitted with --trend \
+         none); use --lut-trend table"
+    )]
+    NoTrend,
     /// Writing failed.
     #[error(transparent)]
     Export(#[from] ExportError),
@@ -106,6 +166,8 @@ pub struct Lut {
     pub achieved_error_dps: f64,
     /// The bound it was made for, deg/s.
     pub max_error_dps: f64,
+    /// The trend the code adds to the table ([`LutTrend::Code`]), else `None`.
+    pub trend: Option<PolyModel>,
 }
 
 impl Lut {
@@ -119,8 +181,24 @@ impl Lut {
         node(self.t_range_c, self.rows, row)
     }
 
-    /// The interpolated Δω̂ at (u in V, T in °C), deg/s, computed in `float` with the
-    /// operations of the generated C code (inputs clamped to the range).
+    /// Δω̂ at (u in V, T in °C), deg/s, computed in `float` with the operations of
+    /// the generated C code (inputs clamped to the range): the table interpolated,
+    /// plus the trend at the clamped inputs when the code evaluates it.
+    pub fn delta_omega(&self, u_v: f32, t_c: f32) -> f32 {
+        let table = self.interpolate(u_v, t_c);
+        match &self.trend {
+            Some(p) => {
+                let u = clamp(u_v, self.u_range_v);
+                let t = clamp(t_c, self.t_range_c);
+                p.predict_f32(u, t) + table
+            }
+            None => table,
+        }
+    }
+
+    /// The table interpolated at (u in V, T in °C), computed in `float` with the
+    /// operations of the generated C code (inputs clamped to the range): Δω̂, or
+    /// Δω̂ − trend when the code evaluates the trend.
     pub fn interpolate(&self, u_v: f32, t_c: f32) -> f32 {
         let x = index_coordinate(u_v, self.u_range_v, self.cols);
         let y = index_coordinate(t_c, self.t_range_c, self.rows);
@@ -171,6 +249,18 @@ fn index_coordinate(v: f32, range: [f64; 2], n: usize) -> f32 {
     }
 }
 
+/// `v` clamped to `range` in `float`, NaN to its bottom (as the generated code does).
+fn clamp(v: f32, [lo, hi]: [f64; 2]) -> f32 {
+    let (lo, hi) = (lo as f32, hi as f32);
+    if v.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        lo
+    } else if v > hi {
+        hi
+    } else {
+        v
+    }
+}
+
 /// Cell index (at most `n − 2`) and the fraction within it.
 fn split(x: f32, n: usize) -> (usize, f32) {
     // x is in [0, n − 1], so the truncation is exact and in range.
@@ -178,12 +268,20 @@ fn split(x: f32, n: usize) -> (usize, f32) {
     (i, x - i as f32)
 }
 
-/// Δω̂ of `model` at the nodes of a `cols × rows` grid.
-fn tabulate(model: &CalibrationModel, u: [f64; 2], t: [f64; 2], cols: usize, rows: usize) -> Lut {
+/// Δω̂ of `model`, less `trend` if given, at the nodes of a `cols × rows` grid.
+fn tabulate(
+    model: &CalibrationModel,
+    trend: Option<&PolyModel>,
+    [u, t]: [[f64; 2]; 2],
+    cols: usize,
+    rows: usize,
+) -> Lut {
     let mut values = Vec::with_capacity(cols * rows);
     for r in 0..rows {
         for c in 0..cols {
-            values.push(model.delta_omega_est_dps(node(u, cols, c), node(t, rows, r)) as f32);
+            let (uc, tr) = (node(u, cols, c), node(t, rows, r));
+            let rest = model.delta_omega_est_dps(uc, tr) - trend.map_or(0.0, |p| p.predict(uc, tr));
+            values.push(rest as f32);
         }
     }
     Lut {
@@ -194,6 +292,7 @@ fn tabulate(model: &CalibrationModel, u: [f64; 2], t: [f64; 2], cols: usize, row
         values,
         achieved_error_dps: f64::NAN,
         max_error_dps: f64::NAN,
+        trend: trend.cloned(),
     }
 }
 
@@ -213,7 +312,7 @@ fn measure(model: &CalibrationModel, lut: &Lut, sub: usize) -> (f64, f64, f64) {
     for (j, &t) in ts.iter().enumerate() {
         for (i, &u) in us.iter().enumerate() {
             let exact = model.delta_omega_est_dps(u, t);
-            let e = (f64::from(lut.interpolate(u as f32, t as f32)) - exact).abs();
+            let e = (f64::from(lut.delta_omega(u as f32, t as f32)) - exact).abs();
             let e = if e.is_nan() { f64::MAX } else { e };
             all = all.max(e);
             if j % sub == 0 {
@@ -228,6 +327,9 @@ fn measure(model: &CalibrationModel, lut: &Lut, sub: usize) -> (f64, f64, f64) {
 }
 
 /// The coarsest table found within `params.max_error_dps` (see the module docs).
+///
+/// When a table of Δω̂ does not fit within the node limit and the model has a
+/// trend, the error says what the table would take with [`LutTrend::Code`].
 pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError> {
     let e = params.max_error_dps;
     if !(e.is_finite() && e > 0.0) {
@@ -236,6 +338,44 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
     if params.max_nodes < 4 {
         return Err(LutError::MaxNodes(params.max_nodes));
     }
+    let trend = match params.trend {
+        LutTrend::Table => None,
+        LutTrend::Code => Some(model.trend().ok_or(LutError::NoTrend)?),
+    };
+    match search(model, trend, params) {
+        Err(LutError::TooManyNodes {
+            max_error_dps,
+            max_nodes,
+            cols,
+            rows,
+            tried,
+            achieved_dps,
+            with_code: None,
+        }) if trend.is_none() && model.trend().is_some() => {
+            let with_code = search(model, model.trend(), params)
+                .ok()
+                .map(|l| (l.cols, l.rows, l.achieved_error_dps));
+            Err(LutError::TooManyNodes {
+                max_error_dps,
+                max_nodes,
+                cols,
+                rows,
+                tried,
+                achieved_dps,
+                with_code,
+            })
+        }
+        other => other,
+    }
+}
+
+/// The grid search of [`lut`], the table holding Δω̂ less `trend`.
+fn search(
+    model: &CalibrationModel,
+    trend: Option<&PolyModel>,
+    params: LutParams,
+) -> Result<Lut, LutError> {
+    let e = params.max_error_dps;
     let [uv, tv] = &model.inputs().variables;
     let (u, t) = ([uv.min, uv.max], [tv.min, tv.max]);
     // A zero-width axis needs no refinement.
@@ -243,7 +383,7 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
     let (mut cols, mut rows) = (2usize, 2usize);
     let mut last_fit: Option<(usize, usize, f64)>;
     loop {
-        let mut table = tabulate(model, u, t, cols, rows);
+        let mut table = tabulate(model, trend, [u, t], cols, rows);
         let (all, along_u, along_t) = measure(model, &table, CHECK_SUBDIVISION);
         if all <= e {
             table.achieved_error_dps = all;
@@ -278,7 +418,7 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
                 cols = c3.max(cols);
                 rows = r3.max(rows);
                 if cols * rows <= params.max_nodes {
-                    let mut table = tabulate(model, u, t, cols, rows);
+                    let mut table = tabulate(model, trend, [u, t], cols, rows);
                     let (all, _, _) = measure(model, &table, CHECK_SUBDIVISION);
                     if all <= e {
                         table.achieved_error_dps = all;
@@ -296,6 +436,7 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
                 rows,
                 tried: cols * rows,
                 achieved_dps,
+                with_code: None,
             });
         }
         cols = c2;
@@ -322,7 +463,7 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          * FOGCAL_LUT_COLS, X = (u - U_MIN)/DU, Y = (T - T_MIN)/DT; clamp X and Y below\n \
          * COLS - 1 and ROWS - 1 first: CMSIS returns 0 on the last column and row).\n \
          * Largest interpolation error measured against the model over the modelling\n \
-         * range: {:.3e} deg/s (bound {:e} deg/s; check grid {} points per cell and axis).",
+         * range: {:.3e} deg/s (bound {:e} deg/s; check grid {} points per cell and axis).{}",
         p.fogcal_version.replace("*/", "* /"),
         p.created.replace("*/", "* /"),
         model.target().as_str(),
@@ -332,6 +473,15 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
         lut.achieved_error_dps,
         lut.max_error_dps,
         CHECK_SUBDIVISION,
+        match &lut.trend {
+            Some(p) => format!(
+                "\n *\n * The model's polynomial trend (total degree {}) is evaluated in float by\n \
+                 * fogcal_trend at the clamped inputs; the table holds delta_omega minus the\n \
+                 * trend, and fogcal_delta_omega_dps adds the two.",
+                p.degree()
+            ),
+            None => String::new(),
+        },
     );
     let stamp = format!(
         "generated by fogcal {}; do not edit.",
@@ -361,7 +511,7 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          #define FOGCAL_LUT_DU_V ({du})\n#define FOGCAL_LUT_DT_C ({dt})\n\n\
          /* Largest interpolation error over the modelling range, deg/s. */\n\
          #define FOGCAL_LUT_MAX_ERROR_DPS ({err})\n\n\
-         /* Rate correction delta_omega at the nodes, deg/s:\n \
+         /* {content} at the nodes, deg/s:\n \
          * fogcal_lut[row * FOGCAL_LUT_COLS + col] at u = U_MIN + col*DU, T = T_MIN + row*DT. */\n\
          extern const float fogcal_lut[FOGCAL_LUT_ROWS * FOGCAL_LUT_COLS];\n\n\
          /* Nominal rate omega_c = (u - u0)/K0 in deg/s for gyro output u_v in V. */\n\
@@ -384,6 +534,11 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
         du = c_float(du),
         dt = c_float(dt),
         err = c_float(lut.achieved_error_dps),
+        content = if lut.trend.is_some() {
+            "Rate correction delta_omega less the polynomial trend"
+        } else {
+            "Rate correction delta_omega"
+        },
     );
     let nominal = model.nominal();
     let mut source = format!("/* {SOURCE_NAME} -- {stamp}\n *\n{banner} */\n");
@@ -414,6 +569,19 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
             row.join(", ")
         );
     }
+    let trend_code = match &lut.trend {
+        Some(p) => {
+            let mut code = String::from(
+                "/* The input clamped to [lo, hi]; NaN gives lo. */\n\
+                 static float fogcal_clamp(float v, float lo, float hi)\n{\n\
+                 \x20   if (!(v > lo)) {\n        return lo;\n    }\n\
+                 \x20   return v > hi ? hi : v;\n}\n\n",
+            );
+            super::export_c::trend(&mut code, p, Precision::F32);
+            code
+        }
+        None => String::new(),
+    };
     let _ = write!(
         source,
         "}};\n\n\
@@ -422,6 +590,7 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          \x20   const float x = (v - lo) * inv_step;\n\
          \x20   if (!(x > 0.0f)) {{\n        return 0.0f;\n    }}\n\
          \x20   return x > top ? top : x;\n}}\n\n\
+         {trend_code}\
          float fogcal_delta_omega_dps(float u_v, float t_c)\n{{\n\
          \x20   const float x = fogcal_index(u_v, FOGCAL_U_MIN_V, fogcal_inv_du, {xtop});\n\
          \x20   const float y = fogcal_index(t_c, FOGCAL_T_MIN_C, fogcal_inv_dt, {ytop});\n\
@@ -436,9 +605,9 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          \x20   f01 = fogcal_lut[yi * FOGCAL_LUT_COLS + xi + 1];\n\
          \x20   f10 = fogcal_lut[(yi + 1) * FOGCAL_LUT_COLS + xi];\n\
          \x20   f11 = fogcal_lut[(yi + 1) * FOGCAL_LUT_COLS + xi + 1];\n\
-         \x20   /* arm_bilinear_interp_f32's formula. */\n\
-         \x20   return f00 + (f01 - f00) * xd + (f10 - f00) * yd\n\
-         \x20       + (f00 - f01 - f10 + f11) * xd * yd;\n}}\n\n\
+         \x20   /* arm_bilinear_interp_f32's formula{plus}. */\n\
+         \x20   return {trend_call}f00 + (f01 - f00) * xd + (f10 - f00) * yd\n\
+         \x20       + (f00 - f01 - f10 + f11) * xd * yd{close};\n}}\n\n\
          float fogcal_omega_c_dps(float u_v)\n{{\n\
          \x20   return (u_v - fogcal_u0_v) / fogcal_k0_v_per_dps;\n}}\n\n\
          float fogcal_rate_dps(float u_v, float t_c)\n{{\n\
@@ -448,17 +617,42 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
          \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C;\n}}\n",
         xtop = c_float((lut.cols - 1) as f64),
         ytop = c_float((lut.rows - 1) as f64),
+        trend_code = trend_code,
+        plus = if lut.trend.is_some() {
+            ", plus the trend"
+        } else {
+            ""
+        },
+        trend_call = if lut.trend.is_some() {
+            "fogcal_trend(fogcal_clamp(u_v, FOGCAL_U_MIN_V, FOGCAL_U_MAX_V),\n\
+             \x20                   fogcal_clamp(t_c, FOGCAL_T_MIN_C, FOGCAL_T_MAX_C))\n\
+             \x20       + ("
+        } else {
+            ""
+        },
+        close = if lut.trend.is_some() { ")" } else { "" },
     );
-    let mut csv = String::from("row,col,voltage_v,temperature_c,delta_omega_dps\n");
+    // With the trend in the code the table column is what the table holds, and the
+    // trend's float value at the node is beside it.
+    let mut csv = String::from(match lut.trend {
+        Some(_) => "row,col,voltage_v,temperature_c,trend_dps,table_dps\n",
+        None => "row,col,voltage_v,temperature_c,delta_omega_dps\n",
+    });
     for r in 0..lut.rows {
         for c in 0..lut.cols {
-            let _ = writeln!(
-                csv,
-                "{r},{c},{},{},{}",
-                lut.u_at(c),
-                lut.t_at(r),
-                lut.values[r * lut.cols + c]
-            );
+            let (u, t) = (lut.u_at(c), lut.t_at(r));
+            let _ = write!(csv, "{r},{c},{u},{t},");
+            if let Some(p) = &lut.trend {
+                let _ = write!(
+                    csv,
+                    "{},",
+                    p.predict_f32(
+                        clamp(u as f32, lut.u_range_v),
+                        clamp(t as f32, lut.t_range_c)
+                    )
+                );
+            }
+            let _ = writeln!(csv, "{}", lut.values[r * lut.cols + c]);
         }
     }
     (header, source, csv)

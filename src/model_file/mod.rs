@@ -44,6 +44,21 @@ mod validate;
 mod tests;
 
 pub use crate::rbf::InputMode;
+
+use export_c::Precision;
+use export_lut::LutParams;
+
+/// How a model is written for firmware: the precision of the C source and the
+/// lookup table's settings. `fogcal export`'s flags, the job file's
+/// `[settings.firmware]` and the workbench's Export step all read these fields.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FirmwareSettings {
+    /// Floating-point type of the C source (`--precision`).
+    pub precision: Precision,
+    /// The lookup table (`--format lut`).
+    pub lut: LutParams,
+}
 pub use file::{LoadError, SaveError};
 pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};
 pub use model::{CalibrationModel, Estimate, InputVariable, Inputs, Network, Target};

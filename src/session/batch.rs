@@ -14,7 +14,8 @@ use super::job::{Job, JobError, JobFile};
 use super::stages::Session;
 use crate::fsio::{Overwrite, WriteError};
 use crate::model_file::SaveError;
-use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c};
+use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c_with};
+use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 
@@ -32,6 +33,8 @@ pub mod names {
     pub const RESIDUALS: &str = "residuals.csv";
     /// The printable calibration report.
     pub const HTML: &str = "report.html";
+    /// The folder of the lookup-table export.
+    pub const LUT_DIR: &str = "lut";
 }
 
 /// Why a job failed.
@@ -55,6 +58,9 @@ pub enum RunError {
     /// The C source could not be written.
     #[error(transparent)]
     Export(#[from] ExportError),
+    /// The lookup table could not be made or written.
+    #[error("lookup table ([settings.firmware.lut]): {0}")]
+    Lut(#[from] LutError),
     /// The calibration report could not be written.
     #[error(transparent)]
     Html(#[from] HtmlWriteError),
@@ -125,11 +131,22 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     if job.file.outputs.c_source {
         paths.extend([dir.join(HEADER_NAME), dir.join(SOURCE_NAME)]);
     }
+    let lut_dir = dir.join(names::LUT_DIR);
+    if job.file.outputs.lut {
+        paths.extend([HEADER_NAME, SOURCE_NAME, CSV_NAME].map(|n| lut_dir.join(n)));
+    }
     if job.file.outputs.html {
         paths.push(dir.join(names::HTML));
     }
     check_outputs(&paths, overwrite)?;
     let (session, outcome) = compute_job(&job.file, &mut |_| {}, &CancelToken::new())?;
+    // A table that cannot be made fails the job before anything is written.
+    let firmware = &job.file.settings.firmware;
+    let table = if job.file.outputs.lut {
+        Some(lut(&outcome.model, firmware.lut)?)
+    } else {
+        None
+    };
     std::fs::create_dir_all(dir).map_err(|source| RunError::CreateDir {
         dir: dir.clone(),
         source,
@@ -166,7 +183,16 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
         written.push(p);
     }
     if job.file.outputs.c_source {
-        written.extend(write_c(&outcome.model, dir, overwrite)?);
+        written.extend(write_c_with(
+            &outcome.model,
+            dir,
+            firmware.precision,
+            overwrite,
+        )?);
+    }
+    if let Some(table) = &table {
+        written
+            .extend(write_lut(&outcome.model, table, &lut_dir, overwrite).map_err(LutError::from)?);
     }
     if job.file.outputs.html
         && let Some(sets) = session.sets()

@@ -49,8 +49,13 @@ pub const MAX_BYTES: u64 = 1 << 20;
 pub struct Outputs {
     /// The output folder (relative to the job file), created if missing.
     pub dir: PathBuf,
-    /// Write the C99 source (`fogcal_model.h`, `fogcal_model.c`).
+    /// Write the C99 source (`fogcal_model.h`, `fogcal_model.c`) in the precision of
+    /// `[settings.firmware]`.
     pub c_source: bool,
+    /// Write the lookup table of `[settings.firmware.lut]` into the folder `lut`
+    /// (`fogcal_model.h`, `fogcal_model.c`, `fogcal_lut.csv`); a table that cannot meet
+    /// its bound within its node limit fails the job.
+    pub lut: bool,
     /// Write the printable calibration report (`report.html`).
     pub html: bool,
 }
@@ -60,6 +65,7 @@ impl Default for Outputs {
         Self {
             dir: PathBuf::from("out"),
             c_source: true,
+            lut: false,
             html: true,
         }
     }

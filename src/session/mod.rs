@@ -21,7 +21,7 @@ mod stages;
 pub use inputs::{FileKind, ImportedRun, RunContent, RunInputs, RunKind, import_run, input_role};
 pub use job::{Job, JobFile};
 pub use results::{ModelJob, NominalInUse, RunPoints, SplitSets, StageResult, detect};
-pub use settings::{ModelSettings, NominalSettings, Settings, SplitSettings};
+pub use settings::{FirmwareSettings, ModelSettings, NominalSettings, Settings, SplitSettings};
 pub use stages::{Session, Stage};
 
 #[cfg(test)]

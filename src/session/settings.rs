@@ -1,7 +1,8 @@
 //! The settings of a calibration job, one type per stage, each with its defaults in
 //! one place: plateau detection ([`PlateauOptions`]), the nominal calibration
 //! ([`NominalSettings`]), the split ([`SplitSettings`]) and the model
-//! ([`ModelSettings`]). The CLI's flags map onto these fields, the workbench edits
+//! ([`ModelSettings`]), and how the model is written for firmware
+//! ([`FirmwareSettings`]). The CLI's flags map onto these fields, the workbench edits
 //! them, and the job file stores them.
 
 use serde::{Deserialize, Serialize};
@@ -9,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::calib::{Nominal, NominalError, SplitStrategy};
 use crate::points::PlateauOptions;
 
+pub use crate::model_file::FirmwareSettings;
 pub use crate::report::ModelSettings;
 
 /// Where K0 and u0 come from.
@@ -71,4 +73,6 @@ pub struct Settings {
     pub split: SplitSettings,
     /// The model stage.
     pub model: ModelSettings,
+    /// How the model is written for firmware (no stage depends on it).
+    pub firmware: FirmwareSettings,
 }

@@ -9,7 +9,9 @@ use std::process::Command;
 
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::export_c::{Precision, SOURCE_NAME, c_source_with, write_c_with};
-use fogcal::model_file::export_lut::{CSV_NAME, LutParams, lut, write_lut};
+use fogcal::model_file::export_lut::{
+    CSV_NAME, Lut, LutError, LutParams, LutTrend, lut, write_lut,
+};
 use fogcal::model_file::{CalibrationModel, F32Model, InputMode, Target};
 
 fn c_compiler() -> Option<&'static str> {
@@ -152,15 +154,74 @@ fn the_lookup_table_stays_within_its_bound_in_c_and_clamps_outside_the_range() {
     let model = model_support::trained(Target::Error, InputMode::Scaled);
     let e = 0.005;
     let table = lut(&model, LutParams::new(e)).unwrap();
+    assert!(table.trend.is_none());
+    check_in_c(cc, &model, &table, e);
+}
+
+#[test]
+fn with_the_trend_in_the_code_the_table_is_smaller_and_the_c_code_adds_them() {
+    let model = model_support::trained_with(Target::Error, InputMode::Scaled, Some(3));
+    let e = 0.002;
+    let wide = |trend| LutParams {
+        max_error_dps: e,
+        max_nodes: 1 << 20,
+        trend,
+    };
+    let whole = lut(&model, wide(LutTrend::Table)).unwrap();
+    let split = lut(&model, wide(LutTrend::Code)).unwrap();
+    let nodes = |l: &Lut| l.cols * l.rows;
+    // The trend carries the curvature of Δω̂; what it leaves needs fewer nodes.
+    assert!(
+        nodes(&split) < nodes(&whole),
+        "trend in code {} nodes, in table {}",
+        nodes(&split),
+        nodes(&whole)
+    );
+    assert_eq!(split.trend.as_ref().map(|p| p.degree()), Some(3));
+    // A limit the table of Δω̂ cannot meet names the split table that fits.
+    let limited = LutParams {
+        max_nodes: nodes(&split),
+        ..wide(LutTrend::Table)
+    };
+    match lut(&model, limited) {
+        Err(
+            e @ LutError::TooManyNodes {
+                with_code: Some((c, r, _)),
+                ..
+            },
+        ) => {
+            assert!(c * r <= nodes(&split));
+            assert!(e.to_string().contains("--lut-trend code"), "{e}");
+        }
+        other => panic!("expected a refusal naming --lut-trend code, got {other:?}"),
+    }
+    // Without a trend there is nothing to put in the code.
+    let bare = model_support::trained(Target::Error, InputMode::Scaled);
+    assert!(matches!(
+        lut(&bare, wide(LutTrend::Code)),
+        Err(LutError::NoTrend)
+    ));
+    let Some(cc) = c_compiler() else { return };
+    check_in_c(cc, &model, &split, e);
+    let dir = tempfile::tempdir().unwrap();
+    write_lut(&model, &split, dir.path(), Overwrite::Refuse).unwrap();
+    let csv = std::fs::read_to_string(dir.path().join(CSV_NAME)).unwrap();
+    assert!(csv.starts_with("row,col,voltage_v,temperature_c,trend_dps,table_dps\n"));
+}
+
+/// Write `table` for `model`, compile it float-only and check it on a grid widened
+/// beyond the modelling range: within `e` of the model at the clamped inputs, equal
+/// to [`Lut::delta_omega`], the rate its sum with ω_c, and the range flag the model's.
+fn check_in_c(cc: &str, model: &CalibrationModel, table: &Lut, e: f64) {
     assert!(table.achieved_error_dps <= e);
     assert!(table.cols >= 2 && table.rows >= 2);
     let dir = tempfile::tempdir().unwrap();
-    write_lut(&model, &table, dir.path(), Overwrite::Refuse).unwrap();
+    write_lut(model, table, dir.path(), Overwrite::Refuse).unwrap();
     let csv = std::fs::read_to_string(dir.path().join(CSV_NAME)).unwrap();
     assert_eq!(csv.lines().count(), 1 + table.cols * table.rows);
     let header = std::fs::read_to_string(dir.path().join("fogcal_model.h")).unwrap();
     assert!(header.contains(&format!("#define FOGCAL_LUT_COLS {}", table.cols)));
-    let points = grid(&model);
+    let points = grid(model);
     let got = compile_and_run(cc, &points, dir.path());
     let [uv, tv] = &model.inputs().variables;
     for ((delta, rate, in_range), &(u, t)) in got.iter().zip(&points) {
@@ -177,7 +238,7 @@ fn the_lookup_table_stays_within_its_bound_in_c_and_clamps_outside_the_range() {
             (delta - want).abs() <= e + 1e-5,
             "Δω at {u}, {t}: table {delta}, model {want}"
         );
-        assert!((delta - f64::from(table.interpolate(u, t))).abs() <= 1e-5 * want.abs().max(1.0));
+        assert!((delta - f64::from(table.delta_omega(u, t))).abs() <= 1e-5 * want.abs().max(1.0));
         let omega_c = model.omega_c_dps(uf);
         assert!((rate - (omega_c + delta)).abs() <= 1e-4 * omega_c.abs().max(1.0));
     }
@@ -189,8 +250,8 @@ fn a_bound_that_needs_more_nodes_than_allowed_writes_nothing() {
     let err = lut(
         &model,
         LutParams {
-            max_error_dps: 1e-7,
             max_nodes: 64,
+            ..LutParams::new(1e-7)
         },
     )
     .unwrap_err();

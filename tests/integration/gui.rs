@@ -411,6 +411,52 @@ fn an_exported_model_loads_and_predicts_what_the_workbench_shows() {
 }
 
 #[test]
+fn the_export_step_writes_float_c_and_a_lookup_table_and_saves_their_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "folder")
+        .set_text_value_accesskit(&dir.path().display().to_string());
+    h.run();
+    h.get_by_label("C precision").click();
+    h.run();
+    h.get_by_label("float (single-precision FPU)").click();
+    h.run();
+    for button in [
+        "C source for firmware",
+        "Lookup table for firmware",
+        "Save session",
+    ] {
+        h.get_by_label_contains(button).click();
+        h.run();
+    }
+    assert!(h.state().errors().is_empty(), "{:?}", h.state().errors());
+    let c = std::fs::read_to_string(dir.path().join("fogcal_c/fogcal_model.c")).unwrap();
+    assert!(
+        c.contains("expf(") && !c.contains("double"),
+        "a float-only source"
+    );
+    let header = std::fs::read_to_string(dir.path().join("fogcal_lut/fogcal_model.h")).unwrap();
+    let cols = |key: &str| -> usize {
+        let line = header.lines().find(|l| l.starts_with(key)).unwrap();
+        line[key.len()..].trim().parse().unwrap()
+    };
+    let csv = std::fs::read_to_string(dir.path().join("fogcal_lut/fogcal_lut.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + cols("#define FOGCAL_LUT_COLS") * cols("#define FOGCAL_LUT_ROWS")
+    );
+    // The saved session (a job file) carries the firmware settings.
+    let job = std::fs::read_to_string(dir.path().join("fogcal_job.toml")).unwrap();
+    let job: toml::Value = toml::from_str(&job).unwrap();
+    let firmware = &job["settings"]["firmware"];
+    assert_eq!(firmware["precision"].as_str(), Some("f32"));
+    assert_eq!(firmware["lut"]["max_error_dps"].as_float(), Some(0.005));
+}
+
+#[test]
 fn an_error_notice_does_not_move_the_controls_of_the_side_panel() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = workbench();

@@ -260,3 +260,46 @@ fn the_workbench_trains_the_same_model_from_a_job_as_run_and_fit() {
         .unwrap();
     assert_eq!(numbers(&path), numbers(&dir.path().join("out/model.json")));
 }
+
+#[test]
+fn a_job_writes_the_firmware_exports_its_settings_ask_for_and_nothing_when_the_table_cannot_be_made()
+ {
+    let dir = tempfile::tempdir().unwrap();
+    let job = job_new(dir.path(), "fw.toml", "out");
+    let mut file: toml::Table = toml::from_str(&fs::read_to_string(&job).unwrap()).unwrap();
+    file["outputs"]["lut"] = toml::Value::Boolean(true);
+    let firmware: toml::Table = toml::from_str(
+        "precision = \"f32\"\n[lut]\nmax_error_dps = 0.01\nmax_nodes = 16384\ntrend = \"code\"\n",
+    )
+    .unwrap();
+    file["settings"]["firmware"] = toml::Value::Table(firmware);
+    fs::write(&job, toml::to_string(&file).unwrap()).unwrap();
+    cargo_bin_cmd!("fogcal")
+        .arg("run")
+        .arg(&job)
+        .assert()
+        .success();
+    let out = dir.path().join("out");
+    let c = fs::read_to_string(out.join("fogcal_model.c")).unwrap();
+    assert!(
+        c.contains("expf(") && !c.contains("double"),
+        "the float C source"
+    );
+    let table = fs::read_to_string(out.join("lut/fogcal_model.c")).unwrap();
+    assert!(table.contains("fogcal_trend(") && table.contains("fogcal_lut["));
+    assert!(out.join("lut/fogcal_lut.csv").exists());
+    // A bound no table of four nodes meets fails the job before it writes anything.
+    let strict = dir.path().join("strict.toml");
+    file["outputs"]["dir"] = toml::Value::String("strict_out".into());
+    file["settings"]["firmware"]["lut"]["max_nodes"] = toml::Value::Integer(4);
+    file["settings"]["firmware"]["lut"]["max_error_dps"] = toml::Value::Float(1e-6);
+    fs::write(&strict, toml::to_string(&file).unwrap()).unwrap();
+    cargo_bin_cmd!("fogcal")
+        .arg("run")
+        .arg(&strict)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("[settings.firmware.lut]"))
+        .stderr(predicate::str::contains("needs more than 4 nodes"));
+    assert!(!dir.path().join("strict_out/model.json").exists());
+}

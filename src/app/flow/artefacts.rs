@@ -7,9 +7,11 @@ use std::path::Path;
 use crate::app::results::train::Trained;
 use crate::app::session::RunKind;
 use crate::app::session::spec::LogKind;
+use crate::app::state::Step;
 use crate::app::workbench::WorkbenchApp;
 use crate::fsio::Overwrite;
-use crate::model_file::export_c::write_c;
+use crate::model_file::export_c::{Precision, write_c_with};
+use crate::model_file::export_lut::{lut, write_lut};
 use crate::model_file::{CalibrationModel, InputFile};
 use crate::points::SetRole;
 use crate::session::artefacts::{write_report_html, write_report_json, write_residuals};
@@ -91,9 +93,54 @@ impl WorkbenchApp {
         Ok(self.calibration_model()?.save(path, overwrite)?)
     }
 
-    /// Write `fogcal_model.h` and `fogcal_model.c` into `dir`.
-    pub(crate) fn write_c_source(&self, dir: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
-        write_c(&self.calibration_model()?, dir, overwrite)?;
+    /// Write `fogcal_model.h` and `fogcal_model.c` into `dir`, in the precision of the
+    /// firmware settings; for `float`, say how far it is from `double`.
+    pub(crate) fn write_c_source(
+        &mut self,
+        dir: &Path,
+        overwrite: Overwrite,
+    ) -> anyhow::Result<()> {
+        let model = self.calibration_model()?;
+        let precision = self.session.settings().firmware.precision;
+        write_c_with(&model, dir, precision, overwrite)?;
+        if precision == Precision::F32 {
+            let health = model.health_or_measure();
+            self.notices.info(
+                Step::Export,
+                format!(
+                    "float C source: largest deviation from double over the modelling range {:.3e} deg/s",
+                    health.f32_max_deviation_dps
+                ),
+            );
+            if let Some(w) = health.warning() {
+                self.notices.warning(Step::Export, w);
+            }
+        }
+        Ok(())
+    }
+
+    /// Write the lookup table of the firmware settings into `dir`
+    /// (`fogcal_model.h`, `fogcal_model.c`, `fogcal_lut.csv`); nothing when the bound
+    /// cannot be met within the node limit.
+    pub(crate) fn write_lut(&mut self, dir: &Path, overwrite: Overwrite) -> anyhow::Result<()> {
+        let model = self.calibration_model()?;
+        let table = lut(&model, self.session.settings().firmware.lut)?;
+        write_lut(&model, &table, dir, overwrite)?;
+        self.notices.info(
+            Step::Export,
+            format!(
+                "lookup table {} × {} = {} nodes{}, largest interpolation error {:.3e} deg/s",
+                table.cols,
+                table.rows,
+                table.cols * table.rows,
+                if table.trend.is_some() {
+                    " (the trend in the code)"
+                } else {
+                    ""
+                },
+                table.achieved_error_dps
+            ),
+        );
         Ok(())
     }
 

@@ -14,8 +14,12 @@ use crate::fsio::Overwrite;
 pub enum Artifact {
     /// The model file (JSON) of the current model.
     Model,
-    /// The model as C99 source (header and source in a folder).
+    /// The model as C99 source (header and source in a folder), in the precision of
+    /// the firmware settings.
     CSource,
+    /// The model as a bilinear lookup table in C99 float (header, source and CSV in a
+    /// folder), by the firmware settings.
+    Lut,
     /// Every point with its nominal rate, estimate and residual (CSV).
     Residuals,
     /// The before/after figures and the comparison (JSON).
@@ -39,6 +43,17 @@ impl Artifact {
                     c.join(crate::model_file::export_c::HEADER_NAME),
                     c.join(crate::model_file::export_c::SOURCE_NAME),
                 ]
+            }
+            Self::Lut => {
+                use crate::model_file::{export_c, export_lut};
+                let c = dir.join(format!("{base}_lut"));
+                [
+                    export_c::HEADER_NAME,
+                    export_c::SOURCE_NAME,
+                    export_lut::CSV_NAME,
+                ]
+                .map(|n| c.join(n))
+                .to_vec()
             }
             Self::Residuals => vec![dir.join(format!("{base}_residuals.csv"))],
             Self::Report => vec![dir.join(format!("{base}_report.json"))],
@@ -99,6 +114,7 @@ impl WorkbenchApp {
         let result = match &artifact {
             Artifact::Model => self.write_model(&paths[0], overwrite),
             Artifact::CSource => self.write_c_source(&dir.join(format!("{base}_c")), overwrite),
+            Artifact::Lut => self.write_lut(&dir.join(format!("{base}_lut")), overwrite),
             Artifact::Residuals => self.write_residuals(&paths[0], overwrite),
             Artifact::Report => self.write_report(&paths[0], overwrite),
             Artifact::Html => self.write_html(&paths[0], overwrite),

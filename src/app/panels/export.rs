@@ -12,6 +12,8 @@ use crate::app::state::RecentKind;
 use crate::app::theme::Palette;
 use crate::app::widgets::path::{elided, path_label};
 use crate::app::workbench::{EXPORT, SAVE_SESSION, WorkbenchApp};
+use crate::model_file::export_c::Precision;
+use crate::model_file::export_lut::LutTrend;
 
 /// Width of the overwrite dialog, points.
 const CONFIRM_WIDTH: f32 = 560.0;
@@ -55,7 +57,12 @@ impl WorkbenchApp {
             (
                 Artifact::CSource,
                 "C source for firmware".to_owned(),
-                "fogcal_model.h and fogcal_model.c (C99, double, no allocation, libm only): ω_est from (u, T), bit for bit as fogcal computes it",
+                "fogcal_model.h and fogcal_model.c (C99, no allocation, libm only) in <name>_c: ω_est from (u, T); in double bit for bit as fogcal computes it, in float for a single-precision FPU (the precision below)",
+            ),
+            (
+                Artifact::Lut,
+                "Lookup table for firmware".to_owned(),
+                "fogcal_model.h, fogcal_model.c (C99 float, the same functions) and fogcal_lut.csv in <name>_lut: a bilinear table of Δω̂ over (u, T) within the error below, row-major for CMSIS-DSP's arm_bilinear_interp_f32; nothing is written when it needs more nodes than allowed",
             ),
             (
                 Artifact::Report,
@@ -88,6 +95,7 @@ impl WorkbenchApp {
                     .color(Palette::of(ui.ctx()).weak),
             );
         }
+        self.firmware_ui(ui);
         ui.separator();
         ui.label(RichText::new("Calibration record").strong());
         let record = self.record.get_or_insert_with(Default::default);
@@ -162,6 +170,63 @@ impl WorkbenchApp {
         });
         ui.separator();
         self.plot_export_ui(ui);
+    }
+
+    /// The firmware settings: the C source's precision and the lookup table's bound,
+    /// node limit and where the trend goes (the job file's `[settings.firmware]`).
+    fn firmware_ui(&mut self, ui: &mut Ui) {
+        let current = self.session.settings().firmware;
+        let mut f = current;
+        ui.horizontal(|ui| {
+            let label = |p: Precision| match p {
+                Precision::F64 => "double (bit for bit)",
+                Precision::F32 => "float (single-precision FPU)",
+            };
+            egui::ComboBox::from_label("C precision")
+                .selected_text(label(f.precision))
+                .show_ui(ui, |ui| {
+                    for p in [Precision::F64, Precision::F32] {
+                        ui.selectable_value(&mut f.precision, p, label(p));
+                    }
+                })
+                .response
+                .on_hover_text("float: for processors whose FPU has single precision only (Cortex-M4F); the Model step's health line gives the float deviation");
+        });
+        ui.horizontal(|ui| {
+            let l = ui.label("table error");
+            ui.add(
+                egui::DragValue::new(&mut f.lut.max_error_dps)
+                    .range(1e-6..=10.0)
+                    .speed(1e-4)
+                    .max_decimals(6)
+                    .suffix(" deg/s"),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(
+                "Largest interpolation error of the lookup table over the modelling range, deg/s",
+            );
+            let l = ui.label("most nodes");
+            ui.add(egui::DragValue::new(&mut f.lut.max_nodes).range(4..=1 << 22))
+                .labelled_by(l.id)
+                .on_hover_text("Most table nodes (columns × rows), 4 bytes each");
+        });
+        let mut in_code = f.lut.trend == LutTrend::Code;
+        let has_trend = self
+            .model
+            .trained
+            .as_ref()
+            .is_some_and(|t| t.network().trend().is_some());
+        if ui
+            .add_enabled(has_trend || in_code, egui::Checkbox::new(&mut in_code, "trend in the code"))
+            .on_hover_text("Evaluate the model's polynomial trend in float in fogcal_model.c and tabulate only the rest: far fewer nodes where the output saturates")
+            .on_disabled_hover_text("The model has no polynomial trend")
+            .changed()
+        {
+            f.lut.trend = if in_code { LutTrend::Code } else { LutTrend::Table };
+        }
+        if f != current {
+            self.push(Command::SetFirmware(f));
+        }
     }
 
     /// The plot images: their size, and one button per figure that has data.
