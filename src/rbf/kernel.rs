@@ -166,16 +166,14 @@ pub const TILE: usize = 8;
 /// The storage is one contiguous stream, so a short block is read at full speed:
 /// `tiles` holds, for each full [`TILE`] of columns in turn, the `N` rows' entries of
 /// that tile one row after the other (`tiles[c·N + k]` is row `k`'s tile `c`), and
-/// `tail` the rows' last `y.len() mod TILE` entries, row by row. The entries are
-/// `f64`, or `f32` for half the bytes; either way each is widened to `f64` exactly and
-/// the arithmetic is in `f64`, so the results are those of the widened rows.
+/// `tail` the rows' last `y.len() mod TILE` entries, row by row.
 ///
 /// It has no CPU copies of its own: it is inlined into those of the product that
 /// calls it (`Packed::product`, in the `product` module).
 #[inline(always)]
-pub fn dots_and_axpy<T: Copy + Into<f64>, const N: usize>(
-    tiles: &[[T; TILE]],
-    tail: &[T],
+pub fn dots_and_axpy<const N: usize>(
+    tiles: &[[f64; TILE]],
+    tail: &[f64],
     x: &[f64],
     s: [f64; N],
     y: &mut [f64],
@@ -189,7 +187,7 @@ pub fn dots_and_axpy<T: Copy + Into<f64>, const N: usize>(
     for ((tile, xv), yv) in tiles.chunks_exact(N).zip(xc).zip(yc.iter_mut()) {
         let mut t = [0.0f64; TILE];
         for k in 0..N {
-            let r = tile[k].map(Into::into);
+            let r = tile[k];
             for l in 0..TILE {
                 acc[k][l] += r[l] * xv[l];
                 t[l] += r[l] * s[k];
@@ -203,7 +201,7 @@ pub fn dots_and_axpy<T: Copy + Into<f64>, const N: usize>(
     for (i, (&xl, yl)) in xr.iter().zip(yr.iter_mut()).enumerate() {
         let mut t = 0.0;
         for k in 0..N {
-            let r: f64 = tail[k * rem + i].into();
+            let r = tail[k * rem + i];
             out[k] += r * xl;
             t += r * s[k];
         }
@@ -348,26 +346,6 @@ mod tests {
             let d = dots_and_axpy(&tiles, &tail, &x, s, &mut y);
             assert_eq!(d.map(f64::to_bits), each_dot, "dots_and_axpy, n {n}");
             assert_update(&y, &rows, s, &format!("axpy, n {n}"));
-            // Single-precision storage gives the results of the widened rows.
-            let narrow: Vec<Vec<f32>> = rows
-                .iter()
-                .map(|row| row.iter().map(|&v| v as f32).collect())
-                .collect();
-            let widened: Vec<Vec<f64>> = narrow
-                .iter()
-                .map(|row| row.iter().map(|&v| f64::from(v)).collect())
-                .collect();
-            let (tiles32, tail32) = tiled(std::array::from_fn::<&[f32], 8, _>(|k| &narrow[k]));
-            let mut y32: Vec<f64> = (0..n).map(|i| i as f64).collect();
-            let d32 = dots_and_axpy(&tiles32, &tail32, &x, s, &mut y32);
-            for k in 0..8 {
-                assert_eq!(
-                    d32[k].to_bits(),
-                    dot(&widened[k], &x).to_bits(),
-                    "f32, n {n}"
-                );
-            }
-            assert_update(&y32, &widened, s, &format!("f32 axpy, n {n}"));
             // A block of one row, as the triangle's last rows are.
             let (tiles, tail) = tiled([r[2]]);
             let mut y1 = vec![0.5; n];

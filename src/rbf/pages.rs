@@ -10,7 +10,10 @@
 //! for smaller arrays, or when a map cannot be made, they are ordinary vectors.
 //!
 //! What is stored, and the arithmetic on it, is the same either way; only the speed
-//! differs.
+//! differs. The maps pay: with none (every array an ordinary vector), the benchmark
+//! fits took 1.97–2.06 s instead of 1.86–1.88 s at 3,000 points and 80–82 ms instead
+//! of 67–74 ms at 1,000 (criterion, two rounds in alternation, 2026-12-17, with
+//! `transparent_hugepage` set to `madvise`).
 
 use std::ops::{Deref, DerefMut};
 

@@ -1,6 +1,5 @@
 //! Where the packed triangle's entries go: the strip order of the inputs, the blocks
-//! of rows, the runs of kept tiles of columns, their split by precision, and the tiled
-//! layout within a run (see the [`product`](super) module docs).
+//! of rows, the runs of kept tiles of columns, and the tiled layout within a run (see the [`product`](super) module docs).
 
 use super::ROWS;
 use crate::rbf::kernel::TILE;
@@ -15,38 +14,19 @@ pub(super) const STRIPS_PER_REACH: f64 = 6.0;
 
 /// Append the entries of `rows` at columns `cols` tiled for
 /// [`dots_and_axpy`](crate::rbf::kernel::dots_and_axpy) (each full tile of columns, row
-/// after row, then the rows' last columns, row after row), converted by `convert`;
-/// returns where they start.
-pub(super) fn pack_tiled<T: bytemuck::Pod>(
-    out: &mut PagedVec<T>,
-    cols: &[usize],
-    rows: &[&[f64]],
-    convert: impl Fn(f64) -> T,
-) -> usize {
+/// after row, then the rows' last columns, row after row); returns where they start.
+pub(super) fn pack_tiled(out: &mut PagedVec<f64>, cols: &[usize], rows: &[&[f64]]) -> usize {
     let offset = out.len();
     let (tiles, tail) = cols.as_chunks::<TILE>();
     for tile in tiles {
         for r in rows {
-            out.extend(tile.iter().map(|&c| convert(r[c])));
+            out.extend(tile.iter().map(|&c| r[c]));
         }
     }
     for r in rows {
-        out.extend(tail.iter().map(|&c| convert(r[c])));
+        out.extend(tail.iter().map(|&c| r[c]));
     }
     offset
-}
-
-/// A run's tiles split by precision, `(start, len, single)` in order: each stretch of
-/// tiles that may all be single precision (`small`), and each stretch between them.
-pub(super) fn precision_runs(small: &[bool]) -> Vec<(usize, usize, bool)> {
-    let mut start = 0;
-    small
-        .chunk_by(|a, b| a == b)
-        .map(|stretch| {
-            start += stretch.len();
-            (start - stretch.len(), stretch.len(), stretch[0])
-        })
-        .collect()
 }
 
 /// The blocks of a `q`-row triangle, `(first row, rows)`: [`ROWS`] rows each, then
@@ -108,17 +88,6 @@ mod tests {
         spec.iter()
             .flat_map(|&(s, n)| std::iter::repeat_n(s, n))
             .collect()
-    }
-
-    #[test]
-    fn a_run_splits_into_its_stretches_of_single_and_double_precision_tiles() {
-        let small = pattern(&[(true, 3), (false, 2), (true, 1), (false, 4)]);
-        assert_eq!(
-            precision_runs(&small),
-            vec![(0, 3, true), (3, 2, false), (5, 1, true), (6, 4, false)]
-        );
-        assert_eq!(precision_runs(&[false; 5]), vec![(0, 5, false)]);
-        assert_eq!(precision_runs(&[]), vec![]);
     }
 
     #[test]

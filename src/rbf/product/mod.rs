@@ -8,12 +8,12 @@
 //! whatever they are, the skipped part of any product `g_jᵀq` with a unit `q` is at
 //! most `τ·Σ|q_i| ≤ τ·√Q = ε/2` ([`SKIPPED_ERROR`], by Cauchy–Schwarz), a quarter of
 //! the rounding error the selection already allows a product of a kernel row
-//! (`2ε·‖g_j‖`, `‖g_j‖ ≥ 1`). When the triangle is large ([`NARROW_FROM_ENTRIES`]),
-//! the kept entries of at most `2²⁴·τ` are stored in single precision
-//! ([`SINGLE_RANGE`]): rounding one to `f32` moves it by at most `τ` too, and it halves
-//! their bytes. Each entry of the triangle is stored once and serves both of its
-//! mirror images, so this is the product with one symmetric matrix within `τ` of `A`
-//! entrywise, and the bound above holds as it is.
+//! (`2ε·‖g_j‖`, `‖g_j‖ ≥ 1`). Each entry of the triangle is stored once and serves
+//! both of its mirror images, so this is the product with one symmetric matrix within
+//! `τ` of `A` entrywise, and the bound above holds as it is. Skipping pays: with every
+//! entry kept (τ = 0), the 3,000-point benchmark fit took 2.62–2.77 s instead of
+//! 1.86–1.88 s, the 1,000-point one 106–108 ms instead of 67–74 ms (criterion, two
+//! rounds in alternation, 2026-12-17).
 //!
 //! For the kept entries to be contiguous the inputs are ordered in strips: by strip
 //! of the first coordinate (width a sixth of the distance beyond which entries are
@@ -24,28 +24,25 @@
 //! Within a run they are tiled ([`dots_and_axpy`]): the eight columns of a tile in the
 //! first row, the same eight in the second, and so on, so a run is one contiguous
 //! stream rather than eight short ones, and a product streams one compact array at
-//! the memory's full speed. A run's stretches of tiles whose every entry may be single
-//! precision (its two ends, mostly) are runs of their own in the single-precision
-//! array. Whole tiles cost some entries that columns would not keep, but a block of
+//! the memory's full speed. Whole tiles cost some entries that columns would not keep, but a block of
 //! [`ROWS`] rows then has no run with a remainder of columns, which the product would
 //! take one column at a time. In criterion rounds in alternation with the column
 //! layout, the 135-point fit was faster in 6 of 6 rounds, the 1,000-point fit in 9 of
 //! 10 (median 32.7 → 30.3 ms) and the 3,000-point fit in 10 of 15 (median 897 →
-//! 875 ms). At wide spreads nothing is skipped or narrowed and this is the plain
+//! 875 ms). At wide spreads nothing is skipped and this is the plain
 //! lower-triangle product in another order.
 //!
-//! The bytes matter more than their count suggests: the product shares the cache
-//! with the basis vectors that each step reads twice, and at 3,000 points neither
-//! fits next to the other. Narrowing the small entries takes the triangle of the
-//! 3,000-point benchmark from 14.5 to 12.3 MB (kept by columns rather than whole
-//! tiles, it was 13.6 and 11.5 MB).
+//! Storing the small kept entries in single precision (half their bytes) was tried
+//! and removed: at 3,000 points it saved 3–4 % (1.93–1.95 s against 1.86–1.88 s,
+//! within the spread of the rounds), and nothing below 1,448 points, where it did not
+//! switch on.
 //!
 //! The order of every operation is fixed by the inputs alone, so products, and so
 //! fits, are bitwise reproducible.
 
 use super::kernel::{TILE, dots_and_axpy, per_cpu};
 use super::pages::PagedVec;
-use layout::{block_rows, kept_runs, pack_tiled, precision_runs, strip_order};
+use layout::{block_rows, kept_runs, pack_tiled, strip_order};
 use multiversion::multiversion;
 
 mod layout;
@@ -62,28 +59,13 @@ pub fn threshold(q: usize) -> f64 {
     SKIPPED_ERROR / (q.max(1) as f64).sqrt()
 }
 
-/// Entries of at most `τ` times this, `2²⁴`, are stored in single precision: rounding
-/// one to `f32` (relative error at most `2⁻²⁴`) moves it by at most `τ`, no more than
-/// skipping an entry below `τ` does.
-pub const SINGLE_RANGE: f64 = 16_777_216.0;
-
-/// Entries are narrowed only when the lower triangle has more than this many (8 MiB
-/// of `f64`, from 1,448 training points on). A smaller triangle shares the cache with
-/// the basis without crowding it out; the product is then not limited by its bytes,
-/// and the extra runs cost more than the narrowing saves. At spread 0.1, narrowed fits
-/// of 135 and 1,000 points took about 12 % and 3–13 % longer; of 3,000 points, 2–27 %
-/// less (the benchmarks, measured in alternation with the unnarrowed build).
-pub const NARROW_FROM_ENTRIES: usize = 1 << 20;
-
 /// A run of kept columns of one block: `len` columns from `col` (in the packed
-/// order), the block's rows stored tiled from `offset` in [`Packed`]'s `values`, or
-/// in its `singles` when `single`.
+/// order), the block's rows stored tiled from `offset` in [`Packed`]'s `values`.
 #[derive(Clone, Copy, Debug)]
 struct Run {
     col: usize,
     len: usize,
     offset: usize,
-    single: bool,
 }
 
 /// A block of rows `start..start + rows` and its runs `runs[first..last]`; its own
@@ -104,10 +86,8 @@ pub struct Packed {
     order: Vec<usize>,
     blocks: Vec<Block>,
     runs: Vec<Run>,
-    /// The double-precision runs and the diagonal squares.
+    /// The runs and the diagonal squares.
     values: PagedVec<f64>,
-    /// The single-precision runs.
-    singles: PagedVec<f32>,
     /// `q` and `z` in the packed order.
     v: Vec<f64>,
     z: Vec<f64>,
@@ -118,20 +98,8 @@ impl Packed {
     /// shared bias `b`.
     pub fn new(a: &[f64], x: &[[f64; 2]], b: f64) -> Self {
         let q = x.len();
-        Self::with_narrowing(a, x, b, q * (q + 1) / 2 > NARROW_FROM_ENTRIES)
-    }
-
-    /// [`Packed::new`], with the small entries stored in single precision or not.
-    fn with_narrowing(a: &[f64], x: &[[f64; 2]], b: f64, narrow: bool) -> Self {
-        let q = x.len();
         debug_assert_eq!(a.len(), q * q);
         let threshold = threshold(q);
-        // Not narrowed: no entry is below a negative level.
-        let single_level = if narrow {
-            threshold * SINGLE_RANGE
-        } else {
-            -1.0
-        };
         let order = strip_order(x, b, threshold);
         let mut blocks = Vec::new();
         let mut runs = Vec::new();
@@ -141,10 +109,8 @@ impl Packed {
             .map(|(start, rows)| rows * (start + rows))
             .sum();
         let mut values = PagedVec::with_capacity(full);
-        let mut singles = PagedVec::with_capacity(if narrow { full } else { 0 });
         // Per tile of columns.
         let mut needed = Vec::with_capacity(q.div_ceil(TILE));
-        let mut small = Vec::with_capacity(q.div_ceil(TILE));
         for (start, rows) in block_rows(q) {
             // The block's rows of `A`, by training index.
             let row: Vec<&[f64]> = order[start..start + rows]
@@ -152,10 +118,8 @@ impl Packed {
                 .map(|&i| &a[i * q..(i + 1) * q])
                 .collect();
             // Per tile of columns left of the block (the last one cut short at the
-            // block), its largest entry says both whether any of its entries is kept
-            // and whether all of them may be single precision (entries are at least 0).
+            // block), its largest entry says whether any of its entries is kept.
             needed.clear();
-            small.clear();
             for c0 in (0..start).step_by(TILE) {
                 let cols = &order[c0..(c0 + TILE).min(start)];
                 let largest = cols
@@ -163,26 +127,17 @@ impl Packed {
                     .flat_map(|&c| row.iter().map(move |r| r[c]))
                     .fold(0.0, f64::max);
                 needed.push(largest >= threshold);
-                small.push(largest <= single_level);
             }
             let first = runs.len();
             for (tile, tiles) in kept_runs(&needed) {
-                for (from, len, single) in precision_runs(&small[tile..tile + tiles]) {
-                    let col = (tile + from) * TILE;
-                    let end = ((tile + from + len) * TILE).min(start);
-                    let cols = &order[col..end];
-                    let offset = if single {
-                        pack_tiled(&mut singles, cols, &row, |a| a as f32)
-                    } else {
-                        pack_tiled(&mut values, cols, &row, |a| a)
-                    };
-                    runs.push(Run {
-                        col,
-                        len: end - col,
-                        offset,
-                        single,
-                    });
-                }
+                let col = tile * TILE;
+                let end = ((tile + tiles) * TILE).min(start);
+                let offset = pack_tiled(&mut values, &order[col..end], &row);
+                runs.push(Run {
+                    col,
+                    len: end - col,
+                    offset,
+                });
             }
             let diagonal = values.len();
             for r in &row {
@@ -201,17 +156,16 @@ impl Packed {
             blocks,
             runs,
             values,
-            singles,
             v: vec![0.0; q],
             z: vec![0.0; q],
         }
     }
 
-    /// Entries stored left of the diagonal blocks (both precisions).
+    /// Entries stored left of the diagonal blocks.
     #[cfg(test)]
     fn stored_left(&self) -> usize {
         let diagonal: usize = self.blocks.iter().map(|b| b.rows * b.rows).sum();
-        self.values.len() + self.singles.len() - diagonal
+        self.values.len() - diagonal
     }
 
     /// Fraction of the lower triangle left of the diagonal blocks that is stored.
@@ -224,16 +178,6 @@ impl Packed {
         self.stored_left() as f64 / left as f64
     }
 
-    /// Fraction of the stored entries left of the diagonal blocks that are single
-    /// precision.
-    #[cfg(test)]
-    pub fn single_fraction(&self) -> f64 {
-        match self.stored_left() {
-            0 => 0.0,
-            stored => self.singles.len() as f64 / stored as f64,
-        }
-    }
-
     /// `z = Ã·v` by training index, `Ã` the kept part of `A` (see the module docs).
     pub fn product(&mut self, v: &[f64], z: &mut [f64]) {
         let q = self.order.len();
@@ -241,68 +185,41 @@ impl Packed {
         for (p, &i) in self.v.iter_mut().zip(&self.order) {
             *p = v[i];
         }
-        let stored = Stored {
-            values: &self.values,
-            singles: &self.singles,
-        };
-        blocks_product(&self.blocks, &self.runs, stored, &self.v, &mut self.z);
+        blocks_product(&self.blocks, &self.runs, &self.values, &self.v, &mut self.z);
         for (&p, &i) in self.z.iter().zip(&self.order) {
             z[i] = p;
         }
     }
 }
 
-/// The stored entries, for the per-CPU product.
-#[derive(Clone, Copy)]
-struct Stored<'a> {
-    values: &'a [f64],
-    singles: &'a [f32],
-}
-
 per_cpu! {
     /// The product over the blocks, in the packed order: `z = Ã·v`, for
     /// [`Packed::product`]; compiled for each CPU as a whole, so that a run costs no
     /// dispatch of its own.
-    fn blocks_product(blocks: &[Block], runs: &[Run], stored: Stored<'_>, v: &[f64], z: &mut [f64]) {
-        blocks_product_body(blocks, runs, stored, v, z)
+    fn blocks_product(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
+        blocks_product_body(blocks, runs, values, v, z)
     }
 }
 
 #[inline(always)]
-fn blocks_product_body(
-    blocks: &[Block],
-    runs: &[Run],
-    stored: Stored<'_>,
-    v: &[f64],
-    z: &mut [f64],
-) {
+fn blocks_product_body(blocks: &[Block], runs: &[Run], values: &[f64], v: &[f64], z: &mut [f64]) {
     for block in blocks {
         let (i0, n) = (block.start, block.rows);
         let mut acc = [0.0; ROWS];
         for run in &runs[block.first..block.last] {
             let cols = run.col..run.col + run.len;
-            let d = if run.single {
-                run_product(
-                    &stored.singles[run.offset..],
-                    n,
-                    &v[i0..i0 + n],
-                    &v[cols.clone()],
-                    &mut z[cols],
-                )
-            } else {
-                run_product(
-                    &stored.values[run.offset..],
-                    n,
-                    &v[i0..i0 + n],
-                    &v[cols.clone()],
-                    &mut z[cols],
-                )
-            };
+            let d = run_product(
+                &values[run.offset..],
+                n,
+                &v[i0..i0 + n],
+                &v[cols.clone()],
+                &mut z[cols],
+            );
             for (a, d) in acc.iter_mut().zip(d) {
                 *a += d;
             }
         }
-        let diag = &stored.values[block.diagonal..block.diagonal + n * n];
+        let diag = &values[block.diagonal..block.diagonal + n * n];
         for l in 0..n {
             let i = i0 + l;
             for c in 0..l {
@@ -320,13 +237,7 @@ fn blocks_product_body(
 /// `stored`: the rows' products with `x` (the first `n` of the result), and
 /// `y ← y + Σ_k s_k·r_k`.
 #[inline(always)]
-fn run_product<T: Copy + Into<f64>>(
-    stored: &[T],
-    n: usize,
-    s: &[f64],
-    x: &[f64],
-    y: &mut [f64],
-) -> [f64; ROWS] {
+fn run_product(stored: &[f64], n: usize, s: &[f64], x: &[f64], y: &mut [f64]) -> [f64; ROWS] {
     let len = x.len();
     let stored = &stored[..n * len];
     let (tiles, tail) = stored.split_at(n * (len / TILE * TILE));

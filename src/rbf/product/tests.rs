@@ -32,31 +32,29 @@ fn the_packed_product_is_the_full_product_within_the_skip_bound() {
         let x = points(n, n as u64);
         let b = bias_from_spread(spread);
         let a = kernel_matrix(&x, b);
-        for narrow in [false, true] {
-            let mut packed = Packed::with_narrowing(&a, &x, b, narrow);
-            let mut rng = ChaCha8Rng::seed_from_u64(99);
-            let mut v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let norm = v
-                .iter()
-                .map(|x| x * x)
-                .sum::<f64>()
-                .sqrt()
-                .max(f64::MIN_POSITIVE);
-            v.iter_mut().for_each(|x| *x /= norm);
-            let mut z = vec![f64::NAN; n];
-            packed.product(&v, &mut z);
-            let full = full_product(&a, &v);
-            for i in 0..n {
-                let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
-                // Rounding of the two sums plus the skipped part (at most ε/2).
-                let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + SKIPPED_ERROR;
-                assert!(
-                    (z[i] - full[i]).abs() <= tolerance,
-                    "n {n}, spread {spread}, narrow {narrow}, row {i}: {} against {}",
-                    z[i],
-                    full[i]
-                );
-            }
+        let mut packed = Packed::new(&a, &x, b);
+        let mut rng = ChaCha8Rng::seed_from_u64(99);
+        let mut v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let norm = v
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt()
+            .max(f64::MIN_POSITIVE);
+        v.iter_mut().for_each(|x| *x /= norm);
+        let mut z = vec![f64::NAN; n];
+        packed.product(&v, &mut z);
+        let full = full_product(&a, &v);
+        for i in 0..n {
+            let row_norm = (0..n).map(|c| a[i * n + c].powi(2)).sum::<f64>().sqrt();
+            // Rounding of the two sums plus the skipped part (at most ε/2).
+            let tolerance = 4.0 * n as f64 * f64::EPSILON * row_norm + SKIPPED_ERROR;
+            assert!(
+                (z[i] - full[i]).abs() <= tolerance,
+                "n {n}, spread {spread}, row {i}: {} against {}",
+                z[i],
+                full[i]
+            );
         }
     }
 }
@@ -66,27 +64,16 @@ fn the_dispatched_product_is_bitwise_its_baseline_body() {
     // On a CPU with AVX2 or AVX-512 the product runs wider instructions; it must
     // still round exactly as the baseline x86-64 code does. Narrow and wide
     // spreads give short and long runs; 203 rows end in single-row blocks.
-    // Narrowed at spread 0.1, the product also reads single-precision runs.
-    for (n, spread, narrow) in [
-        (203, 0.1, false),
-        (203, 2.0, false),
-        (64, 0.3, false),
-        (203, 0.1, true),
-    ] {
+    for (n, spread) in [(203, 0.1), (203, 2.0), (64, 0.3)] {
         let x = points(n, 11);
         let b = bias_from_spread(spread);
-        let packed = Packed::with_narrowing(&kernel_matrix(&x, b), &x, b, narrow);
-        assert_eq!(packed.singles.is_empty(), !narrow);
+        let packed = Packed::new(&kernel_matrix(&x, b), &x, b);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let v: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
         let (mut z, mut z_body) = (vec![0.0; n], vec![0.0; n]);
         let p = &packed;
-        let stored = Stored {
-            values: &p.values,
-            singles: &p.singles,
-        };
-        blocks_product(&p.blocks, &p.runs, stored, &v, &mut z);
-        blocks_product_body(&p.blocks, &p.runs, stored, &v, &mut z_body);
+        blocks_product(&p.blocks, &p.runs, &p.values, &v, &mut z);
+        blocks_product_body(&p.blocks, &p.runs, &p.values, &v, &mut z_body);
         let bits = |z: &[f64]| z.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&z), bits(&z_body), "n {n}, spread {spread}");
     }
@@ -100,32 +87,19 @@ fn narrow_spreads_store_a_fraction_of_the_triangle_and_wide_ones_all_of_it() {
     // Entries above τ lie within about 0.77 of a point in a 2×2 square: about a
     // third of the pairs, and the runs add their margins.
     assert!(packed.density() < 0.6, "density {}", packed.density());
-    // Entries down to τ·2²⁴ (3.4e-11 here) lie beyond about 0.59 of a point, so
-    // a good part of what is kept is single precision.
-    assert!(
-        packed.single_fraction() > 0.25,
-        "single precision {}",
-        packed.single_fraction()
-    );
     let wide = bias_from_spread(3.0);
     let packed = Packed::new(&kernel_matrix(&x, wide), &x, wide);
     assert_eq!(packed.density(), 1.0);
-    assert_eq!(packed.single_fraction(), 0.0);
-    // A triangle that fits in cache next to the basis is all double precision.
-    let few = points(1_000, 5);
-    let packed = Packed::new(&kernel_matrix(&few, narrow), &few, narrow);
-    assert!(packed.density() < 0.8, "density {}", packed.density());
-    assert_eq!(packed.single_fraction(), 0.0);
 }
 
 #[test]
-fn stored_entries_are_exact_or_single_precision_within_the_threshold() {
+fn stored_entries_are_the_kernel_matrix_bit_for_bit() {
     let x = points(600, 8);
     let b = bias_from_spread(0.1);
     let a = kernel_matrix(&x, b);
-    let packed = Packed::with_narrowing(&a, &x, b, true);
-    let (q, tau) = (x.len(), threshold(x.len()));
-    let mut singles = 0;
+    let packed = Packed::new(&a, &x, b);
+    let q = x.len();
+    let mut checked = 0;
     for block in &packed.blocks {
         let n = block.rows;
         for run in &packed.runs[block.first..block.last] {
@@ -141,23 +115,15 @@ fn stored_entries_are_exact_or_single_precision_within_the_threshold() {
                     };
                     let (i, j) = (packed.order[block.start + k], packed.order[run.col + c]);
                     let exact = a[i * q + j];
-                    if run.single {
-                        singles += 1;
-                        let stored = f64::from(packed.singles[at]);
-                        assert!(exact <= tau * SINGLE_RANGE, "({i}, {j}) = {exact}");
-                        assert!(
-                            (stored - exact).abs() <= tau,
-                            "({i}, {j}): {stored} for {exact}"
-                        );
-                    } else {
-                        assert_eq!(packed.values[at].to_bits(), exact.to_bits(), "({i}, {j})");
-                    }
+                    assert_eq!(packed.values[at].to_bits(), exact.to_bits(), "({i}, {j})");
+                    checked += 1;
                 }
             }
         }
     }
-    assert_eq!(singles, packed.singles.len());
-    assert!(singles > 0);
+    // Every entry left of the diagonal blocks was found where the layout says.
+    let diagonal: usize = packed.blocks.iter().map(|b| b.rows * b.rows).sum();
+    assert_eq!(checked, packed.values.len() - diagonal);
 }
 
 #[test]
@@ -202,10 +168,10 @@ fn every_entry_left_out_is_below_the_threshold() {
 fn the_runs_of_a_full_block_are_whole_tiles() {
     // 203 rows: 25 blocks of eight, then three single rows, whose last tile is cut
     // short at the row itself.
-    for (spread, narrow) in [(0.1, false), (0.1, true), (0.05, true), (2.0, false)] {
+    for spread in [0.1, 0.05, 2.0] {
         let x = points(203, 4);
         let b = bias_from_spread(spread);
-        let packed = Packed::with_narrowing(&kernel_matrix(&x, b), &x, b, narrow);
+        let packed = Packed::new(&kernel_matrix(&x, b), &x, b);
         for block in &packed.blocks {
             for run in &packed.runs[block.first..block.last] {
                 let end = run.col + run.len;
