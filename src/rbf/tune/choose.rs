@@ -1,7 +1,7 @@
 //! Which cell of a search is chosen: float32-safe first, then the one-standard-error
 //! rule (see the module docs of [`tune`](super)).
 
-use super::{F32_SCREEN_DPS, TuneCell};
+use super::{EDGE_TIE_SE, F32_SCREEN_DPS, TuneCell};
 
 /// The index of the smallest CV RMS; ties to the earlier cell (smaller spread, then
 /// smaller λ, then larger goal).
@@ -66,4 +66,26 @@ pub(super) fn choose(cells: &mut [TuneCell], mut measure: impl FnMut(usize) -> f
         best_competing: best,
         f32_safe,
     }
+}
+
+/// The cell the grids' edges are judged by: the best competing cell of `choice`, or,
+/// when that is at an end of a grid (`at_end`), the first competing cell tied with it
+/// (CV RMS within [`EDGE_TIE_SE`] of its standard error; the same network at another
+/// goal is one) that is at no end.
+pub(super) fn edge_cell(
+    cells: &[TuneCell],
+    choice: Choice,
+    at_end: impl Fn(&TuneCell) -> bool,
+) -> usize {
+    let best = &cells[choice.best_competing];
+    if !at_end(best) {
+        return choice.best_competing;
+    }
+    let tie = best.cv_rms + EDGE_TIE_SE * best.cv_se;
+    let competes =
+        |c: &TuneCell| !choice.f32_safe || c.f32_deviation.is_some_and(|d| d <= F32_SCREEN_DPS);
+    cells
+        .iter()
+        .position(|c| c.cv_rms <= tie && competes(c) && !at_end(c))
+        .unwrap_or(choice.best_competing)
 }

@@ -53,6 +53,15 @@ pub use grid::{
 /// Default number of folds.
 pub const DEFAULT_FOLDS: usize = 5;
 
+/// Cells whose CV RMS is within this fraction of the best's standard error are tied
+/// with it when the grids' edges are judged: a difference that small is no evidence
+/// of an optimum beyond the grid. On the bundled session the best was a two-neuron
+/// cell at the largest λ, 0.3 % (a twentieth of a standard error) better than the
+/// same network at the next λ. Widening the spread and λ grids for it made the
+/// 100-job batch benchmark take 44.3 s (86.6 s of CPU) instead of 20.9 s (40.1 s),
+/// for the same models.
+pub const EDGE_TIE_SE: f64 = 0.1;
+
 /// Points per input of the grid the float32 check of the chosen network uses.
 pub const F32_CHECK_GRID: usize = 16;
 
@@ -197,7 +206,8 @@ pub struct TuneResult {
     #[serde(default)]
     pub widening: Widening,
     /// Index of the cell the grids' edges were judged by: the smallest CV RMS of the
-    /// competing (float32-safe) cells, or a goal tied with it inside every grid.
+    /// competing (float32-safe) cells, or a competing cell tied with it
+    /// ([`EDGE_TIE_SE`]) inside every grid.
     #[serde(default)]
     pub edge_cell: usize,
 }
@@ -451,27 +461,11 @@ pub fn tune(
         for (c, &(p, g)) in cells.iter().zip(&order) {
             scored[p].1.cells[g].f32_deviation = c.f32_deviation;
         }
-        // The grids widen around the best of the cells that compete. Of the goals tied
-        // with it (the same network: goals above what its first neurons reach), one
-        // inside every grid says the optimum is inside.
-        let best = cells[choice.best_competing];
-        let at_end = |c: &TuneCell| {
+        // The grids widen around the best of the cells that compete, or a cell tied
+        // with it inside every grid.
+        let best_index = choose::edge_cell(&cells, choice, |c| {
             spreads.is_end(c.spread) || lambdas.is_end(c.regularization) || goals.is_end(c.goal)
-        };
-        let best_index = if at_end(&best) {
-            (0..cells.len())
-                .find(|&i| {
-                    let c = &cells[i];
-                    c.spread == best.spread
-                        && c.regularization == best.regularization
-                        && c.cv_rms == best.cv_rms
-                        && c.neurons == best.neurons
-                        && !at_end(c)
-                })
-                .unwrap_or(choice.best_competing)
-        } else {
-            choice.best_competing
-        };
+        });
         let best = cells[best_index];
         let widened = spreads.widen_at(best.spread)
             | lambdas.widen_at(best.regularization)

@@ -102,6 +102,36 @@ fn cell(cv_rms: f64, cv_se: f64, neurons: usize, weight_norm: f64, f32_deviation
 }
 
 #[test]
+fn an_edge_is_judged_by_a_tied_competing_cell_inside_the_grids() {
+    let unsafe_dev = 10.0 * F32_SCREEN_DPS;
+    // Cell 0 is the best and at an edge (the spread 9 below); its standard error is
+    // 0.001, so cells within 1e-4 of its CV RMS are tied with it.
+    let mut cells = [
+        cell(0.0100, 0.001, 2, 1.0, 1e-5),
+        // Tied and inside, but not float32-safe: does not compete.
+        cell(0.01005, 0.001, 2, 1.0, unsafe_dev),
+        // Inside, but 0.2 standard errors worse: not tied.
+        cell(0.0102, 0.001, 2, 1.0, 1e-5),
+        // Tied, safe and inside: the cell the edges are judged by.
+        cell(0.01008, 0.001, 2, 1.0, 1e-5),
+    ];
+    for (i, c) in cells.iter_mut().enumerate() {
+        c.spread = if i == 0 { 9.0 } else { 1.0 };
+    }
+    let choice = choose::Choice {
+        chosen: 0,
+        best_competing: 0,
+        f32_safe: true,
+    };
+    let at_end = |c: &TuneCell| c.spread == 9.0;
+    assert_eq!(choose::edge_cell(&cells, choice, at_end), 3);
+    // Without the tied cell the best at the edge stands, and the grid widens there.
+    assert_eq!(choose::edge_cell(&cells[..3], choice, at_end), 0);
+    // A best inside every grid is its own.
+    assert_eq!(choose::edge_cell(&cells, choice, |_| false), 0);
+}
+
+#[test]
 fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
     let unsafe_dev = 10.0 * F32_SCREEN_DPS;
     let cells = [
