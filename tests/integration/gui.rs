@@ -420,7 +420,7 @@ fn the_export_step_writes_float_c_and_a_lookup_table_and_saves_their_settings() 
     h.get_by_role_and_label(Role::TextInput, "folder")
         .set_text_value_accesskit(&dir.path().display().to_string());
     h.run();
-    h.get_by_label("C precision").click();
+    h.get_by_label("precision").click();
     h.run();
     h.get_by_label("float (single-precision FPU)").click();
     h.run();

@@ -55,16 +55,6 @@ impl WorkbenchApp {
                 "The trained model as a fogcal model file (JSON): network, scaling, K0/u0, and the logs' SHA-256, split and statistics; `fogcal apply` and the workbench read it",
             ),
             (
-                Artifact::CSource,
-                "C source for firmware".to_owned(),
-                "fogcal_model.h and fogcal_model.c (C99, no allocation, libm only) in <name>_c: ω_est from (u, T); in double bit for bit as fogcal computes it, in float for a single-precision FPU (the precision below)",
-            ),
-            (
-                Artifact::Lut,
-                "Lookup table for firmware".to_owned(),
-                "fogcal_model.h, fogcal_model.c (C99 float, the same functions) and fogcal_lut.csv in <name>_lut: a bilinear table of Δω̂ over (u, T) within the error below, row-major for CMSIS-DSP's arm_bilinear_interp_f32; nothing is written when it needs more nodes than allowed",
-            ),
-            (
                 Artifact::Report,
                 "Report (JSON)".to_owned(),
                 "Max, min, RMS of the rate error before and after compensation for both sets, the reductions, and the three models compared",
@@ -95,7 +85,8 @@ impl WorkbenchApp {
                     .color(Palette::of(ui.ctx()).weak),
             );
         }
-        self.firmware_ui(ui);
+        ui.separator();
+        self.firmware_ui(ui, has_model);
         ui.separator();
         ui.label(RichText::new("Calibration record").strong());
         let record = self.record.get_or_insert_with(Default::default);
@@ -174,15 +165,23 @@ impl WorkbenchApp {
 
     /// The firmware settings: the C source's precision and the lookup table's bound,
     /// node limit and where the trend goes (the job file's `[settings.firmware]`).
-    fn firmware_ui(&mut self, ui: &mut Ui) {
+    fn firmware_ui(&mut self, ui: &mut Ui, has_model: bool) {
+        ui.label(RichText::new("Firmware").strong());
         let current = self.session.settings().firmware;
         let mut f = current;
         ui.horizontal(|ui| {
+            if ui
+                .add_enabled(has_model, egui::Button::new("C source for firmware"))
+                .on_hover_text("fogcal_model.h and fogcal_model.c (C99, no allocation, libm only) in <name>_c: ω_est from (u, T); in double bit for bit as fogcal computes it, in float for a single-precision FPU")
+                .clicked()
+            {
+                self.push(Command::Export(Artifact::CSource));
+            }
             let label = |p: Precision| match p {
                 Precision::F64 => "double (bit for bit)",
                 Precision::F32 => "float (single-precision FPU)",
             };
-            egui::ComboBox::from_label("C precision")
+            egui::ComboBox::from_label("precision")
                 .selected_text(label(f.precision))
                 .show_ui(ui, |ui| {
                     for p in [Precision::F64, Precision::F32] {
@@ -192,6 +191,13 @@ impl WorkbenchApp {
                 .response
                 .on_hover_text("float: for processors whose FPU has single precision only (Cortex-M4F); the Model step's health line gives the float deviation");
         });
+        if ui
+            .add_enabled(has_model, egui::Button::new("Lookup table for firmware"))
+            .on_hover_text("fogcal_model.h, fogcal_model.c (C99 float, the same functions) and fogcal_lut.csv in <name>_lut: a bilinear table of Δω̂ over (u, T) within the error below, row-major for CMSIS-DSP's arm_bilinear_interp_f32; nothing is written when it needs more nodes than allowed")
+            .clicked()
+        {
+            self.push(Command::Export(Artifact::Lut));
+        }
         ui.horizontal(|ui| {
             let l = ui.label("table error");
             ui.add(
