@@ -78,11 +78,18 @@ pub fn write_atomic_with(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".to_owned());
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".fogcal-tmp")
-        .tempfile_in(&dir)
-        .map_err(io_err)?;
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".fogcal-tmp");
+    // Created as `File::create` creates a file (read and write for whom the umask
+    // allows), not for its owner alone as tempfile's private scratch files are: a
+    // report or model goes to colleagues and to shared folders.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let tmp = builder.tempfile_in(&dir).map_err(io_err)?;
     // On any error below, dropping `tmp` (or the error's file) removes the temporary.
     let mut w = io::BufWriter::new(tmp);
     fill(&mut w).map_err(io_err)?;
@@ -118,6 +125,20 @@ mod tests {
     use std::fs;
 
     use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn a_written_file_has_the_permissions_of_a_file_created_plainly() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain.txt");
+        fs::File::create(&plain).unwrap();
+        let ours = dir.path().join("ours.txt");
+        write_atomic(&ours, b"x", Overwrite::Refuse).unwrap();
+        let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        // Under the usual umask 0o022 both are 0o644; tempfile's own default is 0o600.
+        assert_eq!(mode(&ours), mode(&plain));
+    }
 
     #[test]
     fn refuses_to_overwrite_an_existing_file_and_leaves_it_intact() {
