@@ -256,7 +256,7 @@ pub fn cv_curve(r: &TuneResult, target_unit: &str) -> Chart {
         .map(|(g, goal)| {
             let colour = colour::temperature(g as f64, 0.0, (n - 1).max(1) as f64);
             Series::lines_and_points(
-                format!("goal {goal:.0e}"),
+                format!("goal {goal:.1e}"),
                 colour,
                 r.curve(g).map(|c| [c.spread, c.cv_rms]).collect(),
             )
