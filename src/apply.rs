@@ -114,8 +114,9 @@ impl RangeCounts {
         }
         let [u, t] = &model.inputs().variables;
         Some(format!(
-            "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C; raw \
-             readings by more than {:.0} % of its span); the model extrapolates there and \
+            "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C; \
+             points rows at all, raw readings by more than {:.0} % of its span); the model \
+             extrapolates there and \
              its rates are not backed by calibration data. Calibrate over the rates and \
              temperatures the data covers, or leave those rows out",
             self.beyond_margin,

@@ -39,14 +39,17 @@ pub fn render_table(r: &Report) -> String {
     );
     let _ = writeln!(
         o,
-        "Regularisation λ = {:e} ({}); {} ({}); stop: {}",
+        "Regularisation λ = {:e} ({}); {}; stop: {}",
         m.regularization,
         m.regularization_source,
         match m.trend_degree {
-            Some(d) => format!("polynomial trend of degree {d}"),
-            None => "no polynomial trend".into(),
+            Some(d) => format!("polynomial trend of degree {d} ({})", m.trend_source),
+            // `auto` gives no trend only to exact newrb.
+            None if m.trend_source == "auto" => {
+                "no polynomial trend (exact newrb, --regularization 0)".into()
+            }
+            None => format!("no polynomial trend ({})", m.trend_source),
         },
-        m.trend_source,
         m.stop.describe()
     );
     if let Some(h) = &m.health {
