@@ -44,15 +44,40 @@ impl Location {
 }
 
 impl fmt::Display for Location {
-    /// `path`, `path:line`, or `path:line, column 'name'`.
+    /// `path`, `path:line`, `path:line, column 'name'`, or `path:line, column 12` for
+    /// a column known by its number only.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;
         if let Some(line) = self.line {
             write!(f, ":{line}")?;
         }
-        if let Some(col) = &self.column {
-            write!(f, ", column '{col}'")?;
+        match &self.column {
+            Some(col) if !col.is_empty() && col.bytes().all(|b| b.is_ascii_digit()) => {
+                write!(f, ", column {col}")?
+            }
+            Some(col) => write!(f, ", column '{col}'")?,
+            None => {}
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_column_is_quoted_by_name_and_plain_by_number() {
+        let p = Path::new("x.csv");
+        assert_eq!(Location::file(p).to_string(), "x.csv");
+        assert_eq!(Location::line(p, 3).to_string(), "x.csv:3");
+        assert_eq!(
+            Location::cell(p, 3, "u [V]").to_string(),
+            "x.csv:3, column 'u [V]'"
+        );
+        assert_eq!(
+            Location::cell(p, 1, "605").to_string(),
+            "x.csv:1, column 605"
+        );
     }
 }

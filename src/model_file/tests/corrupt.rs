@@ -66,7 +66,7 @@ fn a_csv_file_is_not_json() {
     let (_, err) = load_text(dir.path(), "temperature_c,rate_dps\n20,10\n");
     assert!(matches!(err, LoadError::NotJson { .. }), "{err:?}");
     // The parser gives up on line 1 (reading `t` as the start of `true`).
-    assert!(err.to_string().contains(":1, column '2'"), "{err}");
+    assert!(err.to_string().contains(":1, column 2"), "{err}");
 }
 
 #[test]
