@@ -106,6 +106,18 @@ fn head_of_sample(dir: &Path, sample: &str, name: &str, lines: usize) -> PathBuf
     path
 }
 
+/// The workbench on the sample session, in its Export step, writing into `dir`.
+fn export_step_into(dir: &Path) -> Harness<'static, WorkbenchApp> {
+    let mut h = workbench();
+    settle(&mut h);
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "folder")
+        .set_text_value_accesskit(&dir.display().to_string());
+    h.run();
+    h
+}
+
 #[test]
 fn clicking_a_step_tab_shows_that_step() {
     let mut h = workbench();
@@ -319,13 +331,7 @@ fn holding_out_a_temperature_no_point_has_says_so_in_the_split_step() {
 #[test]
 fn a_saved_session_reopens_with_its_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let mut h = workbench();
-    settle(&mut h);
-    h.get_by_label("Export").click();
-    h.run();
-    h.get_by_role_and_label(Role::TextInput, "folder")
-        .set_text_value_accesskit(&dir.path().display().to_string());
-    h.run();
+    let mut h = export_step_into(dir.path());
     h.get_by_label_contains("Save session").click();
     h.run();
     let file = dir.path().join("fogcal_job.toml");
@@ -356,13 +362,7 @@ fn a_saved_session_reopens_with_its_settings() {
 #[test]
 fn an_exported_model_loads_and_predicts_what_the_workbench_shows() {
     let dir = tempfile::tempdir().unwrap();
-    let mut h = workbench();
-    settle(&mut h);
-    h.get_by_label("Export").click();
-    h.run();
-    h.get_by_role_and_label(Role::TextInput, "folder")
-        .set_text_value_accesskit(&dir.path().display().to_string());
-    h.run();
+    let mut h = export_step_into(dir.path());
     for button in [
         "Model file",
         "C source for firmware",
@@ -413,13 +413,7 @@ fn an_exported_model_loads_and_predicts_what_the_workbench_shows() {
 #[test]
 fn the_export_step_writes_float_c_and_a_lookup_table_and_saves_their_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let mut h = workbench();
-    settle(&mut h);
-    h.get_by_label("Export").click();
-    h.run();
-    h.get_by_role_and_label(Role::TextInput, "folder")
-        .set_text_value_accesskit(&dir.path().display().to_string());
-    h.run();
+    let mut h = export_step_into(dir.path());
     h.get_by_label("precision").click();
     h.run();
     h.get_by_label("float (single-precision FPU)").click();

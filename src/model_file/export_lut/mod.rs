@@ -342,31 +342,15 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
         LutTrend::Table => None,
         LutTrend::Code => Some(model.trend().ok_or(LutError::NoTrend)?),
     };
-    match search(model, trend, params) {
-        Err(LutError::TooManyNodes {
-            max_error_dps,
-            max_nodes,
-            cols,
-            rows,
-            tried,
-            achieved_dps,
-            with_code: None,
-        }) if trend.is_none() && model.trend().is_some() => {
-            let with_code = search(model, model.trend(), params)
-                .ok()
-                .map(|l| (l.cols, l.rows, l.achieved_error_dps));
-            Err(LutError::TooManyNodes {
-                max_error_dps,
-                max_nodes,
-                cols,
-                rows,
-                tried,
-                achieved_dps,
-                with_code,
-            })
-        }
-        other => other,
+    let mut result = search(model, trend, params);
+    if let (Err(LutError::TooManyNodes { with_code, .. }), None, Some(own)) =
+        (&mut result, trend, model.trend())
+    {
+        *with_code = search(model, Some(own), params)
+            .ok()
+            .map(|l| (l.cols, l.rows, l.achieved_error_dps));
     }
+    result
 }
 
 /// The grid search of [`lut`], the table holding Δω̂ less `trend`.
@@ -382,12 +366,18 @@ fn search(
     let (u_fixed, t_fixed) = (u[1] <= u[0], t[1] <= t[0]);
     let (mut cols, mut rows) = (2usize, 2usize);
     let mut last_fit: Option<(usize, usize, f64)>;
-    loop {
+    // A grid's table with its measured error set, and the errors along u and along T.
+    let tabulated = |cols: usize, rows: usize| {
         let mut table = tabulate(model, trend, [u, t], cols, rows);
         let (all, along_u, along_t) = measure(model, &table, CHECK_SUBDIVISION);
+        table.achieved_error_dps = all;
+        table.max_error_dps = e;
+        (table, along_u, along_t)
+    };
+    loop {
+        let (table, along_u, along_t) = tabulated(cols, rows);
+        let all = table.achieved_error_dps;
         if all <= e {
-            table.achieved_error_dps = all;
-            table.max_error_dps = e;
             return Ok(table);
         }
         last_fit = Some((cols, rows, all));
@@ -418,14 +408,11 @@ fn search(
                 cols = c3.max(cols);
                 rows = r3.max(rows);
                 if cols * rows <= params.max_nodes {
-                    let mut table = tabulate(model, trend, [u, t], cols, rows);
-                    let (all, _, _) = measure(model, &table, CHECK_SUBDIVISION);
-                    if all <= e {
-                        table.achieved_error_dps = all;
-                        table.max_error_dps = e;
+                    let (table, _, _) = tabulated(cols, rows);
+                    if table.achieved_error_dps <= e {
                         return Ok(table);
                     }
-                    last_fit = Some((cols, rows, all));
+                    last_fit = Some((cols, rows, table.achieved_error_dps));
                 }
             }
             let (cols, rows, achieved_dps) = last_fit.unwrap_or((cols, rows, all));

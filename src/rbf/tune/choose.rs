@@ -9,6 +9,12 @@ pub(super) fn min_cv(cells: &[TuneCell]) -> usize {
     by_cv(cells).first().copied().unwrap_or(0)
 }
 
+/// Whether a network off by `deviation` deg/s in float32 on the search's grid may
+/// compete (see [`F32_SCREEN_DPS`]).
+pub(super) fn screens(deviation: f64) -> bool {
+    deviation <= F32_SCREEN_DPS
+}
+
 /// Cell indices by ascending CV RMS, ties in cell order.
 fn by_cv(cells: &[TuneCell]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..cells.len()).collect();
@@ -34,7 +40,7 @@ pub(super) struct Choice {
 pub(super) fn choose(cells: &mut [TuneCell], mut measure: impl FnMut(usize) -> f64) -> Choice {
     let mut safe = |cells: &mut [TuneCell], i: usize| {
         let d = *cells[i].f32_deviation.get_or_insert_with(|| measure(i));
-        d <= F32_SCREEN_DPS
+        screens(d)
     };
     let order = by_cv(cells);
     let best_safe = order.iter().copied().find(|&i| safe(cells, i));
@@ -82,8 +88,7 @@ pub(super) fn edge_cell(
         return choice.best_competing;
     }
     let tie = best.cv_rms + EDGE_TIE_SE * best.cv_se;
-    let competes =
-        |c: &TuneCell| !choice.f32_safe || c.f32_deviation.is_some_and(|d| d <= F32_SCREEN_DPS);
+    let competes = |c: &TuneCell| !choice.f32_safe || c.f32_deviation.is_some_and(screens);
     cells
         .iter()
         .position(|c| c.cv_rms <= tie && competes(c) && !at_end(c))

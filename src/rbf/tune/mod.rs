@@ -236,7 +236,7 @@ impl TuneResult {
             "no setting is float32-safe".to_owned()
         } else {
             match min.f32_deviation {
-                Some(d) if self.min_cv != self.best && d > F32_SCREEN_DPS => format!(
+                Some(d) if self.min_cv != self.best && !choose::screens(d) => format!(
                     "float32-safe; the smallest CV RMS, {:.3e} against the chosen {:.3e}, was \
                      not (float32 off by {d:.1e})",
                     min.cv_rms, chosen.cv_rms
