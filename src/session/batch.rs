@@ -139,6 +139,9 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
         paths.push(dir.join(names::HTML));
     }
     check_outputs(&paths, overwrite)?;
+    if job.file.outputs.lut {
+        job.file.settings.firmware.lut.check()?;
+    }
     let (session, outcome) = compute_job(&job.file, &mut |_| {}, &CancelToken::new())?;
     // A table that cannot be made fails the job before anything is written.
     let firmware = &job.file.settings.firmware;

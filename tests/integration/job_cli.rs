@@ -302,4 +302,16 @@ fn a_job_writes_the_firmware_exports_its_settings_ask_for_and_nothing_when_the_t
         .stderr(predicate::str::contains("[settings.firmware.lut]"))
         .stderr(predicate::str::contains("needs more than 4 nodes"));
     assert!(!dir.path().join("strict_out/model.json").exists());
+    // Settings that can make no table at all are refused as such.
+    file["settings"]["firmware"]["lut"]["max_error_dps"] = toml::Value::Float(-0.005);
+    fs::write(&strict, toml::to_string(&file).unwrap()).unwrap();
+    cargo_bin_cmd!("fogcal")
+        .arg("run")
+        .arg(&strict)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains(
+            "[settings.firmware.lut]): --max-error-dps -0.005: expected a positive number",
+        ));
+    assert!(!dir.path().join("strict_out").exists());
 }

@@ -90,6 +90,19 @@ impl Default for LutParams {
 }
 
 impl LutParams {
+    /// Whether the settings can make a table at all: a positive bound and at least
+    /// 2 × 2 nodes (checked before a job trains, so a bad job file fails at once).
+    pub fn check(&self) -> Result<(), LutError> {
+        let e = self.max_error_dps;
+        if !(e.is_finite() && e > 0.0) {
+            return Err(LutError::MaxError(e));
+        }
+        if self.max_nodes < 4 {
+            return Err(LutError::MaxNodes(self.max_nodes));
+        }
+        Ok(())
+    }
+
     /// A table of Δω̂ within `max_error_dps` of the model and at most
     /// [`DEFAULT_MAX_NODES`].
     pub fn new(max_error_dps: f64) -> Self {
@@ -331,13 +344,7 @@ fn measure(model: &CalibrationModel, lut: &Lut, sub: usize) -> (f64, f64, f64) {
 /// When a table of Δω̂ does not fit within the node limit and the model has a
 /// trend, the error says what the table would take with [`LutTrend::Code`].
 pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError> {
-    let e = params.max_error_dps;
-    if !(e.is_finite() && e > 0.0) {
-        return Err(LutError::MaxError(e));
-    }
-    if params.max_nodes < 4 {
-        return Err(LutError::MaxNodes(params.max_nodes));
-    }
+    params.check()?;
     let trend = match params.trend {
         LutTrend::Table => None,
         LutTrend::Code => Some(model.trend().ok_or(LutError::NoTrend)?),
