@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use fogcal::import::{
-    ImportSettings, LogSource, RateUnit, TempSource, ThermostatMapping, TimeFormat,
-    TurntableMapping, VoltageUnit,
+    ImportSettings, LogSource, RateUnit, TempSource, TempUnit, ThermostatMapping, TimeFormat,
+    TimeUnit, TurntableMapping, VoltageUnit,
 };
 use fogcal::points::{
     ExtractInput, Extraction, PlateauOptions, PlateauOptionsError, PlateauParams, extract_points,
@@ -65,6 +65,27 @@ pub struct MappingArgs {
     /// `_rad_s`, `rpm`), else deg/s.
     #[arg(long, value_name = "deg/s|rad/s|rpm")]
     pub rate_unit: Option<RateUnit>,
+    /// Turntable log: unit of a numeric time column, s, ms, us, min or h; overrides
+    /// the header. Without it the header's unit is used (`[ms]`, `t_us`, `time [µs]`),
+    /// else s.
+    #[arg(long, value_name = "s|ms|us|min|h")]
+    pub time_unit: Option<TimeUnit>,
+    /// Turntable log: unit of the gyro temperature column, C, K or F; overrides the
+    /// header. Without it the header's unit is used (`[°F]`, `_degF`, `_K`), else °C.
+    #[arg(long, value_name = "C|K|F")]
+    pub temp_unit: Option<TempUnit>,
+    /// Thermostat log: unit of a numeric time column, as --time-unit.
+    #[arg(long, value_name = "s|ms|us|min|h")]
+    pub thermo_time_unit: Option<TimeUnit>,
+    /// Thermostat log: unit of the chamber temperature column, as --temp-unit.
+    #[arg(long, value_name = "C|K|F")]
+    pub thermo_temp_unit: Option<TempUnit>,
+    /// Both logs: N lines come before the data (blank and `#` lines not counted),
+    /// the first holding the column names; a later one made only of units
+    /// (`s,rad/s,V,degC`) applies them. Without it a units row right under the names
+    /// is recognised by itself.
+    #[arg(long, value_name = "N")]
+    pub header_rows: Option<usize>,
     /// How time stamps are written in both logs. auto: numbers (s, or the header's
     /// unit) if the first time stamp is a number, else ISO 8601; seconds; iso8601
     /// (`2026-03-05T08:00:00.000` or with a space, fraction after `.` or `,`, with
@@ -81,6 +102,10 @@ pub struct MappingArgs {
     /// the first line numbers. Without it the error lists the first 10 bad lines.
     #[arg(long)]
     pub skip_bad_rows: bool,
+    /// With --skip-bad-rows, the largest share of a log's rows that may be skipped, %;
+    /// more stops the import (the rows are then misread, not dropouts).
+    #[arg(long, value_name = "PCT", default_value_t = ImportSettings::default().max_bad_rows_pct)]
+    pub max_bad_rows_pct: f64,
 }
 
 impl MappingArgs {
@@ -103,10 +128,16 @@ impl MappingArgs {
             },
             voltage_unit: self.voltage_unit,
             rate_unit: self.rate_unit,
+            time_unit: self.time_unit,
+            temp_unit: self.temp_unit,
+            thermo_time_unit: self.thermo_time_unit,
+            thermo_temp_unit: self.thermo_temp_unit,
+            header_rows: self.header_rows,
             temp_source: self.temp_source,
             time_format: self.time_format.clone(),
             thermo_offset_s: self.thermo_offset_s,
             skip_bad_rows: self.skip_bad_rows,
+            max_bad_rows_pct: self.max_bad_rows_pct,
         }
     }
 }

@@ -4,11 +4,13 @@
 //! skipped). The delimiter is the candidate among `,` `;` tab that splits the header and
 //! every sampled row into the same number of fields (quotes respected), preferring
 //! `;` and tab over `,` because a `,` in a `;`-delimited file is a decimal comma.
+//! An Excel `sep=X` first line sets the delimiter outright.
 //! Decimal comma: the delimiter is not `,` and sampled cells look like `12,5` while
 //! none look like `12.5`.
 
 use std::fmt;
 
+use super::header_rows::sep_line;
 use super::records::BOM;
 
 /// How a log file is written.
@@ -64,6 +66,9 @@ pub fn sniff(head: &[u8]) -> Dialect {
         .filter(|l| !matches!(l.trim_ascii_start().first(), None | Some(b'#')))
         .take(SAMPLE_ROWS + 1)
         .collect();
+    // Excel's `sep=X` first line declares the delimiter; the header follows it.
+    let declared = lines.first().and_then(|l| sep_line(l));
+    let lines = &lines[usize::from(declared.is_some())..];
     let Some(header) = lines.first() else {
         return Dialect::default();
     };
@@ -72,9 +77,8 @@ pub fn sniff(head: &[u8]) -> Dialect {
         let n = count_outside_quotes(header, d);
         n > 0 && rows.iter().all(|r| count_outside_quotes(r, d) == n)
     };
-    let delimiter = CANDIDATES
-        .into_iter()
-        .find(|&d| consistent(d))
+    let delimiter = declared
+        .or_else(|| CANDIDATES.into_iter().find(|&d| consistent(d)))
         .or_else(|| {
             // No candidate is consistent (ragged rows): take the one that splits the
             // header most, so the row-length error names the real delimiter.
@@ -161,6 +165,14 @@ mod tests {
     fn a_comma_inside_quotes_in_the_header_does_not_fool_it() {
         let text = b"\"Temp (gyro, internal)\";rate;u\n20,5;10;0,1\n";
         assert_eq!(sniff(text), dialect(b';', true));
+    }
+
+    #[test]
+    fn an_excel_sep_line_sets_the_delimiter_and_is_not_the_header() {
+        let text = b"sep=;\r\ntime;rate;u\r\n0,5;10;0,1\r\n";
+        assert_eq!(sniff(text), dialect(b';', true));
+        let text = b"sep=,\ntime;rate,u\n0.5;1,0.1\n";
+        assert_eq!(sniff(text), dialect(b',', false));
     }
 
     #[test]

@@ -331,6 +331,65 @@ pub enum ImportError {
     /// The thermostat log does not cover the turntable log's time span.
     #[error("{0}")]
     ThermostatSpan(Box<SpanMismatch>),
+    /// A column's header names one unit and the units row under it another.
+    #[error(
+        "{at}: the header says '{header_unit}' but the units row says '{row_unit}'; \
+         expected one unit per column: correct the header or the units row, or declare \
+         the unit with the column's unit option"
+    )]
+    UnitsRowConflict {
+        /// The units row's cell.
+        at: Location,
+        /// The unit written in the header.
+        header_unit: String,
+        /// The unit written in the units row.
+        row_unit: String,
+    },
+    /// The first row after the header holds names or units, not data: a second header
+    /// row that skipping bad rows must never drop.
+    #[error(
+        "{at}: '{found}' looks like a second header row (names or units), not data; \
+         expected numbers from the line after the header (line {header_line}); if N lines \
+         come before the data give --header-rows N (a units row among them is applied)"
+    )]
+    HeaderLikeRow {
+        /// The cell.
+        at: Location,
+        /// What it holds.
+        found: String,
+        /// The header's line number.
+        header_line: u64,
+    },
+    /// Skipping bad rows would drop more of the log than dropouts explain.
+    #[error(
+        "{file}: {skipped} of {rows} rows ({pct:.2} %) have a bad value, more than the \
+         {max_pct} % that --skip-bad-rows may skip; the first: {first}; check the \
+         delimiter, decimal separator and number format, or raise --max-bad-rows-pct"
+    )]
+    TooManyBadRows {
+        /// The log.
+        file: Location,
+        /// Rows skipped.
+        skipped: u64,
+        /// Rows in the log, good and bad.
+        rows: u64,
+        /// `100·skipped/rows`, %.
+        pct: f64,
+        /// The limit, %.
+        max_pct: f64,
+        /// The first bad cell.
+        first: Box<BadCell>,
+    },
+    /// An import setting is out of its range.
+    #[error("import setting {field} = {value}: expected {expected}")]
+    InvalidSetting {
+        /// The setting's field name in [`ImportSettings`](super::ImportSettings).
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// Its allowed range.
+        expected: &'static str,
+    },
     /// The work was cancelled through its [`CancelToken`](crate::progress::CancelToken).
     #[error("{0}: import cancelled")]
     Cancelled(Location),

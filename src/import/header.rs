@@ -28,6 +28,8 @@ pub enum Unit {
     Seconds,
     /// Milliseconds.
     Milliseconds,
+    /// Microseconds (a counter of µs).
+    Microseconds,
     /// Minutes.
     Minutes,
     /// Hours.
@@ -38,6 +40,8 @@ pub enum Unit {
     RadPerS,
     /// Revolutions per minute (1 rpm = 6 deg/s).
     Rpm,
+    /// Revolutions per second (1 rev/s = 360 deg/s).
+    RevPerS,
     /// Volts (base unit of voltage).
     Volts,
     /// Millivolts.
@@ -46,29 +50,40 @@ pub enum Unit {
     Celsius,
     /// Kelvin (°C = K − 273.15).
     Kelvin,
+    /// Degrees Fahrenheit (°C = (°F − 32)·5/9).
+    Fahrenheit,
 }
 
 impl Unit {
-    /// Parse a unit as written in a header (`deg/s`, `°/s`, `dps`, `rad/s`, `mV`, `°C`, `K`, …).
+    /// Parse a unit as written in a header, in brackets, in parentheses, as a name
+    /// suffix or in a units row: one grammar for all of them. Case and spaces do not
+    /// matter, `°` and `º` read as `deg`, and the micro sign (U+00B5) and Greek mu
+    /// (U+03BC) as `u`: time `s`, `ms`, `us`/`µs`, `min`, `h`; rate `deg/s`, `°/s`,
+    /// `dps`, `rad/s`, `rpm`, `rev/s`; voltage `V`, `mV`; temperature `°C`, `degC`,
+    /// `C`, `K`, `°F`, `degF`, `F`.
     pub fn parse(text: &str) -> Option<Self> {
         let t: String = text
             .chars()
             .filter(|c| !c.is_whitespace())
             .flat_map(char::to_lowercase)
             .collect::<String>()
-            .replace(['°', 'º'], "deg");
+            .replace(['°', 'º'], "deg")
+            .replace(['\u{b5}', '\u{3bc}'], "u");
         Some(match t.as_str() {
             "s" | "sec" | "secs" | "second" | "seconds" => Self::Seconds,
-            "ms" => Self::Milliseconds,
+            "ms" | "msec" => Self::Milliseconds,
+            "us" | "usec" => Self::Microseconds,
             "min" => Self::Minutes,
             "h" | "hr" => Self::Hours,
             "deg/s" | "deg/sec" | "dps" | "degs^-1" | "degs-1" | "grd/s" => Self::DegPerS,
             "rad/s" | "rads^-1" | "rads-1" => Self::RadPerS,
             "rpm" | "u/min" | "1/min" => Self::Rpm,
+            "rev/s" | "rps" => Self::RevPerS,
             "v" => Self::Volts,
             "mv" => Self::Millivolts,
             "degc" | "c" | "celsius" => Self::Celsius,
-            "k" => Self::Kelvin,
+            "k" | "kelvin" => Self::Kelvin,
+            "degf" | "f" | "fahrenheit" => Self::Fahrenheit,
             _ => return None,
         })
     }
@@ -76,10 +91,14 @@ impl Unit {
     /// What the unit measures.
     pub fn kind(self) -> UnitKind {
         match self {
-            Self::Seconds | Self::Milliseconds | Self::Minutes | Self::Hours => UnitKind::Time,
-            Self::DegPerS | Self::RadPerS | Self::Rpm => UnitKind::Rate,
+            Self::Seconds
+            | Self::Milliseconds
+            | Self::Microseconds
+            | Self::Minutes
+            | Self::Hours => UnitKind::Time,
+            Self::DegPerS | Self::RadPerS | Self::Rpm | Self::RevPerS => UnitKind::Rate,
             Self::Volts | Self::Millivolts => UnitKind::Voltage,
-            Self::Celsius | Self::Kelvin => UnitKind::Temperature,
+            Self::Celsius | Self::Kelvin | Self::Fahrenheit => UnitKind::Temperature,
         }
     }
 
@@ -89,14 +108,41 @@ impl Unit {
         match self {
             Self::Seconds | Self::DegPerS | Self::Volts | Self::Celsius => Conversion::IDENTITY,
             Self::Milliseconds | Self::Millivolts => scale(1e-3),
+            Self::Microseconds => scale(1e-6),
             Self::Minutes => scale(60.0),
             Self::Hours => scale(3600.0),
             Self::RadPerS => scale(180.0 / std::f64::consts::PI),
             Self::Rpm => scale(6.0),
+            Self::RevPerS => scale(360.0),
             Self::Kelvin => Conversion {
                 scale: 1.0,
                 offset: -273.15,
             },
+            // (F − 32)·5/9 = (5/9)·F − 160/9.
+            Self::Fahrenheit => Conversion {
+                scale: 5.0 / 9.0,
+                offset: -160.0 / 9.0,
+            },
+        }
+    }
+
+    /// The unit as fogcal writes it (`s`, `µs`, `deg/s`, `°C`, `°F`, …).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Seconds => "s",
+            Self::Milliseconds => "ms",
+            Self::Microseconds => "µs",
+            Self::Minutes => "min",
+            Self::Hours => "h",
+            Self::DegPerS => "deg/s",
+            Self::RadPerS => "rad/s",
+            Self::Rpm => "rpm",
+            Self::RevPerS => "rev/s",
+            Self::Volts => "V",
+            Self::Millivolts => "mV",
+            Self::Celsius => "°C",
+            Self::Kelvin => "K",
+            Self::Fahrenheit => "°F",
         }
     }
 }
@@ -104,10 +150,10 @@ impl Unit {
 /// The units accepted for a kind of quantity, for messages.
 pub fn accepted_units(kind: UnitKind) -> &'static str {
     match kind {
-        UnitKind::Time => "s, ms, min, h",
-        UnitKind::Rate => "deg/s, °/s, dps, rad/s, rpm",
+        UnitKind::Time => "s, ms, us, µs, min, h",
+        UnitKind::Rate => "deg/s, °/s, dps, rad/s, rpm, rev/s",
         UnitKind::Voltage => "V, mV",
-        UnitKind::Temperature => "°C, degC, C, K",
+        UnitKind::Temperature => "°C, degC, C, K, °F, degF, F",
     }
 }
 
@@ -116,7 +162,7 @@ pub fn accepted_units(kind: UnitKind) -> &'static str {
 pub struct Conversion {
     /// Factor to the base unit.
     pub scale: f64,
-    /// Offset added after scaling (non-zero only for Kelvin → °C).
+    /// Offset added after scaling (non-zero only for K and °F → °C).
     pub offset: f64,
 }
 
@@ -195,7 +241,8 @@ fn split_unit(raw: &str) -> (String, Option<String>) {
         let looks_like_unit = unit.contains('/')
             || unit.contains('°')
             || unit.contains('º')
-            || (1..=3).contains(&unit.chars().count());
+            || (1..=3).contains(&unit.chars().count())
+            || Unit::parse(unit).is_some();
         looks_like_unit.then(|| (inner[..at].trim().to_owned(), Some(unit.to_owned())))
     };
     split('[', ']')
@@ -204,19 +251,27 @@ fn split_unit(raw: &str) -> (String, Option<String>) {
         .unwrap_or_else(|| (raw.to_owned(), None))
 }
 
-/// Unit suffixes recognised at the end of a name (`gyro_mV`, `rate_rad_s`, `T_degC`),
-/// compared case-insensitively, longest first, with the unit each stands for.
-const UNIT_SUFFIXES: [(&str, &str); 11] = [
+/// Unit suffixes recognised at the end of a name (`gyro_mV`, `rate_rad_s`, `T_degC`,
+/// `chamber_degF`, `gyro_temp_F`, `t_us`), compared case-insensitively, longest
+/// first, with the unit each stands for. A suffix of another kind than the column's
+/// role (`u_F`) makes the column unusable for that role, never a silent conversion.
+const UNIT_SUFFIXES: [(&str, &str); 17] = [
     ("_rad_s", "rad/s"),
     ("_deg_s", "deg/s"),
+    ("_rev_s", "rev/s"),
     ("_rads", "rad/s"),
     ("_degc", "degC"),
+    ("_degf", "degF"),
     ("_dps", "deg/s"),
     ("_rpm", "rpm"),
     ("_mv", "mV"),
     ("_ms", "ms"),
+    ("_us", "us"),
+    ("_µs", "us"),
     ("_v", "V"),
     ("_c", "degC"),
+    ("_f", "degF"),
+    ("_k", "K"),
     ("_s", "s"),
 ];
 
@@ -268,6 +323,13 @@ mod tests {
             ("T_gyro_degC", "T_gyro", Unit::Celsius),
             ("temp_c", "temp", Unit::Celsius),
             ("elapsed_s", "elapsed", Unit::Seconds),
+            ("chamber_F", "chamber", Unit::Fahrenheit),
+            ("chamber_degF", "chamber", Unit::Fahrenheit),
+            ("gyro_temp_F", "gyro_temp", Unit::Fahrenheit),
+            ("oven_K", "oven", Unit::Kelvin),
+            ("t_us", "t", Unit::Microseconds),
+            ("t_µs", "t", Unit::Microseconds),
+            ("table_rev_s", "table", Unit::RevPerS),
         ];
         for (raw, name, unit) in cases {
             let h = Header::parse(raw);
@@ -275,6 +337,38 @@ mod tests {
         }
         assert_eq!(Header::parse("_v").unit, None);
         assert_eq!(Header::parse("voltage").unit, None);
+    }
+
+    #[test]
+    fn one_grammar_reads_a_unit_in_brackets_parentheses_or_a_units_row() {
+        for text in ["[°F]", "[F]", "(°F)", "[degF]", "(degF)", "[ºF]"] {
+            let h = Header::parse(&format!("chamber {text}"));
+            assert_eq!(
+                (h.name.as_str(), h.unit),
+                ("chamber", Some(Unit::Fahrenheit))
+            );
+        }
+        for text in ["us", "µs", "\u{3bc}s", "usec"] {
+            assert_eq!(Unit::parse(text), Some(Unit::Microseconds), "{text}");
+            let h = Header::parse(&format!("time [{text}]"));
+            assert_eq!(h.unit, Some(Unit::Microseconds), "{text}");
+        }
+        let h = Header::parse("T_gyro [degC]");
+        assert_eq!((h.name.as_str(), h.unit), ("T_gyro", Some(Unit::Celsius)));
+        assert_eq!(Unit::parse("rev/s"), Some(Unit::RevPerS));
+        assert_eq!(Unit::parse("kelvin"), Some(Unit::Kelvin));
+    }
+
+    #[test]
+    fn converts_fahrenheit_microseconds_and_revolutions_by_their_definitions() {
+        // The fixed points of the scales: water freezes at 32 °F and boils at 212 °F;
+        // the two scales meet at −40.
+        let f = Unit::Fahrenheit.conversion();
+        for (degf, degc) in [(32.0, 0.0), (212.0, 100.0), (-40.0, -40.0), (-22.0, -30.0)] {
+            assert!((f.apply(degf) - degc).abs() < 1e-12, "{degf} °F");
+        }
+        assert!((Unit::Microseconds.conversion().apply(1_500_000.0) - 1.5).abs() < 1e-12);
+        assert_eq!(Unit::RevPerS.conversion().apply(2.0), 720.0);
     }
 
     #[test]

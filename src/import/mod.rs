@@ -17,6 +17,7 @@ mod chunks;
 mod dialect;
 mod error;
 mod header;
+mod header_rows;
 mod number;
 mod plain_row;
 mod probe;
@@ -27,6 +28,7 @@ mod source;
 mod thermostat;
 mod time;
 mod turntable;
+mod unit_choice;
 mod warning;
 
 pub use dialect::{Dialect, sniff};
@@ -42,6 +44,7 @@ pub use settings::{
 pub use source::LogSource;
 pub use thermostat::{ThermostatLog, read_thermostat, read_thermostat_from};
 pub use turntable::{ImportSummary, TempUsed, TurntableColumns, TurntableSample, stream_turntable};
+pub use unit_choice::{TempUnit, TimeUnit};
 pub use warning::ImportWarning;
 
 use roles::ColumnFacts;
@@ -90,11 +93,11 @@ pub fn preview(
     max_rows: usize,
     unused: &[String],
 ) -> Result<FilePreview, ImportError> {
-    let mut log = OpenLog::open(source)?;
+    let mut log = OpenLog::open(source, None)?;
     let constant = probe::constant_columns(
         source,
         log.dialect.delimiter,
-        log.header_line,
+        log.data_line,
         log.headers.len(),
     );
     let facts = ColumnFacts::new(&log.headers, unused, constant);

@@ -133,19 +133,27 @@ pub(crate) fn scan_number(s: &[u8], sep: u8) -> Option<(f64, usize)> {
     Some((if negative { -x } else { x }, i))
 }
 
-/// The standard library's parser; a decimal comma is first mapped to a point in a
-/// stack buffer (no allocation for any cell a log plausibly holds).
+/// The standard library's parser; a decimal comma, and a Fortran `D` exponent
+/// (`1.8D+03`, as Fortran and some LabVIEW exports write doubles), are first mapped to
+/// a point and an `e` in a stack buffer (no allocation for any cell a log plausibly
+/// holds). Only cells off the fast path get here, so the mapping costs the plain
+/// decimals of a log nothing.
 fn slow_path(s: &[u8], decimal_comma: bool) -> Result<f64, NumberError> {
     let mut buf = [0u8; 64];
-    let text = if decimal_comma {
-        if s.contains(&b'.') {
-            return Err(NumberError::Invalid);
-        }
+    let fortran = s.iter().any(|&b| b == b'd' || b == b'D');
+    if decimal_comma && s.contains(&b'.') {
+        return Err(NumberError::Invalid);
+    }
+    let text = if decimal_comma || fortran {
         let Some(buf) = buf.get_mut(..s.len()) else {
             return Err(NumberError::Invalid);
         };
         for (dst, &src) in buf.iter_mut().zip(s) {
-            *dst = if src == b',' { b'.' } else { src };
+            *dst = match src {
+                b',' if decimal_comma => b'.',
+                b'd' | b'D' => b'e',
+                _ => src,
+            };
         }
         &buf[..]
     } else {
@@ -194,6 +202,24 @@ mod tests {
         assert_eq!(parse_number(b"1,5e-3", true), Ok(1.5e-3));
         assert_eq!(parse_number(b"1.5", true), Err(NumberError::Invalid));
         assert_eq!(parse_number(b"1,5", false), Err(NumberError::Invalid));
+    }
+
+    #[test]
+    fn reads_a_fortran_d_exponent_as_an_e_exponent() {
+        for (d, e) in [
+            ("1.8D+03", "1.8e+03"),
+            ("-2.5d-4", "-2.5e-4"),
+            ("7D0", "7e0"),
+        ] {
+            assert_eq!(
+                parse_number(d.as_bytes(), false),
+                Ok(e.parse().unwrap()),
+                "{d}"
+            );
+        }
+        assert_eq!(parse_number(b"1,8D+03", true), Ok(1800.0));
+        assert_eq!(parse_number(b"1.8D", false), Err(NumberError::Invalid));
+        assert_eq!(parse_number(b"D3", false), Err(NumberError::Invalid));
     }
 
     #[test]

@@ -10,6 +10,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use super::header::Unit;
+use super::unit_choice::{TempUnit, TimeUnit};
 
 /// How to read the logs of one run. `Default` guesses every column, takes units from
 /// the headers, picks the temperature source automatically, detects the time format,
@@ -27,6 +28,21 @@ pub struct ImportSettings {
     /// Unit of both the commanded and the measured rate; `None` takes each from its
     /// header (`[rad/s]`, `_rad_s`, `rpm`), else deg/s. When set it overrides the headers.
     pub rate_unit: Option<RateUnit>,
+    /// Unit of the turntable log's numeric time column; `None` takes it from the
+    /// header (`[ms]`, `t_us`), else s. When set it overrides the header.
+    pub time_unit: Option<TimeUnit>,
+    /// Unit of the turntable log's gyro temperature column; `None` takes it from the
+    /// header (`[°F]`, `_K`), else °C. When set it overrides the header.
+    pub temp_unit: Option<TempUnit>,
+    /// Unit of the thermostat log's numeric time column, as `time_unit`.
+    pub thermo_time_unit: Option<TimeUnit>,
+    /// Unit of the thermostat log's chamber temperature column, as `temp_unit`.
+    pub thermo_temp_unit: Option<TempUnit>,
+    /// Lines before the data in both logs (blank and `#` lines not counted), the
+    /// first holding the column names; a later one made only of units applies them.
+    /// `None`: one header line, plus a units row right under it when every cell of
+    /// that row is a unit or empty.
+    pub header_rows: Option<usize>,
     /// Which temperature the points get: the gyro's sensor or the chamber.
     pub temp_source: TempSource,
     /// How time stamps are written (both logs).
@@ -37,6 +53,9 @@ pub struct ImportSettings {
     /// Skip rows with an empty, non-numeric or non-finite value in a used column
     /// (counted and listed in the summary) instead of refusing the log.
     pub skip_bad_rows: bool,
+    /// With `skip_bad_rows`, the largest share of a log's rows that may be skipped,
+    /// %; more is refused (a wrong delimiter or number format, not dropouts).
+    pub max_bad_rows_pct: f64,
 }
 
 impl Default for ImportSettings {
@@ -46,10 +65,16 @@ impl Default for ImportSettings {
             thermostat: ThermostatMapping::default(),
             voltage_unit: None,
             rate_unit: None,
+            time_unit: None,
+            temp_unit: None,
+            thermo_time_unit: None,
+            thermo_temp_unit: None,
+            header_rows: None,
             temp_source: TempSource::Auto,
             time_format: TimeFormat::Auto,
             thermo_offset_s: 0.0,
             skip_bad_rows: false,
+            max_bad_rows_pct: 1.0,
         }
     }
 }
@@ -322,10 +347,16 @@ mod tests {
             },
             voltage_unit: Some(VoltageUnit::MilliV),
             rate_unit: Some(RateUnit::RadPerS),
+            time_unit: Some(TimeUnit::Us),
+            temp_unit: Some(TempUnit::C),
+            thermo_time_unit: Some(TimeUnit::Min),
+            thermo_temp_unit: Some(TempUnit::F),
+            header_rows: Some(3),
             temp_source: TempSource::Chamber,
             time_format: TimeFormat::Pattern("%d.%m.%Y %H:%M:%S".into()),
             thermo_offset_s: -2.5,
             skip_bad_rows: true,
+            max_bad_rows_pct: 5.0,
         };
         let text = serde_json::to_string(&s).unwrap();
         assert!(text.contains(r#""temp_source":"chamber""#), "{text}");

@@ -11,6 +11,7 @@ use crate::location::Location;
 use super::dialect::{Dialect, sniff};
 use super::error::ImportError;
 use super::header::Header;
+use super::header_rows::{apply_units, header_like_row, sep_line, units_row};
 use super::records::Records;
 use super::roles::check_unique;
 
@@ -77,8 +78,11 @@ pub(crate) struct OpenLog<'a> {
     pub total_bytes: u64,
     /// The header cells.
     pub headers: Vec<Header>,
-    /// 1-based line of the header.
+    /// 1-based line of the header (the column names).
     pub header_line: u64,
+    /// 1-based line of the last line before the data: the header, or a units row or
+    /// further header rows under it.
+    pub data_line: u64,
     /// The data rows.
     pub records: Records<Box<dyn Read + 'a>>,
     /// The last line, when it had no line end and was dropped.
@@ -86,14 +90,24 @@ pub(crate) struct OpenLog<'a> {
 }
 
 impl<'a> OpenLog<'a> {
-    /// Open `source`, guess its dialect and read its header line.
-    pub fn open(source: &'a LogSource) -> Result<Self, ImportError> {
+    /// Open `source`, guess its dialect and read the lines before the data: an
+    /// Excel `sep=` line, the names, and `header_rows − 1` further rows (a units row
+    /// among them applied), or without `header_rows` a units row right under the
+    /// names when there is one.
+    pub fn open(source: &'a LogSource, header_rows: Option<usize>) -> Result<Self, ImportError> {
         let name = source.name();
+        if header_rows == Some(0) {
+            return Err(ImportError::InvalidSetting {
+                field: "header_rows",
+                value: "0".to_owned(),
+                expected: "at least 1 (the line of the column names)",
+            });
+        }
         let io_err = |source: io::Error| ImportError::Io {
             file: Location::file(&name),
             source,
         };
-        let (dialect, total_bytes, reader): (_, _, Box<dyn Read + 'a>) = match source {
+        let (head, total_bytes, reader): (Cow<'_, [u8]>, _, Box<dyn Read + 'a>) = match source {
             LogSource::File(path) => {
                 let mut file = File::open(path).map_err(io_err)?;
                 let total = file.metadata().map_err(io_err)?.len();
@@ -103,38 +117,69 @@ impl<'a> OpenLog<'a> {
                     .read_to_end(&mut head)
                     .map_err(io_err)?;
                 file.seek(SeekFrom::Start(0)).map_err(io_err)?;
-                (sniff(&head), total, Box::new(file))
+                (Cow::Owned(head), total, Box::new(file))
             }
             LogSource::Bytes { bytes, .. } => {
                 let head = &bytes[..bytes.len().min(SNIFF_BYTES)];
-                (sniff(head), bytes.len() as u64, Box::new(&bytes[..]))
+                (
+                    Cow::Borrowed(head),
+                    bytes.len() as u64,
+                    Box::new(&bytes[..]),
+                )
             }
         };
+        let dialect = sniff(&head);
+        // Without `header_rows`, whether the row under the names is a units row is
+        // decided from the first bytes, so a data row is never consumed by the look.
+        let mut peek = Records::new(&head[..], &name, dialect.delimiter);
+        let auto_units = header_rows.is_none()
+            && header_cells(&mut peek)?.is_some_and(|names| {
+                peek.next_record().unwrap_or(false)
+                    && units_row(&cells(&peek), names.len(), false).is_some()
+            });
         let mut records = Records::new(reader, &name, dialect.delimiter);
-        if !records.next_record()? {
+        let Some(names) = header_cells(&mut records)? else {
             return Err(ImportError::Empty(Location::file(&name)));
-        }
+        };
         let header_line = records.line_no();
-        let text = std::str::from_utf8(records.raw_line()).map_err(|_| ImportError::Binary {
-            at: records.here(),
-            what: "the header line is not UTF-8 text",
-        })?;
-        if text.chars().any(|c| c.is_control() && c != '\t') {
-            return Err(ImportError::Binary {
-                at: records.here(),
-                what: "control characters in the header line",
+        let mut headers: Vec<Header> = names.iter().map(|c| Header::parse(c)).collect();
+        check_unique(&headers, &records.here())?;
+        let extra = header_rows.map_or(usize::from(auto_units), |n| n - 1);
+        for _ in 0..extra {
+            if !records.next_record()? {
+                return Err(ImportError::HeaderOnly(records.here()));
+            }
+            if let Some(units) = units_row(&cells(&records), headers.len(), header_rows.is_some()) {
+                apply_units(&mut headers, &units, &records.here())?;
+            }
+        }
+        let data_line = records.line_no();
+        // The first data row, looked at in the first bytes: a second row of names or
+        // units there must stop the import, never be skipped as a bad row.
+        let mut peek = Records::new(&head[..], &name, dialect.delimiter);
+        let mut first_row = None;
+        while peek.line_no() < data_line && peek.next_record().unwrap_or(false) {}
+        if peek.line_no() == data_line && peek.next_record().unwrap_or(false) {
+            first_row = Some((cells(&peek), peek.line_no()));
+        }
+        if let Some((row, line)) = first_row
+            && row.len() == headers.len()
+            && header_like_row(&row)
+        {
+            let column = row.iter().position(|c| !c.trim().is_empty()).unwrap_or(0);
+            return Err(ImportError::HeaderLikeRow {
+                at: Location::cell(&name, line, headers[column].raw.clone()),
+                found: row.join(&char::from(dialect.delimiter).to_string()[..]),
+                header_line,
             });
         }
-        let headers: Vec<Header> = (0..records.len())
-            .map(|i| Header::parse(&String::from_utf8_lossy(records.field(i))))
-            .collect();
-        check_unique(&headers, &records.here())?;
         Ok(Self {
             name,
             dialect,
             total_bytes,
             headers,
             header_line,
+            data_line,
             records,
             dropped_line: None,
         })
@@ -172,4 +217,33 @@ impl<'a> OpenLog<'a> {
         }
         Ok(true)
     }
+}
+
+/// The cells of the current record.
+fn cells<R: Read>(records: &Records<R>) -> Vec<String> {
+    (0..records.len())
+        .map(|i| String::from_utf8_lossy(records.field(i)).into_owned())
+        .collect()
+}
+
+/// The header's cells, after an Excel `sep=` line if there is one; `None` for a file
+/// with no record. The header must be text without control characters.
+fn header_cells<R: Read>(records: &mut Records<R>) -> Result<Option<Vec<String>>, ImportError> {
+    if !records.next_record()? {
+        return Ok(None);
+    }
+    if sep_line(records.raw_line()).is_some() && !records.next_record()? {
+        return Ok(None);
+    }
+    let text = std::str::from_utf8(records.raw_line()).map_err(|_| ImportError::Binary {
+        at: records.here(),
+        what: "the header line is not UTF-8 text",
+    })?;
+    if text.chars().any(|c| c.is_control() && c != '\t') {
+        return Err(ImportError::Binary {
+            at: records.here(),
+            what: "control characters in the header line",
+        });
+    }
+    Ok(Some(cells(records)))
 }

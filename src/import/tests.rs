@@ -270,7 +270,7 @@ fn rejects_a_unit_that_does_not_fit_the_role() {
     assert_eq!(
         err.to_string(),
         "table.csv:1, column 'rate [rad/min]': unit 'rad/min' cannot be used for the measured \
-         table rate; expected one of deg/s, °/s, dps, rad/s, rpm"
+         table rate; expected one of deg/s, °/s, dps, rad/s, rpm, rev/s"
     );
 }
 

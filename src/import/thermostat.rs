@@ -7,6 +7,7 @@ use crate::location::Location;
 
 use super::dialect::Dialect;
 use super::error::{BadCell, ImportError, MAX_LISTED, Role, Span, TimeKind};
+use super::header_rows::{check_bad_rows_pct, check_skipped_share};
 use super::number::{NumberError, parse_number};
 use super::probe::constant_columns;
 use super::roles::{ColumnFacts, Want, resolve};
@@ -151,11 +152,12 @@ pub fn read_thermostat_from(
     settings: &ImportSettings,
 ) -> Result<ThermostatLog, ImportError> {
     let mapping = &settings.thermostat;
-    let mut log = OpenLog::open(source)?;
+    check_bad_rows_pct(settings.max_bad_rows_pct)?;
+    let mut log = OpenLog::open(source, settings.header_rows)?;
     let constant = constant_columns(
         source,
         log.dialect.delimiter,
-        log.header_line,
+        log.data_line,
         log.headers.len(),
     );
     let facts = ColumnFacts::new(&log.headers, &mapping.unused, constant);
@@ -164,13 +166,13 @@ pub fn read_thermostat_from(
             role: Role::ThermoTime,
             explicit: mapping.time.as_deref(),
             required: true,
-            unit: None,
+            unit: settings.thermo_time_unit.map(|u| u.unit()),
         },
         Want {
             role: Role::ThermoTemp,
             explicit: mapping.temp.as_deref(),
             required: true,
-            unit: None,
+            unit: settings.thermo_temp_unit.map(|u| u.unit()),
         },
     ];
     let found = resolve(&log.headers, &wants, &facts, &log.header_at())?;
@@ -209,6 +211,7 @@ pub fn read_thermostat_from(
     );
     let mut previous: Option<(f64, u64)> = None;
     let (mut bad, mut skipped, mut skipped_lines) = (Vec::new(), 0u64, Vec::new());
+    let mut first_bad: Option<BadCell> = None;
     let time_header = log.headers[time.index].raw.clone();
     let temp_header = log.headers[temp.index].raw.clone();
     for (line, cell, temp_c, temp_cell) in rows {
@@ -230,6 +233,15 @@ pub fn read_thermostat_from(
             _ => None,
         };
         if let Some((column, expected, found)) = problem {
+            let found = String::from_utf8_lossy(found).into_owned();
+            let at = Location::cell(&log.name, line, column.clone());
+            if first_bad.is_none() {
+                first_bad = Some(BadCell {
+                    at: at.clone(),
+                    expected,
+                    found: found.clone(),
+                });
+            }
             skipped += 1;
             if skipped_lines.len() < MAX_LISTED {
                 skipped_lines.push(line);
@@ -242,9 +254,8 @@ pub fn read_thermostat_from(
                         more: true,
                     });
                 }
-                let found = String::from_utf8_lossy(found).into_owned();
                 bad.push(BadCell {
-                    at: Location::cell(&log.name, line, column.clone()),
+                    at,
                     expected,
                     found,
                 });
@@ -279,6 +290,13 @@ pub fn read_thermostat_from(
     if times_s.is_empty() {
         return Err(log.header_only());
     }
+    check_skipped_share(
+        &log.name,
+        times_s.len() as u64,
+        skipped,
+        settings.max_bad_rows_pct,
+        first_bad.as_ref(),
+    )?;
     let mut warnings = Vec::new();
     if let Some(line) = log.dropped_line {
         warnings.push(ImportWarning::IncompleteLastLine {

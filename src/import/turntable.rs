@@ -18,6 +18,7 @@ use super::error::{
     TimeKind,
 };
 use super::header::Header;
+use super::header_rows::{check_bad_rows_pct, check_skipped_share};
 use super::probe::constant_columns;
 use super::roles::{ColumnFacts, Found, Want, quoted_list, resolve};
 use super::settings::{ImportSettings, TempSource};
@@ -156,27 +157,38 @@ pub fn stream_turntable(
     cancel: &CancelToken,
     sink: &mut dyn FnMut(&TurntableSample),
 ) -> Result<ImportSummary, ImportError> {
-    let mut log = OpenLog::open(source)?;
+    check_bad_rows_pct(settings.max_bad_rows_pct)?;
+    let mut log = OpenLog::open(source, settings.header_rows)?;
     let data_start = log.records.bytes_read();
     let mapping = &settings.turntable;
     let constant = constant_columns(
         source,
         log.dialect.delimiter,
-        log.header_line,
+        log.data_line,
         log.headers.len(),
     );
     let facts = ColumnFacts::new(&log.headers, &mapping.unused, constant);
     let rate_unit = settings.rate_unit.map(|u| u.unit());
     let wants = [
         want(Role::Command, &mapping.command, false, rate_unit),
-        want(Role::Time, &mapping.time, true, None),
+        want(
+            Role::Time,
+            &mapping.time,
+            true,
+            settings.time_unit.map(|u| u.unit()),
+        ),
         want(
             Role::Voltage,
             &mapping.voltage,
             true,
             settings.voltage_unit.map(|u| u.unit()),
         ),
-        want(Role::Temp, &mapping.temp, false, None),
+        want(
+            Role::Temp,
+            &mapping.temp,
+            false,
+            settings.temp_unit.map(|u| u.unit()),
+        ),
         want(Role::Rate, &mapping.rate, true, rate_unit),
     ];
     let found = resolve(&log.headers, &wants, &facts, &log.header_at())?;
@@ -192,19 +204,25 @@ pub fn stream_turntable(
     let headers = log.headers.clone();
     let header = |f: Found| headers[f.index].raw.clone();
     let mut warnings = Vec::new();
-    for (col, flag) in [
-        (command, "--rate-unit"),
-        (Some(rate), "--rate-unit"),
-        (Some(voltage), "--voltage-unit"),
+    let rate_used = settings.rate_unit.map(|u| u.as_str());
+    for (col, flag, used) in [
+        (command, "--rate-unit", rate_used),
+        (Some(rate), "--rate-unit", rate_used),
+        (
+            Some(voltage),
+            "--voltage-unit",
+            settings.voltage_unit.map(|u| u.as_str()),
+        ),
+        (
+            Some(time),
+            "--time-unit",
+            settings.time_unit.map(|u| u.as_str()),
+        ),
+        (temp, "--temp-unit", settings.temp_unit.map(|u| u.as_str())),
     ] {
         if let Some(c) = col
             && let Some(header_unit) = c.overridden
         {
-            let used = if flag == "--voltage-unit" {
-                settings.voltage_unit.map(|u| u.as_str())
-            } else {
-                settings.rate_unit.map(|u| u.as_str())
-            };
             warnings.push(ImportWarning::UnitOverridden {
                 column: header(c),
                 header_unit: format!("{header_unit:?}"),
@@ -253,10 +271,12 @@ pub fn stream_turntable(
         headers: &headers,
         header_line: log.header_line,
         skip_bad_rows: settings.skip_bad_rows,
+        max_bad_rows_pct: settings.max_bad_rows_pct,
+        first_bad: None,
         cursor: thermostat.filter(|_| temp.is_none()).map(Cursor::new),
         columns: [command, Some(rate), Some(voltage), temp],
         time,
-        lines_before: log.header_line,
+        lines_before: log.data_line,
         rows: 0,
         first: None,
         previous: None,
@@ -374,6 +394,9 @@ struct Stream<'h> {
     headers: &'h [Header],
     header_line: u64,
     skip_bad_rows: bool,
+    max_bad_rows_pct: f64,
+    /// The first bad cell, for the message when too many rows are bad.
+    first_bad: Option<BadCell>,
     cursor: Option<Cursor<'h>>,
     /// Command, rate, voltage, gyro temperature.
     columns: [Option<Found>; 4],
@@ -523,9 +546,18 @@ impl Stream<'_> {
         expected: &'static str,
         found: &str,
     ) -> Result<(), ImportError> {
+        let at = Location::cell(&self.name, line, self.headers[column].raw.clone());
         self.skipped += 1;
         if self.skipped_lines.len() < MAX_LISTED {
             self.skipped_lines.push(line);
+        }
+        let cell = BadCell {
+            at,
+            expected,
+            found: found.to_owned(),
+        };
+        if self.first_bad.is_none() {
+            self.first_bad = Some(cell.clone());
         }
         if self.skip_bad_rows {
             return Ok(());
@@ -534,11 +566,7 @@ impl Stream<'_> {
             self.bad_more = true;
             return Err(self.bad_rows_error());
         }
-        self.bad.push(BadCell {
-            at: Location::cell(&self.name, line, self.headers[column].raw.clone()),
-            expected,
-            found: found.to_owned(),
-        });
+        self.bad.push(cell);
         Ok(())
     }
 
@@ -585,6 +613,13 @@ impl Stream<'_> {
         if !self.bad.is_empty() {
             return Err(self.bad_rows_error());
         }
+        check_skipped_share(
+            &self.name,
+            self.rows,
+            self.skipped,
+            self.max_bad_rows_pct,
+            self.first_bad.as_ref(),
+        )?;
         if let Some(line) = self.unterminated {
             warnings.insert(
                 0,
