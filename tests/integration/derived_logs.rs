@@ -1,0 +1,383 @@
+//! Logs derived from the simulator's clean modelling run the way other lab equipment,
+//! Excel and LabVIEW write them: °F and K temperatures as suffixes, brackets or flags,
+//! a microsecond counter, a units row under the names, Excel's `sep=` line, Fortran
+//! `D` exponents, and a number format every row fails. Each gives the clean log's
+//! points (same plateaus and samples, values within 1e-9 relative) or stops with a
+//! message naming the file, line, column, what was expected and the flag.
+
+use std::sync::OnceLock;
+
+use fogcal::import::{ImportSettings, ImportWarning, LogSource, TempSource, TempUnit};
+use fogcal::points::{
+    CalibrationPoint, ExtractError, ExtractInput, Extraction, PlateauParams, extract_points,
+};
+use fogcal::progress::CancelToken;
+use fogcal::sim::{ExperimentPlan, GyroModel, simulate, write_thermostat_log, write_turntable_log};
+
+/// The clean turntable and thermostat logs of the simulator's modelling run.
+fn clean() -> &'static (String, String) {
+    static LOGS: OnceLock<(String, String)> = OnceLock::new();
+    LOGS.get_or_init(|| {
+        let session = simulate(&GyroModel::default(), &ExperimentPlan::paper(), 25).unwrap();
+        let run = session.runs()[0];
+        let (mut t, mut th) = (Vec::new(), Vec::new());
+        write_turntable_log(&mut t, run.turntable_rows()).unwrap();
+        write_thermostat_log(&mut th, run.thermostat_rows()).unwrap();
+        (
+            String::from_utf8(t).unwrap(),
+            String::from_utf8(th).unwrap(),
+        )
+    })
+}
+
+fn extract(
+    turntable: &str,
+    thermostat: Option<&str>,
+    settings: &ImportSettings,
+) -> Result<Extraction, ExtractError> {
+    let t = LogSource::bytes("table.csv", turntable.as_bytes().to_vec());
+    let th = thermostat.map(|s| LogSource::bytes("chamber.csv", s.as_bytes().to_vec()));
+    extract_points(
+        &ExtractInput {
+            turntable: &t,
+            thermostat: th.as_ref(),
+            settings,
+        },
+        PlateauParams::default(),
+        &mut |_| {},
+        &CancelToken::new(),
+    )
+}
+
+fn ok(turntable: &str, thermostat: Option<&str>, settings: &ImportSettings) -> Extraction {
+    extract(turntable, thermostat, settings).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn err(turntable: &str, thermostat: Option<&str>, settings: &ImportSettings) -> String {
+    match extract(turntable, thermostat, settings) {
+        Ok(x) => panic!("expected an error, got {} points", x.points.len()),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The clean log's points with the gyro temperature.
+fn gyro_reference() -> &'static [CalibrationPoint] {
+    static P: OnceLock<Vec<CalibrationPoint>> = OnceLock::new();
+    P.get_or_init(|| ok(&clean().0, None, &ImportSettings::default()).points)
+}
+
+/// The clean logs' points with the chamber temperature.
+fn chamber_reference() -> &'static [CalibrationPoint] {
+    static P: OnceLock<Vec<CalibrationPoint>> = OnceLock::new();
+    P.get_or_init(|| {
+        let s = ImportSettings {
+            temp_source: TempSource::Chamber,
+            ..ImportSettings::default()
+        };
+        ok(&clean().0, Some(&clean().1), &s).points
+    })
+}
+
+/// The same plateaus and samples, every value within 1e-9 relative.
+fn assert_same(got: &[CalibrationPoint], want: &[CalibrationPoint]) {
+    assert_eq!(got.len(), want.len(), "point count");
+    assert!(want.len() >= 100, "the reference has {} points", want.len());
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+    for (g, w) in got.iter().zip(want) {
+        assert_eq!(g.samples, w.samples, "{g:?} vs {w:?}");
+        assert_eq!(g.command_dps.is_some(), w.command_dps.is_some());
+        let pairs = [
+            (g.rate_dps, w.rate_dps),
+            (g.voltage_v, w.voltage_v),
+            (g.temperature_c, w.temperature_c),
+            (g.voltage_std_v, w.voltage_std_v),
+            (g.t_start_s, w.t_start_s),
+            (g.t_end_s, w.t_end_s),
+            (g.command_dps.unwrap_or(0.0), w.command_dps.unwrap_or(0.0)),
+        ];
+        for (a, b) in pairs {
+            assert!(close(a, b), "{a} vs {b}: {g:?} vs {w:?}");
+        }
+    }
+}
+
+/// `text` with its first line replaced by `header` and each data row's cells mapped
+/// by `cells`.
+fn derive(text: &str, header: &str, mut cells: impl FnMut(&mut Vec<String>)) -> String {
+    let mut lines = text.lines();
+    lines.next();
+    let mut out = format!("{header}\n");
+    for line in lines {
+        let mut c: Vec<String> = line.split(',').map(str::to_owned).collect();
+        cells(&mut c);
+        out.push_str(&c.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn num(cell: &str) -> f64 {
+    cell.parse().unwrap()
+}
+
+/// `x` in °F with enough digits that reading it back loses nothing at 1e-9.
+fn fahrenheit(cell: &str) -> String {
+    format!("{:.12}", num(cell) * 1.8 + 32.0)
+}
+
+/// The clean turntable log without its gyro temperature column.
+fn without_gyro_temp() -> String {
+    derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V]",
+        |c| {
+            c.pop();
+        },
+    )
+}
+
+#[test]
+fn a_fahrenheit_chamber_spelled_any_way_gives_the_celsius_points() {
+    let table = without_gyro_temp();
+    for name in [
+        "chamber_F",
+        "chamber_degF",
+        "chamber [degF]",
+        "chamber [°F]",
+        "chamber [F]",
+        "chamber (°F)",
+        "T_chamber (degF)",
+    ] {
+        let th = derive(
+            &clean().1,
+            &format!("time [s],setpoint [°C],{name}"),
+            |c| {
+                c[2] = fahrenheit(&c[2]);
+            },
+        );
+        let got = ok(&table, Some(&th), &ImportSettings::default());
+        assert_same(&got.points, chamber_reference());
+    }
+}
+
+#[test]
+fn a_fahrenheit_gyro_sensor_suffix_gives_the_celsius_points() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],gyro_temp_F";
+    let text = derive(&clean().0, header, |c| c[4] = fahrenheit(&c[4]));
+    let got = ok(&text, None, &ImportSettings::default());
+    assert_eq!(
+        got.summary.import.columns.temp.as_deref(),
+        Some("gyro_temp_F")
+    );
+    assert_same(&got.points, gyro_reference());
+}
+
+#[test]
+fn temp_unit_flags_declare_fahrenheit_and_kelvin_per_log() {
+    // A °F chamber beside a gyro sensor in K: each log its own unit.
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro";
+    let kelvin = derive(&clean().0, header, |c| {
+        c[4] = format!("{:.12}", num(&c[4]) + 273.15);
+    });
+    let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber", |c| {
+        c[2] = fahrenheit(&c[2]);
+    });
+    let settings = ImportSettings {
+        temp_unit: Some(TempUnit::K),
+        thermo_temp_unit: Some(TempUnit::F),
+        temp_source: TempSource::Gyro,
+        ..ImportSettings::default()
+    };
+    assert_same(&ok(&kelvin, Some(&th), &settings).points, gyro_reference());
+    let chamber = ImportSettings {
+        temp_source: TempSource::Chamber,
+        ..settings
+    };
+    assert_same(
+        &ok(&kelvin, Some(&th), &chamber).points,
+        chamber_reference(),
+    );
+}
+
+#[test]
+fn a_temp_unit_flag_over_a_celsius_header_is_used_and_said() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| {
+            c[4] = fahrenheit(&c[4]);
+        },
+    );
+    let settings = ImportSettings {
+        temp_unit: Some(TempUnit::F),
+        ..ImportSettings::default()
+    };
+    let got = ok(&text, None, &settings);
+    assert_same(&got.points, gyro_reference());
+    let said = got.summary.import.warnings.iter().any(|w| {
+        matches!(w, ImportWarning::UnitOverridden { flag: "--temp-unit", used, .. } if used == "F")
+    });
+    assert!(said, "{:?}", got.summary.import.warnings);
+}
+
+#[test]
+fn a_microsecond_counter_gives_the_points_in_seconds() {
+    for name in ["t_us", "time [us]", "time [µs]", "Zeit (µs)"] {
+        let header = format!("{name},rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]");
+        let text = derive(&clean().0, &header, |c| {
+            // The clean log's times are whole ms: whole µs exactly.
+            c[0] = format!("{}", (num(&c[0]) * 1e6).round() as i64);
+        });
+        assert_same(
+            &ok(&text, None, &ImportSettings::default()).points,
+            gyro_reference(),
+        );
+    }
+}
+
+/// The clean turntable log in rad/s, names without units and a units row under them.
+fn with_units_row() -> String {
+    let to_rad = std::f64::consts::PI / 180.0;
+    derive(
+        &clean().0,
+        "time,rate_cmd,rate,u,T_gyro\ns,rad/s,rad/s,V,degC",
+        |c| {
+            c[1] = format!("{:e}", num(&c[1]) * to_rad);
+            c[2] = format!("{:e}", num(&c[2]) * to_rad);
+        },
+    )
+}
+
+#[test]
+fn a_units_row_under_the_names_is_applied() {
+    let text = with_units_row();
+    assert_same(
+        &ok(&text, None, &ImportSettings::default()).points,
+        gyro_reference(),
+    );
+    let declared = ImportSettings {
+        header_rows: Some(2),
+        ..ImportSettings::default()
+    };
+    assert_same(&ok(&text, None, &declared).points, gyro_reference());
+}
+
+#[test]
+fn skipping_bad_rows_never_drops_a_units_row() {
+    let settings = ImportSettings {
+        header_rows: Some(1),
+        skip_bad_rows: true,
+        ..ImportSettings::default()
+    };
+    assert_eq!(
+        err(&with_units_row(), None, &settings),
+        "table.csv:2, column 'time': 's,rad/s,rad/s,V,degC' looks like a second header row \
+         (names or units), not data; expected numbers from the line after the header (line 1); \
+         if N lines come before the data give --header-rows N (a units row among them is applied)"
+    );
+}
+
+#[test]
+fn a_units_row_with_an_unknown_unit_stops_with_the_flag_and_then_the_unit() {
+    let text = with_units_row().replacen("s,rad/s,rad/s", "s,rad/min,rad/s", 1);
+    let e = err(&text, None, &ImportSettings::default());
+    assert!(
+        e.starts_with(
+            "table.csv:2, column 'time': 's,rad/min,rad/s,V,degC' looks like a second header row"
+        ),
+        "{e}"
+    );
+    let declared = ImportSettings {
+        header_rows: Some(2),
+        ..ImportSettings::default()
+    };
+    assert_eq!(
+        err(&text, None, &declared),
+        "table.csv:1, column 'rate_cmd': unit 'rad/min' cannot be used for the commanded table \
+         rate; expected one of deg/s, °/s, dps, rad/s, rpm, rev/s"
+    );
+}
+
+#[test]
+fn an_excel_sep_line_sets_the_delimiter() {
+    let text = format!("sep=;\n{}", clean().0.replace(',', ";"));
+    let got = ok(&text, None, &ImportSettings::default());
+    assert_eq!(got.summary.import.dialect.delimiter, b';');
+    assert_same(&got.points, gyro_reference());
+}
+
+#[test]
+fn fortran_d_exponents_are_read() {
+    let fortran = |cell: &str| {
+        let e = format!("{:e}", num(cell));
+        let (m, x) = e.split_once('e').unwrap();
+        let x: i32 = x.parse().unwrap();
+        format!("{m}D{}{:02}", if x < 0 { '-' } else { '+' }, x.abs())
+    };
+    let header = clean().0.lines().next().unwrap().to_owned();
+    let text = derive(&clean().0, &header, |c| {
+        for cell in &mut c[1..4] {
+            *cell = fortran(cell);
+        }
+    });
+    assert!(text.contains("D+02,"), "{}", &text[..300]);
+    assert_same(
+        &ok(&text, None, &ImportSettings::default()).points,
+        gyro_reference(),
+    );
+}
+
+#[test]
+fn skipping_more_than_one_percent_of_the_rows_is_refused_with_the_cell_and_the_flag() {
+    // Quoted decimal commas in a comma-separated file: every row fails the same way.
+    let header = clean().0.lines().next().unwrap().to_owned();
+    let text = derive(&clean().0, &header, |c| {
+        c[2] = format!("\"{}\"", c[2].replace('.', ","));
+    });
+    let settings = ImportSettings {
+        skip_bad_rows: true,
+        ..ImportSettings::default()
+    };
+    let e = err(&text, None, &settings);
+    let first = text.lines().nth(1).unwrap().split(',').nth(2).unwrap();
+    assert!(e.starts_with("table.csv: "), "{e}");
+    assert!(
+        e.contains("rows (100.00 %) have a bad value, more than the 1 %"),
+        "{e}"
+    );
+    assert!(e.contains("table.csv:2, column 'rate [deg/s]'"), "{e}");
+    assert!(
+        first.starts_with('"') && e.contains(first.trim_matches('"')),
+        "{e}"
+    );
+    assert!(e.contains("--max-bad-rows-pct"), "{e}");
+}
+
+#[test]
+fn up_to_the_limit_bad_rows_are_skipped_and_beyond_it_refused() {
+    let header = clean().0.lines().next().unwrap().to_owned();
+    // Every 150th row empties its voltage: 0.67 % of the rows.
+    let mut k = 0;
+    let text = derive(&clean().0, &header, |c| {
+        k += 1;
+        if k % 150 == 0 {
+            c[3].clear();
+        }
+    });
+    let rows = text.lines().count() as u64 - 1;
+    let settings = ImportSettings {
+        skip_bad_rows: true,
+        ..ImportSettings::default()
+    };
+    let got = ok(&text, None, &settings);
+    assert_eq!(got.summary.import.skipped_rows, rows / 150);
+    let strict = ImportSettings {
+        max_bad_rows_pct: 0.5,
+        ..settings
+    };
+    let e = err(&text, None, &strict);
+    assert!(
+        e.contains("more than the 0.5 %") && e.contains("--max-bad-rows-pct"),
+        "{e}"
+    );
+}
