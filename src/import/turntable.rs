@@ -30,6 +30,10 @@ use super::warning::ImportWarning;
 /// Rows looked at to detect the time format.
 const TIME_PROBE_ROWS: usize = 100;
 
+/// A step between time stamps longer than this many of the shortest step is a gap in
+/// logging.
+const GAP_STEPS: f64 = 5.0;
+
 /// One row of a turntable log, in base units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TurntableSample {
@@ -287,6 +291,9 @@ pub fn stream_turntable(
         skipped_lines: Vec::new(),
         unterminated: None,
         ratio: (0.0, 0.0),
+        min_step_s: f64::INFINITY,
+        gaps: Vec::new(),
+        gap_count: 0,
         step: None,
         varies: [false; 3],
         firsts: [f64::NAN; 3],
@@ -414,6 +421,11 @@ struct Stream<'h> {
     unterminated: Option<u64>,
     /// `Σ ω·ω_cmd` and `Σ ω_cmd²` over the ends of the command steps.
     ratio: (f64, f64),
+    /// The shortest positive step between time stamps so far, s.
+    min_step_s: f64,
+    /// Gaps inside a commanded step: the first [`MAX_LISTED`], and how many.
+    gaps: Vec<ImportWarning>,
+    gap_count: u64,
     /// The current command step's value and the last measured rate in it.
     step: Option<(f64, f64)>,
     /// Whether time, rate and voltage changed, and their first values.
@@ -496,7 +508,7 @@ impl Stream<'_> {
                 found_v: voltage_v,
             });
         }
-        self.previous = Some((time_s, line));
+        let before = self.previous.replace((time_s, line));
         if self.first.is_none() {
             self.first = Some(time_s);
             self.firsts = [time_s, rate_dps, voltage_v];
@@ -506,6 +518,18 @@ impl Stream<'_> {
             }
         }
         let command_dps = self.columns[0].map(|_| command);
+        if let Some((t0, line0)) = before {
+            let dt = time_s - t0;
+            if dt > GAP_STEPS * self.min_step_s
+                && let (Some(c), Some((c0, _))) = (command_dps, self.step)
+                && c == c0
+            {
+                self.gap(line0, line, dt, c);
+            }
+            if dt > 0.0 && dt < self.min_step_s {
+                self.min_step_s = dt;
+            }
+        }
         if let Some(c) = command_dps {
             match self.step {
                 Some((c0, _)) if c0 == c => {}
@@ -536,6 +560,22 @@ impl Stream<'_> {
             }
         }
         Ok(())
+    }
+
+    /// A gap in logging inside one commanded step, between `line0` and `line`.
+    #[cold]
+    fn gap(&mut self, line0: u64, line: u64, gap_s: f64, command_dps: f64) {
+        self.gap_count += 1;
+        if self.gaps.len() < MAX_LISTED {
+            self.gaps.push(ImportWarning::TimeGap {
+                file: self.name.clone(),
+                line_before: line0,
+                line_after: line,
+                gap_s,
+                interval_s: self.min_step_s,
+                command_dps,
+            });
+        }
     }
 
     /// A row with a bad cell: skipped, or collected for the error.
@@ -662,6 +702,7 @@ impl Stream<'_> {
                 })));
             }
         }
+        warnings.append(&mut self.gaps);
         if self.skipped > 0 {
             warnings.push(ImportWarning::SkippedRows {
                 file: self.name.clone(),

@@ -36,6 +36,23 @@ pub enum ImportWarning {
         /// The flag that declared it.
         flag: &'static str,
     },
+    /// Logging stopped for longer than a few sample intervals while the commanded
+    /// rate stayed the same: a plateau with a hole. Plateau detection keeps one point
+    /// for that step (the longer side of the gap, if it still meets the dwell).
+    TimeGap {
+        /// The log.
+        file: PathBuf,
+        /// The last line before the gap.
+        line_before: u64,
+        /// The first line after it.
+        line_after: u64,
+        /// The gap, s.
+        gap_s: f64,
+        /// The typical step between time stamps before it, s.
+        interval_s: f64,
+        /// The commanded rate on both sides, deg/s.
+        command_dps: f64,
+    },
     /// Rows with a bad value were skipped (`--skip-bad-rows`).
     SkippedRows {
         /// The log.
@@ -74,6 +91,21 @@ impl fmt::Display for ImportWarning {
             } => write!(
                 f,
                 "column '{column}' says {header_unit} in its header, but {flag} {used} was used"
+            ),
+            Self::TimeGap {
+                file,
+                line_before,
+                line_after,
+                gap_s,
+                interval_s,
+                command_dps,
+            } => write!(
+                f,
+                "{}: logging stops for {gap_s} s between lines {line_before} and {line_after} \
+                 (samples every {interval_s} s) while the commanded rate stays {command_dps} deg/s; \
+                 that step gives one point, from the longer side of the gap if it still lasts \
+                 the dwell",
+                file.display()
             ),
             Self::SkippedRows { file, count, lines } => {
                 let list: Vec<String> = lines.iter().map(u64::to_string).collect();

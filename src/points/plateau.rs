@@ -7,7 +7,10 @@
 //! column a plateau is a run of samples within `rate_tol_dps` of the run's mean.
 //! Either way a gap in the time stamps longer than `max_gap_s` (the table idle while
 //! the chamber soaks) ends it, so the same rate at another temperature is another
-//! plateau. The first `settle_s` of each plateau are dropped; what remains must last
+//! plateau. A gap inside one commanded step (the same command on both sides, the
+//! temperature within `temp_tol_c`) is a hole in logging, not a new plateau: the
+//! step still gives one point, from the longer side of the gap. The first `settle_s`
+//! of each plateau (and of the side after a gap) are dropped; what remains must last
 //! `min_dwell_s` to become a [`CalibrationPoint`].
 
 use serde::{Deserialize, Serialize};
@@ -180,8 +183,12 @@ pub struct PlateauDetector {
     /// Mean of the current run's measured rate (used without a command column).
     run: Welford,
     stats: PlateauStats,
+    /// The averaged part before a gap inside the current commanded step.
+    held: Option<PlateauStats>,
     last_time_s: Option<f64>,
+    last_temp_c: f64,
     plateaus: u64,
+    gaps_bridged: u64,
     rejected_short: u64,
 }
 
@@ -194,8 +201,11 @@ impl PlateauDetector {
             phase: Phase::Approaching,
             run: Welford::default(),
             stats: PlateauStats::default(),
+            held: None,
             last_time_s: None,
+            last_temp_c: f64::NAN,
             plateaus: 0,
+            gaps_bridged: 0,
             rejected_short: 0,
         }
     }
@@ -209,10 +219,18 @@ impl PlateauDetector {
             .last_time_s
             .is_some_and(|t0| s.time_s - t0 > self.params.max_gap_s())
         {
-            done = self.close();
+            let same_step = s.command_dps.is_some()
+                && s.command_dps == self.command_dps
+                && (s.temp_c - self.last_temp_c).abs() <= self.params.temp_tol_c();
+            if same_step {
+                self.hold();
+            } else {
+                done = self.close();
+            }
             self.phase = Phase::Approaching;
         }
         self.last_time_s = Some(s.time_s);
+        self.last_temp_c = s.temp_c;
         if let Some(cmd) = s.command_dps {
             if self.command_dps != Some(cmd) {
                 done = done.or(self.close());
@@ -269,9 +287,24 @@ impl PlateauDetector {
         self.rejected_short
     }
 
-    /// Close the averaged part of the current plateau.
-    fn close(&mut self) -> Option<CalibrationPoint> {
+    /// Gaps inside a commanded step that were bridged (one point kept for the step).
+    pub fn gaps_bridged(&self) -> u64 {
+        self.gaps_bridged
+    }
+
+    /// Keep the averaged part before a gap inside the step: the longer of it and
+    /// any part held before an earlier gap.
+    fn hold(&mut self) {
+        self.gaps_bridged += 1;
         let stats = std::mem::take(&mut self.stats);
+        self.held = Some(longer(self.held.take(), stats));
+    }
+
+    /// Close the averaged part of the current plateau (the longer side, when a gap
+    /// split the step).
+    fn close(&mut self) -> Option<CalibrationPoint> {
+        let current = std::mem::take(&mut self.stats);
+        let stats = longer(self.held.take(), current);
         if stats.count() == 0 {
             return None;
         }
@@ -281,6 +314,14 @@ impl PlateauDetector {
         }
         self.plateaus += 1;
         Some(stats.point(self.command_dps, self.params.temp_tol_c()))
+    }
+}
+
+/// The longer-lasting of two averaged parts (the later one on a tie).
+fn longer(held: Option<PlateauStats>, current: PlateauStats) -> PlateauStats {
+    match held {
+        Some(h) if h.count() > 0 && (current.count() == 0 || h.dwell_s() > current.dwell_s()) => h,
+        _ => current,
     }
 }
 

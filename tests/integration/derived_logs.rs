@@ -82,8 +82,15 @@ fn chamber_reference() -> &'static [CalibrationPoint] {
 fn assert_same(got: &[CalibrationPoint], want: &[CalibrationPoint]) {
     assert_eq!(got.len(), want.len(), "point count");
     assert!(want.len() >= 100, "the reference has {} points", want.len());
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
     for (g, w) in got.iter().zip(want) {
+        assert_close(g, w);
+    }
+}
+
+/// One point equal to another: samples, command, values within 1e-9 relative.
+fn assert_close(g: &CalibrationPoint, w: &CalibrationPoint) {
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+    {
         assert_eq!(g.samples, w.samples, "{g:?} vs {w:?}");
         assert_eq!(g.command_dps.is_some(), w.command_dps.is_some());
         let pairs = [
@@ -379,5 +386,81 @@ fn up_to_the_limit_bad_rows_are_skipped_and_beyond_it_refused() {
     assert!(
         e.contains("more than the 0.5 %") && e.contains("--max-bad-rows-pct"),
         "{e}"
+    );
+}
+
+#[test]
+fn the_clean_log_has_no_gap_inside_a_commanded_step() {
+    let got = ok(&clean().0, None, &ImportSettings::default());
+    let gaps: Vec<_> = got
+        .summary
+        .import
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, ImportWarning::TimeGap { .. }))
+        .collect();
+    assert!(gaps.is_empty(), "{gaps:?}");
+}
+
+#[test]
+fn a_gap_inside_a_plateau_keeps_one_point_from_the_longer_side_and_names_the_lines() {
+    let reference = gyro_reference();
+    let cut = &reference[40];
+    let (from, to) = (cut.t_start_s + 2.2, cut.t_start_s + 3.4);
+    let mut lines: Vec<&str> = clean().0.lines().collect();
+    let time = |l: &str| num(l.split(',').next().unwrap());
+    let first_cut = lines
+        .iter()
+        .position(|l| !l.starts_with('t') && time(l) > from)
+        .unwrap();
+    lines.retain(|l| l.starts_with('t') || !(from < time(l) && time(l) <= to));
+    let text = lines.join("\n") + "\n";
+    // Line numbers of the derived file: the header is line 1.
+    let (line_before, line_after) = (first_cut as u64, first_cut as u64 + 1);
+    let got = ok(&text, None, &ImportSettings::default());
+    let warned = got.summary.import.warnings.iter().find_map(|w| match w {
+        ImportWarning::TimeGap {
+            line_before: b,
+            line_after: a,
+            ..
+        } => Some((*b, *a)),
+        _ => None,
+    });
+    assert_eq!(warned, Some((line_before, line_after)));
+    assert_eq!(got.points.len(), reference.len());
+    for (i, (g, w)) in got.points.iter().zip(reference).enumerate() {
+        if i != 40 {
+            assert_close(g, w);
+        }
+    }
+    // Both sides, computed from the rows: before the gap from the clean plateau's
+    // first averaged sample; after it from one settle time (1 s) past its first
+    // sample to the clean plateau's end. Both last the 2 s dwell, so without the
+    // bridge the step would give two points.
+    let rows: Vec<Vec<f64>> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').map(num).collect())
+        .filter(|c: &Vec<f64>| cut.t_start_s <= c[0] && c[0] <= cut.t_end_s)
+        .collect();
+    let t_after = rows.iter().find(|c| c[0] > to).unwrap()[0];
+    let before: Vec<&Vec<f64>> = rows.iter().filter(|c| c[0] <= from).collect();
+    let after: Vec<&Vec<f64>> = rows.iter().filter(|c| c[0] - t_after >= 1.0).collect();
+    let dwell = |side: &[&Vec<f64>]| side[side.len() - 1][0] - side[0][0];
+    assert!(dwell(&before) >= 2.0 && dwell(&after) >= 2.0);
+    let kept = if dwell(&before) > dwell(&after) {
+        &before
+    } else {
+        &after
+    };
+    let p = &got.points[40];
+    assert_eq!(p.samples, kept.len() as u64);
+    let mean = kept.iter().map(|c| c[2]).sum::<f64>() / kept.len() as f64;
+    assert!(
+        (p.rate_dps - mean).abs() <= 1e-9 * mean.abs().max(1.0),
+        "{p:?} vs {mean}"
+    );
+    assert_eq!(
+        (p.t_start_s, p.t_end_s),
+        (kept[0][0], kept[kept.len() - 1][0])
     );
 }
