@@ -74,6 +74,21 @@ pub enum ApplyError {
         /// The thermostat column the model learned on.
         column: String,
     },
+    /// The model learned on the gyro's own sensor and the log has no column that
+    /// role detection takes for it.
+    #[error(
+        "{at}: the model learned on the gyro temperature ('{column}'), but no column of \
+         this log is the gyro temperature (the columns are {available}); name it with \
+         --temp-col"
+    )]
+    NoGyroColumn {
+        /// The log's header line.
+        at: crate::location::Location,
+        /// The column the model learned on.
+        column: String,
+        /// The log's headers, quoted and comma-separated.
+        available: String,
+    },
     /// The log was read with another temperature than the model learned on.
     #[error(
         "the model learned on the {expected} temperature ('{expected_column}') but the log \
@@ -173,23 +188,20 @@ pub enum TemperaturePlan {
 }
 
 /// The temperature `model` learned on, as a plan for reading a log; a chamber model
-/// without a thermostat log is an error. `mapping` gets the columns to use (a column
-/// the user named explicitly is kept).
+/// without a thermostat log is an error. A log is matched by the source and role of
+/// its temperature column, as `points` finds it, never by the header the model
+/// learned from (another logger names the same sensor differently); `mapping` is
+/// left as the user gave it.
 pub fn temperature_plan(
     model: &CalibrationModel,
-    mapping: &mut TurntableMapping,
+    _mapping: &mut TurntableMapping,
     has_thermostat: bool,
 ) -> Result<TemperaturePlan, ApplyError> {
     let Some(t) = &model.provenance().temperature else {
         return Ok(TemperaturePlan::AsFound);
     };
     Ok(match t.source {
-        TemperatureKind::Gyro => {
-            if mapping.temp.is_none() {
-                mapping.temp = Some(t.column.clone());
-            }
-            TemperaturePlan::Gyro(t.column.clone())
-        }
+        TemperatureKind::Gyro => TemperaturePlan::Gyro(t.column.clone()),
         TemperatureKind::Chamber => {
             if !has_thermostat {
                 return Err(ApplyError::NeedsThermostat {
@@ -306,7 +318,18 @@ pub fn apply_log(
                 write_error = Some(err);
             }
         },
-    )?;
+    )
+    .map_err(|e| match (e, &plan) {
+        // `--temp-source gyro` came from the model, not from the user.
+        (ImportError::NoGyroTemperature { at, available }, TemperaturePlan::Gyro(column)) => {
+            ApplyError::NoGyroColumn {
+                at,
+                column: column.clone(),
+                available,
+            }
+        }
+        (e, _) => ApplyError::Import(e),
+    })?;
     if let Some(e) = write_error {
         return Err(e.into());
     }

@@ -205,3 +205,64 @@ fn a_bad_cell_names_its_line_and_column_and_leaves_no_output() {
         "no output, no temporary"
     );
 }
+
+/// The model of [`model_in`], recorded as learned on the gyro sensor column
+/// `T_gyro [°C]` (as `fit` records it from raw logs).
+fn gyro_model_in(dir: &Path) {
+    model_in(dir);
+    let path = dir.join("model.json");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
+    json["provenance"]["temperature"] =
+        serde_json::json!({"source": "gyro", "column": "T_gyro [°C]"});
+    fs::write(&path, serde_json::to_string_pretty(&json).unwrap()).unwrap();
+}
+
+#[test]
+fn a_gyro_model_reads_a_log_whose_sensor_column_has_another_name() {
+    let dir = tempfile::tempdir().unwrap();
+    gyro_model_in(dir.path());
+    fs::write(dir.path().join("log.csv"), log_text()).unwrap();
+    let renamed = log_text().replacen("T_gyro [°C]", "gyro_temp_c", 1);
+    fs::write(dir.path().join("renamed.csv"), renamed).unwrap();
+    for (input, out) in [("log.csv", "a.csv"), ("renamed.csv", "b.csv")] {
+        let args = ["--model", "model.json", "--input", input, "--out", out];
+        apply(dir.path(), &args).success();
+    }
+    let body = |name: &str| {
+        let text = fs::read_to_string(dir.path().join(name)).unwrap();
+        text.lines().skip(1).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(body("a.csv"), body("b.csv"));
+    assert_eq!(body("a.csv").lines().count(), 850);
+}
+
+#[test]
+fn a_gyro_model_on_a_log_without_a_sensor_column_names_the_fix_not_a_flag_never_given() {
+    let dir = tempfile::tempdir().unwrap();
+    gyro_model_in(dir.path());
+    let text = log_text().replacen("T_gyro [°C]", "note", 1);
+    fs::write(dir.path().join("log.csv"), text).unwrap();
+    apply(
+        dir.path(),
+        &[
+            "--model",
+            "model.json",
+            "--input",
+            "log.csv",
+            "--out",
+            "o.csv",
+        ],
+    )
+    .failure()
+    .stderr(
+        contains(
+            "log.csv:1: the model learned on the gyro temperature ('T_gyro [°C]'), but no \
+             column of this log is the gyro temperature",
+        )
+        .and(contains("name it with --temp-col"))
+        .and(contains("given").not())
+        .and(contains("--temp-source").not()),
+    );
+    assert!(!dir.path().join("o.csv").exists());
+}
