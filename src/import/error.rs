@@ -7,69 +7,7 @@ use std::path::PathBuf;
 
 use crate::location::Location;
 
-/// What a column of a lab log means to fogcal.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Role {
-    /// Turntable log: the time stamp, s.
-    Time,
-    /// Turntable log: the commanded table rate, deg/s.
-    Command,
-    /// Turntable log: the measured table rate (the true input rate ω), deg/s.
-    Rate,
-    /// Turntable log: the gyro output voltage u, V.
-    Voltage,
-    /// Turntable log: the gyro's internal temperature sensor, °C.
-    Temp,
-    /// Thermostat log: the time stamp, s (same clock as the turntable log).
-    ThermoTime,
-    /// Thermostat log: the measured chamber temperature, °C (not the set point).
-    ThermoTemp,
-}
-
-impl Role {
-    /// What the role is, in words, for messages ("the measured table rate").
-    pub fn describe(self) -> &'static str {
-        match self {
-            Self::Time | Self::ThermoTime => "the time",
-            Self::Command => "the commanded table rate",
-            Self::Rate => "the measured table rate",
-            Self::Voltage => "the gyro output voltage",
-            Self::Temp => "the gyro temperature",
-            Self::ThermoTemp => "the chamber temperature",
-        }
-    }
-
-    /// The command-line flag that maps this role to a named column.
-    pub fn flag(self) -> &'static str {
-        match self {
-            Self::Time => "--time-col",
-            Self::Command => "--command-col",
-            Self::Rate => "--rate-col",
-            Self::Voltage => "--voltage-col",
-            Self::Temp => "--temp-col",
-            Self::ThermoTime => "--thermo-time-col",
-            Self::ThermoTemp => "--thermo-temp-col",
-        }
-    }
-
-    /// Short name of the role, as shown in a column-mapping view.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Time | Self::ThermoTime => "time",
-            Self::Command => "command",
-            Self::Rate => "rate",
-            Self::Voltage => "voltage",
-            Self::Temp => "temperature",
-            Self::ThermoTemp => "chamber temperature",
-        }
-    }
-}
-
-impl fmt::Display for Role {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.describe())
-    }
-}
+pub use super::role::Role;
 
 /// A time span `[start, end]` of a log, s, displayed as `start…end s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,6 +48,18 @@ pub enum ImportError {
         at: Location,
         /// What was found.
         what: &'static str,
+    },
+    /// The file is UTF-16 text (Excel's "Unicode text"), which fogcal does not read.
+    #[error(
+        "{file}: {encoding} text (Excel's \"Unicode text\"), not a binary file; expected \
+         UTF-8, Latin-1 or Windows-1252 text: save it as \"CSV UTF-8\" or convert it, e.g. \
+         `iconv -f UTF-16 -t UTF-8`"
+    )]
+    Utf16 {
+        /// The log.
+        file: Location,
+        /// `UTF-16LE` or `UTF-16BE`.
+        encoding: &'static str,
     },
     /// A line is implausibly long for a log (no line breaks in a large block of data).
     #[error("{at}: line longer than {limit} bytes; expected a CSV log with one sample per line")]

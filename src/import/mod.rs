@@ -22,6 +22,7 @@ mod number;
 mod plain_row;
 mod probe;
 mod records;
+mod role;
 mod roles;
 mod settings;
 mod source;

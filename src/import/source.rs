@@ -128,6 +128,12 @@ impl<'a> OpenLog<'a> {
                 )
             }
         };
+        if let Some(encoding) = utf16(&head) {
+            return Err(ImportError::Utf16 {
+                file: Location::file(&name),
+                encoding,
+            });
+        }
         let dialect = sniff(&head);
         // Without `header_rows`, whether the row under the names is a units row is
         // decided from the first bytes, so a data row is never consumed by the look.
@@ -227,7 +233,9 @@ fn cells<R: Read>(records: &Records<R>) -> Vec<String> {
 }
 
 /// The header's cells, after an Excel `sep=` line if there is one; `None` for a file
-/// with no record. The header must be text without control characters.
+/// with no record. A header that is not UTF-8 is read as Latin-1 (ISO 8859-1, what
+/// Windows-1252 tools write for `°`, `µ`, `ä`: one byte per character); either way
+/// it must be free of control characters.
 fn header_cells<R: Read>(records: &mut Records<R>) -> Result<Option<Vec<String>>, ImportError> {
     if !records.next_record()? {
         return Ok(None);
@@ -235,15 +243,50 @@ fn header_cells<R: Read>(records: &mut Records<R>) -> Result<Option<Vec<String>>
     if sep_line(records.raw_line()).is_some() && !records.next_record()? {
         return Ok(None);
     }
-    let text = std::str::from_utf8(records.raw_line()).map_err(|_| ImportError::Binary {
-        at: records.here(),
-        what: "the header line is not UTF-8 text",
-    })?;
+    let latin1 = |b: &[u8]| b.iter().map(|&c| char::from(c)).collect::<String>();
+    let utf8 = std::str::from_utf8(records.raw_line()).is_ok();
+    let text = if utf8 {
+        String::from_utf8_lossy(records.raw_line()).into_owned()
+    } else {
+        latin1(records.raw_line())
+    };
     if text.chars().any(|c| c.is_control() && c != '\t') {
         return Err(ImportError::Binary {
             at: records.here(),
             what: "control characters in the header line",
         });
     }
-    Ok(Some(cells(records)))
+    if utf8 {
+        return Ok(Some(cells(records)));
+    }
+    Ok(Some(
+        (0..records.len())
+            .map(|i| latin1(records.field(i)))
+            .collect(),
+    ))
+}
+
+/// `UTF-16LE` or `UTF-16BE` when `head` starts with that byte-order mark, or looks
+/// like UTF-16 text without one (every other byte NUL in the first line).
+fn utf16(head: &[u8]) -> Option<&'static str> {
+    match head {
+        [0xFF, 0xFE, ..] => return Some("UTF-16LE"),
+        [0xFE, 0xFF, ..] => return Some("UTF-16BE"),
+        _ => {}
+    }
+    let first: &[u8] = &head[..head.len().min(64)];
+    let nul_at = |parity: usize| {
+        first.len() >= 8
+            && first
+                .iter()
+                .enumerate()
+                .all(|(i, &b)| (b == 0) == (i % 2 == parity))
+    };
+    if nul_at(1) {
+        Some("UTF-16LE")
+    } else if nul_at(0) {
+        Some("UTF-16BE")
+    } else {
+        None
+    }
 }

@@ -35,7 +35,15 @@ fn extract(
     thermostat: Option<&str>,
     settings: &ImportSettings,
 ) -> Result<Extraction, ExtractError> {
-    let t = LogSource::bytes("table.csv", turntable.as_bytes().to_vec());
+    extract_bytes(turntable.as_bytes().to_vec(), thermostat, settings)
+}
+
+fn extract_bytes(
+    turntable: Vec<u8>,
+    thermostat: Option<&str>,
+    settings: &ImportSettings,
+) -> Result<Extraction, ExtractError> {
+    let t = LogSource::bytes("table.csv", turntable);
     let th = thermostat.map(|s| LogSource::bytes("chamber.csv", s.as_bytes().to_vec()));
     extract_points(
         &ExtractInput {
@@ -463,4 +471,48 @@ fn a_gap_inside_a_plateau_keeps_one_point_from_the_longer_side_and_names_the_lin
         (p.t_start_s, p.t_end_s),
         (kept[0][0], kept[kept.len() - 1][0])
     );
+}
+
+#[test]
+fn a_latin1_header_and_a_utf8_bom_give_the_clean_points() {
+    let text = &clean().0;
+    assert!(text.lines().next().unwrap().contains("[°C]"));
+    // Latin-1: every character of the log is one byte (° is 0xB0).
+    let latin1: Vec<u8> = text
+        .chars()
+        .map(|c| u8::try_from(u32::from(c)).unwrap())
+        .collect();
+    assert!(latin1.contains(&0xB0) && std::str::from_utf8(&latin1).is_err());
+    let got = extract_bytes(latin1, None, &ImportSettings::default()).unwrap();
+    assert_eq!(
+        got.summary.import.columns.temp.as_deref(),
+        Some("T_gyro [°C]")
+    );
+    assert_same(&got.points, gyro_reference());
+    let bom = [b"\xEF\xBB\xBF".as_slice(), text.as_bytes()].concat();
+    let got = extract_bytes(bom, None, &ImportSettings::default()).unwrap();
+    assert_same(&got.points, gyro_reference());
+}
+
+#[test]
+fn utf16_text_is_named_as_such_with_the_way_to_convert_it() {
+    let text = &clean().0[..2000];
+    let le: Vec<u8> = [0xFF, 0xFE]
+        .into_iter()
+        .chain(text.encode_utf16().flat_map(u16::to_le_bytes))
+        .collect();
+    let be: Vec<u8> = text.encode_utf16().flat_map(u16::to_be_bytes).collect();
+    for (bytes, name) in [(le, "UTF-16LE"), (be, "UTF-16BE")] {
+        let e = extract_bytes(bytes, None, &ImportSettings::default())
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.starts_with(&format!(
+                "table.csv: {name} text (Excel's \"Unicode text\")"
+            )),
+            "{e}"
+        );
+        assert!(e.contains("CSV UTF-8") && e.contains("iconv"), "{e}");
+    }
 }
