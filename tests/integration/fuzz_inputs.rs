@@ -1,4 +1,6 @@
-//! Fuzzing the readers of untrusted files: the turntable and thermostat importers and
+//! Fuzzing the readers of untrusted files: the turntable and thermostat importers (also
+//! behind `sep=` lines, units rows, BOMs and Latin-1 headers, with every header-rows
+//! and unit setting) and
 //! the model-file loader get arbitrary bytes and mutated real files. Every input must
 //! end in `Ok` or an error, never a panic, and reading must stay bounded (the
 //! importers' memory is a read buffer plus the chunks in flight; a line longer than
@@ -162,14 +164,28 @@ fn import_turntable(bytes: &[u8], thermostat: Option<&[u8]>, settings: &ImportSe
 }
 
 fn settings_variants() -> impl Strategy<Value = ImportSettings> {
-    (any::<bool>(), 0u8..3, 0u8..3).prop_map(|(skip, temp, time)| ImportSettings {
-        skip_bad_rows: skip,
-        temp_source: ["auto", "gyro", "chamber"][temp as usize].parse().unwrap(),
-        time_format: ["auto", "seconds", "iso8601"][time as usize]
-            .parse()
-            .unwrap(),
-        ..ImportSettings::default()
-    })
+    (
+        any::<bool>(),
+        0u8..3,
+        0u8..3,
+        (0usize..4, 0u8..4, any::<bool>()),
+    )
+        .prop_map(|(skip, temp, time, (rows, unit, lenient))| ImportSettings {
+            skip_bad_rows: skip,
+            header_rows: (rows > 0).then_some(rows),
+            temp_unit: ["C", "K", "F"]
+                .get(usize::from(unit))
+                .map(|u| u.parse().unwrap()),
+            thermo_time_unit: ["s", "ms", "us"]
+                .get(usize::from(unit))
+                .map(|u| u.parse().unwrap()),
+            max_bad_rows_pct: if lenient { 100.0 } else { 1.0 },
+            temp_source: ["auto", "gyro", "chamber"][temp as usize].parse().unwrap(),
+            time_format: ["auto", "seconds", "iso8601"][time as usize]
+                .parse()
+                .unwrap(),
+            ..ImportSettings::default()
+        })
 }
 
 proptest! {
@@ -199,6 +215,37 @@ proptest! {
         let th = mutate(thermostat_sample().to_vec(), &th_edits);
         import_turntable(&t, Some(&th), &settings);
         let _ = read_thermostat_from(&LogSource::bytes("chamber.csv", th), &settings);
+    }
+
+    #[test]
+    fn logs_with_front_matter_units_rows_and_other_encodings_never_panic(
+        front in 0usize..6,
+        units in proptest::collection::vec(0usize..8, 0..7),
+        latin1 in any::<bool>(),
+        edits in proptest::collection::vec(edit(), 0..3),
+        settings in settings_variants(),
+    ) {
+        let fronts: [&[u8]; 6] = [b"", b"sep=,\n", b"sep=;\r\n", b"\xEF\xBB\xBF", b"\xFF\xFE", b"\"sep=\t\"\n"];
+        let words = ["s", "rad/s", "degF", "µs", "", "-", "V", "x"];
+        let sample = turntable_sample();
+        let header_end = sample.iter().position(|&b| b == b'\n').map_or(sample.len(), |i| i + 1);
+        let mut t = fronts[front].to_vec();
+        let header = &sample[..header_end];
+        if latin1 {
+            // The header's UTF-8 `°` (C2 B0) as Latin-1's single byte B0.
+            t.extend(header.iter().copied().filter(|&b| b != 0xC2));
+        } else {
+            t.extend_from_slice(header);
+        }
+        if !units.is_empty() {
+            let row: Vec<&str> = units.iter().map(|&k| words[k]).collect();
+            t.extend_from_slice(row.join(",").as_bytes());
+            t.push(b'\n');
+        }
+        t.extend_from_slice(&sample[header_end..]);
+        let t = mutate(t, &edits);
+        import_turntable(&t, None, &settings);
+        let _ = read_thermostat_from(&LogSource::bytes("chamber.csv", t), &settings);
     }
 
     #[test]
