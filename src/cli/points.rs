@@ -153,10 +153,27 @@ fn report(x: &Extraction, params: PlateauParams, out: &std::path::Path) {
         out.display()
     );
     let unstable: Vec<_> = x.points.iter().filter(|p| !p.temp_stable).collect();
+    // With the chamber's temperature from a thermostat log sampled less often than a
+    // plateau lasts, the span is that of the interpolation between readings (possibly
+    // across a set-point change), not a sign that the chamber had not settled.
+    let sparse = match (&s.thermostat, s.import.temperature.source()) {
+        (Some(th), fogcal::import::TempSource::Chamber) => Some(th.interval_s),
+        _ => None,
+    };
     for p in unstable.iter().take(MAX_WARNINGS) {
+        let why = match sparse {
+            Some(step) if step >= p.t_end_s - p.t_start_s => format!(
+                "the thermostat log samples only every {step} s, longer than this plateau's \
+                 {} s, so its temperature is interpolated between readings around it \
+                 (give a thermostat log sampled more often, or use the gyro's own sensor \
+                 with --temp-source gyro)",
+                p.t_end_s - p.t_start_s
+            ),
+            _ => "the chamber had not settled".to_owned(),
+        };
         eprintln!(
             "fogcal: warning: temperature not stable on the plateau at {:.3} deg/s, {:.2} °C \
-             (t = {}…{} s): it moved {:.2} °C (tolerance {} °C); the chamber had not settled",
+             (t = {}…{} s): it moved {:.2} °C (tolerance {} °C); {why}",
             p.rate_dps,
             p.temperature_c,
             p.t_start_s,

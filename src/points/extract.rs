@@ -36,6 +36,8 @@ pub struct ThermostatSummary {
     pub skipped_rows: u64,
     /// First and last time stamps, s (offset applied).
     pub span: Span,
+    /// The median step between its time stamps, s.
+    pub interval_s: f64,
 }
 
 /// What an extraction read and found.
@@ -141,6 +143,7 @@ pub fn extract_points(
                 rows: t.len(),
                 skipped_rows: t.skipped_rows,
                 span: t.span(),
+                interval_s: t.interval_s(),
             }),
             import,
             plateaus: detector.plateaus(),

@@ -516,3 +516,39 @@ fn utf16_text_is_named_as_such_with_the_way_to_convert_it() {
         assert!(e.contains("CSV UTF-8") && e.contains("iconv"), "{e}");
     }
 }
+
+#[test]
+fn a_thermostat_logging_once_a_minute_gives_the_points_within_a_measured_error() {
+    // The clean thermostat log samples every second; keep every 60th row.
+    let mut k = 0;
+    let header = clean().1.lines().next().unwrap().to_owned();
+    let mut sparse = format!("{header}\n");
+    for line in clean().1.lines().skip(1) {
+        if k % 60 == 0 {
+            sparse.push_str(line);
+            sparse.push('\n');
+        }
+        k += 1;
+    }
+    let settings = ImportSettings {
+        temp_source: TempSource::Chamber,
+        ..ImportSettings::default()
+    };
+    let got = ok(&clean().0, Some(&sparse), &settings);
+    let want = chamber_reference();
+    assert_eq!(got.points.len(), want.len());
+    assert_eq!(got.summary.thermostat.as_ref().unwrap().interval_s, 60.0);
+    let worst = got
+        .points
+        .iter()
+        .zip(want)
+        .map(|(g, w)| {
+            assert_eq!((g.samples, g.t_start_s), (w.samples, w.t_start_s));
+            (g.temperature_c - w.temperature_c).abs()
+        })
+        .fold(0.0, f64::max);
+    // Measured: 0.40 °C at worst over the run's points (seed 25), against the 1 s log.
+    // Linear interpolation between readings a minute apart misses the chamber's
+    // noise and its approach to a set point; it stays below the 0.5 °C tolerance.
+    assert!(worst < 0.5, "{worst} °C");
+}
