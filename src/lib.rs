@@ -21,6 +21,7 @@
 //!   the printable report and the workbench's plot export;
 //! - [`sim`]: a physically grounded simulator of the paper's experiment;
 //! - [`model_file`]: the JSON model file (save, validated load, predictions);
+//! - [`uncertainty`]: the GUM uncertainty budget of the compensated rate;
 //! - [`fsio`]: atomic, non-clobbering file writes shared by every command.
 //!
 //! Units live in names: `rate_dps` (deg/s), `voltage_v` (V), `temp_c` (°C), `time_s` (s).
@@ -39,6 +40,7 @@ pub mod rbf;
 pub mod report;
 pub mod session;
 pub mod sim;
+pub mod uncertainty;
 
 #[cfg(feature = "gui")]
 pub mod app;

@@ -10,6 +10,7 @@ use fogcal::rbf::InputMode;
 use fogcal::report::{Setting, TrendSetting};
 use fogcal::session::job::{AcceptanceLimits, GyroInfo, LabInfo};
 use fogcal::session::{JobFile, ModelSettings, NominalSettings, RunInputs, Settings};
+use fogcal::uncertainty::{Averaging, UncertaintySettings};
 
 use super::import_args::{MappingArgs, PlateauArgs};
 
@@ -193,6 +194,61 @@ pub struct RecordArgs {
     pub accept_min_reduction_pct: Option<f64>,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AveragingArg {
+    Plateau,
+    Single,
+}
+
+/// The lab's inputs to the uncertainty budget (`[settings.uncertainty]`): each
+/// specification is the ± half-width of a rectangular distribution; unset ones are
+/// listed as "not stated".
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct UncertaintyArgs {
+    /// Rate table reference error, relative part: ± fraction of the rate (1e-4 = ±0.01 %).
+    #[arg(long, value_name = "FRACTION")]
+    pub ref_rate_rel: Option<f64>,
+    /// Rate table reference error, absolute part, ± deg/s.
+    #[arg(long, value_name = "DPS")]
+    pub ref_rate_dps: Option<f64>,
+    /// Temperature sensor error, ± °C.
+    #[arg(long, value_name = "C", allow_negative_numbers = true)]
+    pub temp_error_c: Option<f64>,
+    /// Voltage measurement error, ± V.
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    pub voltage_error_v: Option<f64>,
+    /// The averaging the certificate's U applies to: a plateau mean, or one reading.
+    #[arg(long, value_enum)]
+    pub averaging: Option<AveragingArg>,
+    /// N of the plateau mean (default: the verification points' median sample count).
+    #[arg(long, value_name = "N")]
+    pub averaging_samples: Option<u64>,
+    /// Coverage probability of U (default 0.95).
+    #[arg(long, value_name = "P")]
+    pub coverage_probability: Option<f64>,
+}
+
+impl UncertaintyArgs {
+    /// The uncertainty settings these flags give (unset ones at the library's defaults).
+    pub fn settings(&self) -> UncertaintySettings {
+        let d = UncertaintySettings::default();
+        UncertaintySettings {
+            reference_rate_relative: self.ref_rate_rel,
+            reference_rate_dps: self.ref_rate_dps,
+            temperature_c: self.temp_error_c,
+            voltage_v: self.voltage_error_v,
+            averaging: match self.averaging {
+                Some(AveragingArg::Plateau) => Averaging::Plateau,
+                Some(AveragingArg::Single) => Averaging::Single,
+                None => d.averaging,
+            },
+            averaging_samples: self.averaging_samples,
+            coverage_probability: self.coverage_probability.unwrap_or(d.coverage_probability),
+            ..d
+        }
+    }
+}
+
 /// Everything that describes one calibration job on the command line.
 #[derive(Debug, Clone, clap::Args)]
 pub struct JobArgs {
@@ -204,6 +260,8 @@ pub struct JobArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub record: RecordArgs,
+    #[command(flatten)]
+    pub uncertainty: UncertaintyArgs,
 }
 
 impl JobArgs {
@@ -215,6 +273,7 @@ impl JobArgs {
             split: Default::default(),
             model: self.model.model_settings(),
             firmware: Default::default(),
+            uncertainty: self.uncertainty.settings(),
         }
     }
 

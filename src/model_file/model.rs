@@ -11,6 +11,7 @@ use crate::calib::Nominal;
 use crate::poly::PolyModel;
 use crate::rbf::kernel::{dist2, radbas_sq};
 use crate::rbf::{InputMode, InputScaling, RbfModel};
+use crate::uncertainty::UncertaintyModel;
 
 /// What the network learnt (the paper's comparison, section 4.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -191,6 +192,9 @@ pub struct CalibrationModel {
     /// Numerical health, measured when the model was made (absent in older files).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(super) health: Option<Health>,
+    /// The uncertainty budget's data (absent: no budget was made).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) uncertainty: Option<UncertaintyModel>,
 }
 
 impl CalibrationModel {
@@ -216,6 +220,7 @@ impl CalibrationModel {
             nominal,
             provenance,
             health: None,
+            uncertainty: None,
         };
         validate(&model)?;
         let health = Health::of(&model);
@@ -223,6 +228,36 @@ impl CalibrationModel {
             health: Some(health),
             ..model
         })
+    }
+
+    /// This model with the uncertainty budget's data `u`, checked as a loaded file is.
+    pub fn with_uncertainty(self, u: UncertaintyModel) -> Result<Self, ModelError> {
+        let model = Self {
+            uncertainty: Some(u),
+            ..self
+        };
+        validate(&model)?;
+        Ok(model)
+    }
+
+    /// The uncertainty budget's data, when the model has a budget.
+    pub fn uncertainty(&self) -> Option<&UncertaintyModel> {
+        self.uncertainty.as_ref()
+    }
+
+    /// The expanded uncertainty U (deg/s) of the compensated rate at the reading
+    /// (u in V, T in °C) averaged over `samples` samples (see
+    /// [`UncertaintyModel::at`]); `None` without a budget, or where the verification
+    /// set has no point in the reading's rate band.
+    pub fn expanded_uncertainty_dps(
+        &self,
+        voltage_v: f64,
+        temp_c: f64,
+        samples: u64,
+    ) -> Option<f64> {
+        let u = self.uncertainty.as_ref()?;
+        u.at(self, voltage_v, temp_c, samples)
+            .map(|b| b.expanded_dps)
     }
 
     /// The numerical health measured when the model was made; `None` for a file

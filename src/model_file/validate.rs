@@ -38,6 +38,9 @@ pub enum ModelError {
         /// Its value.
         value: f64,
     },
+    /// A setting stored with the uncertainty budget is out of range.
+    #[error("uncertainty.settings: {0}")]
+    UncertaintySetting(crate::uncertainty::SettingError),
     /// The network has no neurons (the exported C code needs at least one).
     #[error("network.neurons = 0: expected at least 1 neuron")]
     NoNeurons,
@@ -137,7 +140,41 @@ pub(super) fn validate(m: &CalibrationModel) -> Result<(), ModelError> {
         return Err(ModelError::ScaleFactor(k0));
     }
     provenance(m)?;
-    health(m)
+    health(m)?;
+    uncertainty(m)
+}
+
+/// The budget's numbers: finite and ≥ 0 where they are magnitudes.
+fn uncertainty(m: &CalibrationModel) -> Result<(), ModelError> {
+    let Some(u) = &m.uncertainty else {
+        return Ok(());
+    };
+    let non_negative = |field: String, value: f64| {
+        finite(&field, value)?;
+        if value < 0.0 {
+            return Err(ModelError::Negative { field, value });
+        }
+        Ok(())
+    };
+    non_negative(
+        "uncertainty.firmware_bound_dps".into(),
+        u.firmware_bound_dps,
+    )?;
+    for (i, c) in u.cells.iter().enumerate() {
+        finite(
+            &format!("uncertainty.cells[{i}].temperature_c"),
+            c.temperature_c,
+        )?;
+        for (key, v) in [
+            ("residual_rms_dps", c.residual_rms_dps),
+            ("voltage_noise_rms_dps", c.voltage_noise_rms_dps),
+            ("voltage_std_v", c.voltage_std_v),
+            ("voltage_dof", c.voltage_dof),
+        ] {
+            non_negative(format!("uncertainty.cells[{i}].{key}"), v)?;
+        }
+    }
+    u.settings.check().map_err(ModelError::UncertaintySetting)
 }
 
 /// Stored health figures are finite and non-negative.

@@ -344,4 +344,8 @@ pub struct Report {
     pub tuning: Vec<TuningReport>,
     /// Inputs.
     pub provenance: ReportProvenance,
+    /// The uncertainty budget at the reading of the largest U (absent until the
+    /// budget stage has run, [`crate::uncertainty::add_budget`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<crate::uncertainty::UncertaintyReport>,
 }

@@ -350,6 +350,7 @@ pub fn fit_and_report(
             temperature: sources.temperature.clone(),
             fogcal_version: env!("CARGO_PKG_VERSION").into(),
         },
+        uncertainty: None,
     };
     let m = &main.model;
     let mut provenance = m.provenance().clone();

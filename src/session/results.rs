@@ -9,6 +9,8 @@ use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage, ModelSettings, NominalSource, Sources, fit_and_report};
 
 use super::inputs::{ImportedRun, RunContent};
+use crate::model_file::FirmwareSettings;
+use crate::uncertainty::{UncertaintySettings, add_budget};
 
 /// The calibration points of one run.
 #[derive(Clone, Debug, PartialEq)]
@@ -84,6 +86,10 @@ pub type StageResult<T> = Option<Result<T, String>>;
 pub struct ModelJob {
     /// The model settings.
     pub settings: ModelSettings,
+    /// The uncertainty budget's settings.
+    pub uncertainty: UncertaintySettings,
+    /// The firmware evaluation (the budget's firmware row).
+    pub firmware: FirmwareSettings,
     /// K0/u0 and where they came from.
     pub nominal: Nominal,
     /// `given` or `fitted`.
@@ -101,13 +107,14 @@ pub struct ModelJob {
 }
 
 impl ModelJob {
-    /// Train and evaluate (the library's fit-and-report pipeline).
+    /// Train and evaluate (the library's fit-and-report pipeline), then make the
+    /// uncertainty budget from the verification points.
     pub fn run(
         &self,
         progress: &mut dyn FnMut(FitStage),
         cancel: &CancelToken,
     ) -> Result<FitOutcome, String> {
-        fit_and_report(
+        let mut outcome = fit_and_report(
             &self.settings,
             self.nominal,
             self.nominal_source,
@@ -117,7 +124,15 @@ impl ModelJob {
             progress,
             cancel,
         )
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?;
+        add_budget(
+            &mut outcome,
+            &self.uncertainty,
+            &self.firmware,
+            &self.verification,
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(outcome)
     }
 }
 

@@ -12,6 +12,7 @@ use crate::points::PlateauOptions;
 
 pub use crate::model_file::FirmwareSettings;
 pub use crate::report::ModelSettings;
+pub use crate::uncertainty::UncertaintySettings;
 
 /// Where K0 and u0 come from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -73,6 +74,8 @@ pub struct Settings {
     pub split: SplitSettings,
     /// The model stage.
     pub model: ModelSettings,
-    /// How the model is written for firmware (no stage depends on it).
+    /// How the model is written for firmware (the uncertainty budget's firmware row).
     pub firmware: FirmwareSettings,
+    /// The uncertainty budget (the stage after the model).
+    pub uncertainty: UncertaintySettings,
 }

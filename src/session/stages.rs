@@ -132,7 +132,10 @@ impl Session {
             Some(Stage::Nominal)
         } else if old.split != s.split {
             Some(Stage::Split)
-        } else if old.model != s.model {
+        } else if old.model != s.model
+            || old.uncertainty != s.uncertainty
+            || old.firmware.precision != s.firmware.precision
+        {
             Some(Stage::Model)
         } else {
             None
@@ -351,6 +354,8 @@ impl Session {
         };
         Ok(ModelJob {
             settings: self.settings.model,
+            uncertainty: self.settings.uncertainty.clone(),
+            firmware: self.settings.firmware,
             nominal: nominal.nominal(),
             nominal_source: nominal.source(),
             modelling: sets.modelling(),
