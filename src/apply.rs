@@ -1,10 +1,10 @@
 //! Applying a calibration model to recorded data: every row of a points file or of a
 //! raw turntable log gets the model's ω_c, Δω̂, ω̂ and the residual ω − ω̂.
 //!
-//! A points file is copied row for row (cells as they are) with the four columns
+//! A points file is copied row for row (cells as they are) with the five columns
 //! [`ADDED`] appended. A turntable log (any dialect the importer reads) is streamed
 //! row for row, in constant memory, into [`LOG_COLUMNS`] in base units followed by
-//! the same four columns (its measured rate is the true rate); numbers are written in
+//! the same five columns (its measured rate is the true rate); numbers are written in
 //! their shortest round-trip form.
 //!
 //! The temperature the model learned on (its provenance's
@@ -16,7 +16,9 @@
 //! each plateau's mean, and the range is made of plateau means, so the rows of the
 //! outermost plateaus fall partly outside it by their noise alone: only rows beyond
 //! the range by more than [`RANGE_MARGIN_FRACTION`] of its span count
-//! ([`RangeCounts`]).
+//! ([`RangeCounts`]), and their `expanded_uncertainty_dps` is left empty: U is not
+//! backed by calibration data there. U is that of a plateau mean of the row's sample
+//! count for a points row, and of a single reading for a log row.
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -30,11 +32,12 @@ use crate::points::table::{PointsFileError, read_points_file};
 use crate::progress::CancelToken;
 
 /// The columns `apply` adds.
-pub const ADDED: [&str; 4] = [
+pub const ADDED: [&str; 5] = [
     "omega_c_dps",
     "delta_omega_est_dps",
     "rate_est_dps",
     "residual_dps",
+    "expanded_uncertainty_dps",
 ];
 
 /// The base-unit columns a turntable log is written with, before [`ADDED`].
@@ -148,16 +151,34 @@ impl Range {
     }
 
     /// Count a reading: a raw one (`noisy`) is judged with the margin, a plateau mean
-    /// (a points row) without.
-    fn count(&self, counts: &mut RangeCounts, u: f64, t: f64, noisy: bool) {
+    /// (a points row) without. Whether it is within the range so judged.
+    fn count(&self, counts: &mut RangeCounts, u: f64, t: f64, noisy: bool) -> bool {
         let inside = |r: &[f64; 4]| (r[0]..=r[1]).contains(&u) && (r[2]..=r[3]).contains(&t);
         counts.rows += 1;
         if !inside(&self.inner) {
             counts.outside += 1;
             if !noisy || !inside(&self.outer) {
                 counts.beyond_margin += 1;
+                return false;
             }
         }
+        true
+    }
+}
+
+/// The `expanded_uncertainty_dps` cell: U of `model` at the reading averaged over
+/// `samples` samples; empty without a budget, outside the range, or where the
+/// verification set has no point in the reading's rate band.
+fn push_uncertainty(
+    line: &mut String,
+    model: &CalibrationModel,
+    u: f64,
+    t: f64,
+    samples: u64,
+    inside: bool,
+) {
+    if inside && let Some(x) = model.expanded_uncertainty_dps(u, t, samples) {
+        push_number(line, x);
     }
 }
 
@@ -281,7 +302,7 @@ pub fn apply_log(
             if write_error.is_some() {
                 return;
             }
-            range.count(&mut counts, s.voltage_v, s.temp_c, true);
+            let inside = range.count(&mut counts, s.voltage_v, s.temp_c, true);
             let e = model.estimate(s.voltage_v, s.temp_c);
             line.clear();
             push_number(&mut line, s.time_s);
@@ -301,6 +322,9 @@ pub fn apply_log(
                 line.push(',');
                 push_number(&mut line, x);
             }
+            line.push(',');
+            // A raw log's row is a single reading.
+            push_uncertainty(&mut line, model, s.voltage_v, s.temp_c, 1, inside);
             line.push('\n');
             if let Err(err) = out.write_all(line.as_bytes()) {
                 write_error = Some(err);
@@ -354,9 +378,9 @@ pub fn apply_points(
     csv.write_record(header.iter().chain(ADDED))
         .map_err(csv_err)?;
     for (rec, p) in rows.iter().zip(&points) {
-        range.count(&mut counts, p.voltage_v, p.temperature_c, false);
+        let inside = range.count(&mut counts, p.voltage_v, p.temperature_c, false);
         let e = model.estimate(p.voltage_v, p.temperature_c);
-        let extra = [
+        let mut extra = [
             e.omega_c_dps,
             e.delta_omega_est_dps,
             e.rate_est_dps,
@@ -366,7 +390,19 @@ pub fn apply_points(
             let mut s = String::new();
             push_number(&mut s, x);
             s
-        });
+        })
+        .to_vec();
+        // A points row is a plateau mean of its own sample count.
+        let mut cell = String::new();
+        push_uncertainty(
+            &mut cell,
+            model,
+            p.voltage_v,
+            p.temperature_c,
+            p.samples,
+            inside,
+        );
+        extra.push(cell);
         csv.write_record(rec.iter().chain(extra.iter().map(String::as_str)))
             .map_err(csv_err)?;
     }

@@ -147,12 +147,13 @@ fn apply_copies_every_point_and_adds_the_compensated_rate() {
     let mut rdr = csv::Reader::from_path(&out).unwrap();
     let header: Vec<String> = rdr.headers().unwrap().iter().map(str::to_owned).collect();
     assert_eq!(
-        header[header.len() - 4..],
+        header[header.len() - 5..],
         [
             "omega_c_dps",
             "delta_omega_est_dps",
             "rate_est_dps",
-            "residual_dps"
+            "residual_dps",
+            "expanded_uncertainty_dps"
         ]
     );
     let rows: Vec<csv::StringRecord> = rdr.records().map(Result::unwrap).collect();
@@ -169,6 +170,16 @@ fn apply_copies_every_point_and_adds_the_compensated_rate() {
         );
         assert_eq!(cell("omega_c_dps"), model.omega_c_dps(p.voltage_v));
         assert_eq!(cell("residual_dps"), p.rate_dps - rate_est);
+        let u_cell = &row[col("expanded_uncertainty_dps")];
+        if model.is_extrapolation(p.voltage_v, p.temperature_c) {
+            assert_eq!(u_cell, "", "no U outside the calibrated range");
+        } else {
+            let expected = model
+                .expanded_uncertainty_dps(p.voltage_v, p.temperature_c, p.samples)
+                .unwrap();
+            assert_eq!(u_cell.parse::<f64>().unwrap(), expected);
+            assert!(expected > 0.0);
+        }
     }
 }
 
