@@ -1,10 +1,11 @@
-//! `fogcal simulate --out DIR [--seed N] [--gyro default|alt|rough] [--rate-hz F] [--force]`.
+//! `fogcal simulate --out DIR [--seed N] [--gyro default|alt|rough] [--rate-hz F]
+//! [--ref-rate-rel R] [--ref-rate-dps A] [--temp-error-c T] [--voltage-error-v V] [--force]`.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
 use fogcal::fsio::Overwrite;
-use fogcal::sim::{self, ExperimentPlan, GyroModel};
+use fogcal::sim::{self, ExperimentPlan, GyroModel, InstrumentErrors};
 
 /// Which simulated gyro to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -34,6 +35,19 @@ pub struct SimulateArgs {
     /// Turntable log sample rate, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 20.0)]
     pub rate_hz: f64,
+    /// Rate table reference error, relative part: drawn once per session, uniformly
+    /// within ± this fraction of the rate.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    pub ref_rate_rel: f64,
+    /// Rate table reference error, absolute part: drawn uniformly within ± deg/s.
+    #[arg(long, value_name = "DPS", default_value_t = 0.0)]
+    pub ref_rate_dps: f64,
+    /// Temperature sensor error (gyro and chamber): drawn uniformly within ± °C.
+    #[arg(long, value_name = "C", default_value_t = 0.0)]
+    pub temp_error_c: f64,
+    /// Voltage measurement error: drawn uniformly within ± V.
+    #[arg(long, value_name = "V", default_value_t = 0.0)]
+    pub voltage_error_v: f64,
     /// Replace existing files in DIR.
     #[arg(long)]
     pub force: bool,
@@ -46,7 +60,13 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         GyroPreset::Alt => GyroModel::alternate(),
         GyroPreset::Rough => GyroModel::rough(),
     };
-    let plan = ExperimentPlan::paper().with_sample_rate_hz(args.rate_hz);
+    let mut plan = ExperimentPlan::paper().with_sample_rate_hz(args.rate_hz);
+    plan.instruments = InstrumentErrors {
+        reference_rate_relative: args.ref_rate_rel,
+        reference_rate_dps: args.ref_rate_dps,
+        temperature_c: args.temp_error_c,
+        voltage_v: args.voltage_error_v,
+    };
     let session = sim::simulate(&gyro, &plan, args.seed)?;
     let paths = session
         .write_dir(&args.out, Overwrite::from_force(args.force))

@@ -11,6 +11,7 @@
 //! The same gyro, plan and seed always give the same bytes.
 
 mod gyro;
+mod instruments;
 mod plan;
 mod run;
 mod thermal;
@@ -24,6 +25,7 @@ pub use gyro::{
     BiasDrift, BiasStep, FACTORY_RANGE_DPS, FactoryCalibration, GyroModel, GyroThermal,
     REFERENCE_TEMP_C, RelativeDrift, SoftSaturation,
 };
+pub use instruments::{DrawnErrors, InstrumentErrors};
 pub use plan::{ChamberModel, ExperimentPlan, RunPlan, sweep_order};
 pub use run::{SimulatedRun, ThermostatRow, ThermostatRows, TurntableRow, TurntableRows};
 pub use truth::{
@@ -119,6 +121,7 @@ pub fn simulate(gyro: &GyroModel, plan: &ExperimentPlan, seed: u64) -> Result<Se
             factory,
             plan: plan.clone(),
             runs,
+            instrument_errors: (!plan.instruments.is_none()).then(|| plan.instruments.draw(seed)),
         },
         modelling,
         verification,

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::SimError;
+use super::instruments::InstrumentErrors;
 
 /// The thermal chamber (thermostat) the rate table sits in.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,6 +68,9 @@ pub struct ExperimentPlan {
     pub thermostat_tail_s: f64,
     /// The thermal chamber.
     pub chamber: ChamberModel,
+    /// The instruments' own errors (none by default; then not written to truth.json).
+    #[serde(default, skip_serializing_if = "InstrumentErrors::is_none")]
+    pub instruments: InstrumentErrors,
 }
 
 /// The order a rate table runs a set of rate magnitudes: 0 first when present, then
@@ -132,6 +136,7 @@ impl ExperimentPlan {
                 control_offset_max_c: 0.3,
                 sensor_noise_c: 0.03,
             },
+            instruments: InstrumentErrors::default(),
         }
     }
 
@@ -181,6 +186,9 @@ impl ExperimentPlan {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(bad(field, v, "a finite number ≥ 0"));
             }
+        }
+        if let Some((field, v)) = self.instruments.invalid_field() {
+            return Err(bad(field, v, "a finite half-width ≥ 0"));
         }
         if !self.chamber.ambient_c.is_finite() {
             return Err(bad(

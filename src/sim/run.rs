@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::gyro::GyroModel;
+use super::instruments::DrawnErrors;
 use super::plan::{ExperimentPlan, RunPlan};
 use super::thermal::{Temperatures, ThermalTrack};
 
@@ -95,6 +96,8 @@ pub(crate) struct RunSpec {
     pub seed: u64,
     /// First of this run's three random streams (draws, turntable, thermostat).
     pub stream_base: u64,
+    /// The session's instrument errors.
+    pub errors: DrawnErrors,
 }
 
 impl RunSpec {
@@ -176,6 +179,7 @@ impl SimulatedRun {
             thermostat_rows: 0,
             seed,
             stream_base: index * STREAMS_PER_RUN,
+            errors: plan.instruments.draw(seed),
         };
         let mut t = run.clock_start_s;
         for (i, (&setpoint_c, &target_c)) in plan.setpoints_c.iter().zip(&targets_c).enumerate() {
@@ -279,12 +283,17 @@ impl Iterator for TurntableRows {
         let z: [f64; 3] = std::array::from_fn(|_| StandardNormal.sample(&mut self.rng));
         let voltage_v = g.voltage_v(true_rate_dps, temp.gyro_c) + step.offset_v;
         let res = g.thermal.sensor_resolution_c;
+        let e = &spec.errors;
         Some(TurntableRow {
             time_s: t,
             rate_cmd_dps: step.rate_cmd_dps,
-            rate_dps: true_rate_dps + spec.encoder_noise_dps * z[0],
-            voltage_v: voltage_v + g.noise_sigma_v * z[1],
-            temp_gyro_c: ((temp.gyro_c + g.thermal.sensor_noise_c * z[2]) / res).round() * res,
+            rate_dps: true_rate_dps * (1.0 + e.rate_relative)
+                + e.rate_dps
+                + spec.encoder_noise_dps * z[0],
+            voltage_v: voltage_v + e.voltage_v + g.noise_sigma_v * z[1],
+            temp_gyro_c: ((temp.gyro_c + e.temperature_c + g.thermal.sensor_noise_c * z[2]) / res)
+                .round()
+                * res,
         })
     }
 }
@@ -314,7 +323,9 @@ impl Iterator for ThermostatRows {
         Some(ThermostatRow {
             time_s: t,
             setpoint_c,
-            temp_chamber_c: spec.temperatures(t).chamber_c + spec.chamber_noise_c * z,
+            temp_chamber_c: spec.temperatures(t).chamber_c
+                + spec.errors.temperature_c
+                + spec.chamber_noise_c * z,
         })
     }
 }

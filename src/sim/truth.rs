@@ -26,6 +26,9 @@ pub struct SessionTruth {
     pub plan: ExperimentPlan,
     /// Modelling run, then verification run.
     pub runs: Vec<RunTruth>,
+    /// The session's drawn instrument errors, when the plan has any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub instrument_errors: Option<super::DrawnErrors>,
 }
 
 /// The truth about one run.
