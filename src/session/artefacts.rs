@@ -21,6 +21,11 @@ pub const ESTIMATE_COLUMNS: [&str; 4] = [
     "residual_dps",
 ];
 
+/// The column after [`ESTIMATE_COLUMNS`]: the expanded uncertainty U of ω̂ at the
+/// point's reading and sample count, deg/s, empty outside the calibrated range (as
+/// `fogcal apply` writes it).
+pub const UNCERTAINTY_COLUMN: &str = "expanded_uncertainty_dps";
+
 /// The four estimate cells of a reading `(voltage_v, temp_c)` with true rate
 /// `rate_dps`, in the order of [`ESTIMATE_COLUMNS`].
 pub fn estimate_cells(
@@ -65,8 +70,8 @@ pub fn write_points_file(
 }
 
 /// Write `points` (each with its set) as a points table with the
-/// [`ESTIMATE_COLUMNS`] of `model` appended: the same table as `fogcal apply` writes
-/// for a points file.
+/// [`ESTIMATE_COLUMNS`] and [`UNCERTAINTY_COLUMN`] of `model` appended: the same
+/// table as `fogcal apply` writes for a points file.
 pub fn write_residuals(
     path: &Path,
     model: &CalibrationModel,
@@ -81,12 +86,24 @@ pub fn write_residuals(
             .map(|l| l.strip_suffix(b"\r").unwrap_or(l));
         // The header is the points table's columns.
         lines.next();
-        writeln!(w, "{},{}", COLUMNS.join(","), ESTIMATE_COLUMNS.join(","))?;
+        writeln!(
+            w,
+            "{},{},{UNCERTAINTY_COLUMN}",
+            COLUMNS.join(","),
+            ESTIMATE_COLUMNS.join(",")
+        )?;
         for (p, line) in points.iter().zip(lines) {
             w.write_all(line)?;
             let cells = estimate_cells(model, p.voltage_v, p.temperature_c, p.rate_dps);
             for c in cells {
                 write!(w, ",{c}")?;
+            }
+            write!(w, ",")?;
+            if !model.is_extrapolation(p.voltage_v, p.temperature_c)
+                && let Some(u) =
+                    model.expanded_uncertainty_dps(p.voltage_v, p.temperature_c, p.samples)
+            {
+                write!(w, "{u}")?;
             }
             writeln!(w)?;
         }

@@ -31,3 +31,4 @@ mod simulate;
 mod simulate_cli;
 mod split_cli;
 mod tuning_study;
+mod uncertainty;
