@@ -10,6 +10,7 @@ use fogcal::rbf::InputMode;
 use fogcal::report::{Setting, TrendSetting};
 use fogcal::session::job::{AcceptanceLimits, GyroInfo, LabInfo};
 use fogcal::session::{JobFile, ModelSettings, NominalSettings, RunInputs, Settings};
+use fogcal::uncertainty::conformity::DecisionRule;
 use fogcal::uncertainty::{Averaging, UncertaintySettings};
 
 use super::import_args::{MappingArgs, PlateauArgs};
@@ -192,6 +193,17 @@ pub struct RecordArgs {
     /// compensation, %.
     #[arg(long, value_name = "PCT")]
     pub accept_min_reduction_pct: Option<f64>,
+    /// How --accept-max-dps is judged at each verification point (ILAC-G8): simple
+    /// acceptance, or guarded acceptance with guard band w = U.
+    #[arg(long, value_enum, default_value_t = DecisionRuleArg::Simple)]
+    pub decision_rule: DecisionRuleArg,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum DecisionRuleArg {
+    #[default]
+    Simple,
+    Guarded,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -296,6 +308,10 @@ impl JobArgs {
                 verification_rms_dps: r.accept_rms_dps,
                 verification_max_abs_dps: r.accept_max_dps,
                 verification_min_rms_reduction_pct: r.accept_min_reduction_pct,
+                decision_rule: match r.decision_rule {
+                    DecisionRuleArg::Simple => DecisionRule::Simple,
+                    DecisionRuleArg::Guarded => DecisionRule::Guarded,
+                },
             },
             ..JobFile::new(modelling, verification, self.settings())
         }

@@ -348,4 +348,7 @@ pub struct Report {
     /// budget stage has run, [`crate::uncertainty::add_budget`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uncertainty: Option<crate::uncertainty::UncertaintyReport>,
+    /// The statement of conformity, when acceptance limits are set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conformity: Option<crate::uncertainty::conformity::Conformity>,
 }

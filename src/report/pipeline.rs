@@ -351,6 +351,7 @@ pub fn fit_and_report(
             fogcal_version: env!("CARGO_PKG_VERSION").into(),
         },
         uncertainty: None,
+        conformity: None,
     };
     let m = &main.model;
     let mut provenance = m.provenance().clone();

@@ -18,6 +18,7 @@ use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
+use crate::uncertainty::conformity::conformity;
 
 /// The file names a job writes into its output folder.
 pub mod names {
@@ -92,7 +93,19 @@ pub fn compute_job(
         let imported = import_run(run, inputs, &mut |_| {}, cancel)?;
         session.set_run(run, Some(Arc::new(imported)));
     }
-    let outcome = session.compute(progress, cancel).map_err(RunError::Stage)?;
+    let mut outcome = session.compute(progress, cancel).map_err(RunError::Stage)?;
+    if let Some(sets) = session.sets() {
+        let c = conformity(
+            &outcome.model,
+            &sets.verification(),
+            &job.acceptance,
+            &outcome.report,
+        )
+        .map_err(|e| RunError::Stage(format!("[acceptance] {e}")))?;
+        if c.is_some() {
+            Arc::make_mut(&mut outcome).report.conformity = c;
+        }
+    }
     Ok((session, outcome))
 }
 

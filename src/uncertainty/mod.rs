@@ -26,6 +26,7 @@
 //! assumed for it.
 
 mod budget;
+pub mod conformity;
 pub mod coverage;
 mod settings;
 mod stage;

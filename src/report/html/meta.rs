@@ -41,6 +41,10 @@ pub struct AcceptanceLimits {
     pub verification_max_abs_dps: Option<f64>,
     /// Smallest allowed reduction of the RMS error by the compensation, %.
     pub verification_min_rms_reduction_pct: Option<f64>,
+    /// How `verification_max_abs_dps` is judged at each point: `simple` acceptance, or
+    /// `guarded` acceptance with guard band w = U (ILAC-G8; see
+    /// [`crate::uncertainty::conformity`]).
+    pub decision_rule: crate::uncertainty::conformity::DecisionRule,
 }
 
 /// A limit that cannot be used.
