@@ -22,6 +22,7 @@ mod model;
 mod page;
 mod sections;
 mod tables;
+mod uncertainty;
 
 pub use health::{HealthItem, HealthStatus, NumericalHealth};
 pub use meta::{

@@ -8,7 +8,8 @@ use sha2::{Digest, Sha256};
 use super::meta::{Bound, DECISION_RULE, Verdict};
 use super::sections::{self, Derived};
 use super::tables::{esc, fixed, key_values, sig};
-use super::{ReportInputs, model};
+use super::{ReportInputs, model, uncertainty};
+use crate::uncertainty::conformity::{Conformity, Outcome};
 
 /// The print style; `__FOOTER__` becomes the page footer's left text.
 const STYLE: &str = include_str!("style.css");
@@ -72,13 +73,15 @@ pub fn document(i: &ReportInputs<'_>, d: &Derived, verdict: Option<&Verdict>) ->
         STYLE.replace("__FOOTER__", &css_string(&footer))
     );
     identification(&mut o, i, &id);
-    verdict_section(&mut o, verdict);
+    verdict_section(&mut o, verdict, i.report.conformity.as_ref());
     summary(&mut o, i);
+    uncertainty::statement(&mut o, i);
     sections::inputs(&mut o, i);
     sections::data_summary(&mut o, i);
     sections::nominal(&mut o, i);
-    sections::scale_factor(&mut o, d);
+    sections::scale_factor(&mut o, d, sections::temperature_name(i));
     sections::results(&mut o, i, d);
+    uncertainty::budget(&mut o, i);
     sections::comparison(&mut o, i);
     model::model(&mut o, i);
     sections::figures(&mut o, i, d);
@@ -115,20 +118,27 @@ fn identification(o: &mut String, i: &ReportInputs<'_>, id: &str) {
     }
 }
 
-fn verdict_section(o: &mut String, verdict: Option<&Verdict>) {
+/// The verdict: the statement of conformity under the job's decision rule when the
+/// report has one, else the simple-acceptance verdict of the limits.
+fn verdict_section(o: &mut String, verdict: Option<&Verdict>, conformity: Option<&Conformity>) {
     let Some(v) = verdict else {
         o.push_str("<div class=\"verdict\"><span class=\"word\">No verdict</span> — no acceptance limits were set, so this report states results only.</div>");
         return;
     };
-    let (class, word) = if v.pass {
-        ("pass", "PASS")
-    } else {
-        ("fail", "FAIL")
+    let outcome = match conformity {
+        Some(c) => c.verdict,
+        None if v.pass => Outcome::Pass,
+        None => Outcome::Fail,
+    };
+    let (class, text) = match outcome {
+        Outcome::Pass => ("pass", "meets"),
+        Outcome::Conditional => ("conditional", "meets only without the guard band"),
+        Outcome::Fail => ("fail", "does not meet"),
     };
     let _ = write!(
         o,
-        "<div class=\"verdict {class}\"><span class=\"word\">{word}</span> — the compensated gyro {} the acceptance limits on the verification set.<table class=\"data\"><thead><tr><th>quantity</th><th class=\"num\">measured</th><th class=\"num\">limit</th><th>result</th></tr></thead><tbody>",
-        if v.pass { "meets" } else { "does not meet" }
+        "<div class=\"verdict {class}\"><span class=\"word\">{}</span> — the compensated gyro {text} the acceptance limits on the verification set.<table class=\"data\"><thead><tr><th>quantity</th><th class=\"num\">measured</th><th class=\"num\">limit</th><th>result</th></tr></thead><tbody>",
+        outcome.word()
     );
     for c in &v.checks {
         let rel = match c.bound {
@@ -147,10 +157,22 @@ fn verdict_section(o: &mut String, verdict: Option<&Verdict>) {
             if c.pass { "pass" } else { "fail" }
         );
     }
+    let rule = conformity.map_or(DECISION_RULE, |c| c.statement.as_str());
+    if let Some(c) = conformity
+        && c.limit_dps.is_some()
+    {
+        let _ = write!(
+            o,
+            "</tbody></table><p>Point by point: {} pass, {} conditional, {} fail.</p>",
+            c.pass, c.conditional, c.fail
+        );
+    } else {
+        o.push_str("</tbody></table>");
+    }
     let _ = write!(
         o,
-        "</tbody></table><p class=\"note\"><b>Decision rule.</b> {}</p></div>",
-        esc(DECISION_RULE)
+        "<p class=\"note\"><b>Decision rule.</b> {}</p></div>",
+        esc(rule)
     );
 }
 

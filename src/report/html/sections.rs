@@ -97,7 +97,11 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Points, temperatures, rates and flagged points of each set.
 pub fn data_summary(o: &mut String, i: &ReportInputs<'_>) {
-    o.push_str("<section><h2>Data</h2><table class=\"data\"><thead><tr><th>set</th><th class=\"num\">points</th><th>chamber temperatures [°C]</th><th class=\"num\">rates [deg/s]</th><th class=\"num\">flagged</th></tr></thead><tbody>");
+    let _ = write!(
+        o,
+        "<section><h2>Data</h2><table class=\"data\"><thead><tr><th>set</th><th class=\"num\">points</th><th>{} temperatures [°C]</th><th class=\"num\">rates [deg/s]</th><th class=\"num\">flagged</th></tr></thead><tbody>",
+        temperature_name(i)
+    );
     let mut flagged: Vec<(&str, &CalibrationPoint)> = Vec::new();
     for (name, pts) in [("modelling", i.modelling), ("verification", i.verification)] {
         let groups = group_by_temperature(pts, DEFAULT_GROUP_TOL_C);
@@ -159,7 +163,7 @@ pub fn nominal(o: &mut String, i: &ReportInputs<'_>) {
 }
 
 /// Scale factor, bias, nonlinearity, asymmetry and temperature coefficients.
-pub fn scale_factor(o: &mut String, d: &Derived) {
+pub fn scale_factor(o: &mut String, d: &Derived, temp: &str) {
     o.push_str("<section><h2>Scale-factor figures (modelling set, IEEE Std 952)</h2>");
     let r = match &d.scale_factor {
         Ok(r) => r,
@@ -217,13 +221,13 @@ pub fn scale_factor(o: &mut String, d: &Derived) {
             o,
             &paper::scale_factor_vs_temperature(r, false),
             260.0,
-            "Scale factor K against chamber temperature.",
+            &format!("Scale factor K against {temp} temperature."),
         );
         figure(
             o,
             &paper::scale_factor_vs_temperature(r, true),
             260.0,
-            "Bias b/K against chamber temperature.",
+            &format!("Bias b/K against {temp} temperature."),
         );
     }
     o.push_str("</section>");
@@ -352,6 +356,16 @@ pub fn comparison(o: &mut String, i: &ReportInputs<'_>) {
     o.push_str("</section>");
 }
 
+/// Which temperature the model learned on, for text: `gyro sensor` or `chamber`
+/// (the model file's `provenance.temperature`), or `measured` when not recorded.
+pub fn temperature_name(i: &ReportInputs<'_>) -> &'static str {
+    match i.report.provenance.temperature.as_ref().map(|t| t.source) {
+        Some(crate::model_file::TemperatureKind::Gyro) => "gyro sensor",
+        Some(crate::model_file::TemperatureKind::Chamber) => "chamber",
+        None => "measured",
+    }
+}
+
 /// The figures of the paper and the Δω map.
 pub fn figures(o: &mut String, i: &ReportInputs<'_>, d: &Derived) {
     let e = &d.evaluated;
@@ -360,7 +374,10 @@ pub fn figures(o: &mut String, i: &ReportInputs<'_>, d: &Derived) {
         o,
         &paper::error_per_temperature(e, SetRole::Modelling),
         FIGURE_PX[1],
-        "Rate error of the nominal calibration, Δω = ω − ω_c, on the modelling set, per chamber temperature (paper Fig. 8).",
+        &format!(
+            "Rate error of the nominal calibration, Δω = ω − ω_c, on the modelling set, per {} temperature (paper Fig. 8).",
+            temperature_name(i)
+        ),
     );
     figure(
         o,
