@@ -9,6 +9,7 @@ mod model_support;
 
 mod apply_cli;
 mod bad_input;
+mod certificate_print;
 mod export_c;
 mod export_cli;
 mod export_firmware;

@@ -101,6 +101,7 @@ fn limits_around_the_result(factor: f64) -> AcceptanceLimits {
         verification_rms_dps: Some(v.rms_dps * factor),
         verification_max_abs_dps: Some(v.max_dps.abs().max(v.min_dps.abs()) * factor),
         verification_min_rms_reduction_pct: None,
+        ..AcceptanceLimits::default()
     }
 }
 
@@ -238,7 +239,7 @@ fn report_metadata_reads_the_job_file_keys_and_refuses_unknown_ones() {
 }
 
 /// The Chromium binary, or why the print test cannot run.
-fn chromium() -> Result<PathBuf, String> {
+pub fn chromium() -> Result<PathBuf, String> {
     for name in ["chromium", "chromium-browser", "google-chrome"] {
         if let Ok(out) = Command::new("which").arg(name).output()
             && out.status.success()

@@ -63,3 +63,50 @@ fn leaving_the_instrument_specifications_unstated_loses_coverage_of_the_errors_t
         fast(&with)
     );
 }
+
+#[test]
+fn the_reports_budget_adds_up_by_the_gum_rules() {
+    use fogcal::uncertainty::coverage_factor;
+    let u = crate::report_html::fitted()
+        .outcome
+        .report
+        .uncertainty
+        .clone()
+        .unwrap();
+    let stated: Vec<_> = u
+        .budget
+        .iter()
+        .filter_map(|r| r.contribution_dps.map(|c| (c, r)))
+        .collect();
+    let uc = stated.iter().map(|(c, _)| c * c).sum::<f64>().sqrt();
+    assert!((uc - u.combined_dps).abs() < 1e-12 * uc);
+    for (c, r) in &stated {
+        let x = r.standard_uncertainty_dps.unwrap();
+        assert!(
+            (c - x * r.sensitivity).abs() <= 1e-12 * c.max(1e-300),
+            "{}",
+            r.component
+        );
+    }
+    // Welch–Satterthwaite by hand over the rows with finite dof.
+    let denom: f64 = stated
+        .iter()
+        .filter_map(|(c, r)| r.dof.map(|nu| c.powi(4) / nu))
+        .sum();
+    let nu = uc.powi(4) / denom;
+    assert!((nu - u.effective_dof.unwrap()).abs() < 1e-9 * nu);
+    let k = coverage_factor(0.95, Some(nu));
+    assert_eq!(u.coverage_factor, k);
+    assert!((u.expanded_dps - k * uc).abs() < 1e-12);
+    // The sample report states no type-B input: every such row says so.
+    assert_eq!(u.not_stated.len(), 4);
+    let unstated = u
+        .budget
+        .iter()
+        .filter(|r| r.contribution_dps.is_none())
+        .count();
+    assert_eq!(
+        unstated, 6,
+        "two rows each for temperature and voltage, two for the table"
+    );
+}

@@ -28,6 +28,7 @@ pub use health::{HealthItem, HealthStatus, NumericalHealth};
 pub use meta::{
     AcceptanceLimits, Bound, Check, DECISION_RULE, GyroInfo, LabInfo, LimitError, Verdict,
 };
+pub use page::report_id;
 
 use serde::{Deserialize, Serialize};
 
