@@ -9,6 +9,7 @@ mod model_support;
 
 mod apply_cli;
 mod bad_input;
+mod certificate_print;
 mod derived_logs;
 mod export_c;
 mod export_cli;
@@ -32,3 +33,4 @@ mod simulate;
 mod simulate_cli;
 mod split_cli;
 mod tuning_study;
+mod uncertainty;

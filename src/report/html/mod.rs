@@ -22,11 +22,13 @@ mod model;
 mod page;
 mod sections;
 mod tables;
+mod uncertainty;
 
 pub use health::{HealthItem, HealthStatus, NumericalHealth};
 pub use meta::{
     AcceptanceLimits, Bound, Check, DECISION_RULE, GyroInfo, LabInfo, LimitError, Verdict,
 };
+pub use page::report_id;
 
 use serde::{Deserialize, Serialize};
 
