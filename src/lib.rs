@@ -28,6 +28,7 @@
 pub mod apply;
 pub mod calib;
 pub mod figure;
+pub mod firmware;
 pub mod fsio;
 pub mod import;
 pub mod location;

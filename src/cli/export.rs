@@ -1,10 +1,14 @@
-//! `fogcal export --model M.json --format c|lut --out DIR [--precision f32|f64]
-//! [--max-error-dps E] [--max-nodes N] [--lut-trend table|code] [--force]`: the model as C99 source for
-//! firmware, evaluating the network or interpolating a lookup table.
+//! `fogcal export --model M.json --format c|lut|record|evaluator --out DIR
+//! [--precision f32|f64] [--max-error-dps E] [--max-nodes N] [--lut-trend table|code]
+//! [--out-of-range clamp|extrapolate|nan] [--hex-address ADDR] [--force]`: the model
+//! as C99 source for firmware (evaluating the network or interpolating a lookup
+//! table), as a calibration record, or the one C evaluator of records.
 
 use std::path::PathBuf;
 
 use anyhow::Context as _;
+use fogcal::firmware::files::{RecordOptions, temperature_text, write_evaluator, write_record};
+use fogcal::firmware::{OutOfRange, model_id_hex};
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::CalibrationModel;
 use fogcal::model_file::export_c::{Precision, write_c_with};
@@ -20,6 +24,43 @@ pub enum ExportFormat {
     /// model, in `fogcal_model.h`/`fogcal_model.c` (same functions), and as
     /// `fogcal_lut.csv`.
     Lut,
+    /// The calibration record: `calibration.bin`, the same bytes as a C array in
+    /// `calibration_record.c`, Intel HEX in `calibration.hex` and `vectors.csv`.
+    Record,
+    /// The C99 evaluator of calibration records: `fogcal_status.h`,
+    /// `fogcal_eval.h`, `fogcal_eval.c` (no --model needed).
+    Evaluator,
+}
+
+/// What a firmware evaluation outside the range returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutOfRangeArg {
+    /// The rate at the input clamped onto the range, status FOGCAL_CLAMPED.
+    Clamp,
+    /// The extrapolated rate, status FOGCAL_OUT_OF_RANGE.
+    Extrapolate,
+    /// NaN, status FOGCAL_OUT_OF_RANGE.
+    Nan,
+}
+
+impl From<OutOfRangeArg> for OutOfRange {
+    fn from(p: OutOfRangeArg) -> Self {
+        match p {
+            OutOfRangeArg::Clamp => OutOfRange::Clamp,
+            OutOfRangeArg::Extrapolate => OutOfRange::Extrapolate,
+            OutOfRangeArg::Nan => OutOfRange::Nan,
+        }
+    }
+}
+
+/// An address for `--hex-address`: decimal or `0x` hexadecimal.
+fn parse_address(s: &str) -> Result<u64, String> {
+    let parsed = match s.strip_prefix("0x").or_else(|| s.strip_prefix("0X")) {
+        Some(h) => u64::from_str_radix(h, 16),
+        None => s.parse(),
+    };
+    parsed
+        .map_err(|_| format!("'{s}': expected an address, decimal or 0x-hexadecimal (0x08060000)"))
 }
 
 /// Floating-point type of `--format c`.
@@ -62,9 +103,9 @@ impl From<PrecisionArg> for Precision {
 /// Arguments of `fogcal export`.
 #[derive(Debug, clap::Args)]
 pub struct ExportArgs {
-    /// Model file (from `fogcal fit`).
+    /// Model file (from `fogcal fit`); not needed for `--format evaluator`.
     #[arg(long, value_name = "M.json")]
-    pub model: PathBuf,
+    pub model: Option<PathBuf>,
     /// What to write.
     #[arg(long, value_enum, default_value_t = ExportFormat::C)]
     pub format: ExportFormat,
@@ -81,6 +122,13 @@ pub struct ExportArgs {
     /// `--format lut`: where a model's polynomial trend goes [default: table].
     #[arg(long, value_enum)]
     pub lut_trend: Option<LutTrendArg>,
+    /// `--format record`: what evaluations outside the range return [default: the
+    /// model file's `out_of_range`, else clamp].
+    #[arg(long, value_enum)]
+    pub out_of_range: Option<OutOfRangeArg>,
+    /// `--format record`: start address of `calibration.hex` (decimal or 0x…).
+    #[arg(long, value_name = "ADDR", value_parser = parse_address)]
+    pub hex_address: Option<u64>,
     /// Directory for the generated files (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -90,10 +138,89 @@ pub struct ExportArgs {
 }
 
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
-    let model = CalibrationModel::load(&args.model)?;
     let overwrite = Overwrite::from_force(args.force);
+    if args.format != ExportFormat::Record {
+        if args.out_of_range.is_some() {
+            anyhow::bail!("--out-of-range belongs to --format record");
+        }
+        if args.hex_address.is_some() {
+            anyhow::bail!("--hex-address belongs to --format record");
+        }
+    }
+    if args.format == ExportFormat::Evaluator {
+        if args.model.is_some() {
+            anyhow::bail!(
+                "--format evaluator writes the one evaluator of every record and takes no \
+                 --model; write the model's record with --format record"
+            );
+        }
+        let written = write_evaluator(&args.out, overwrite)?;
+        let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+        println!(
+            "C99 evaluator of calibration records → {}",
+            names.join(", ")
+        );
+        return Ok(());
+    }
+    let model_path = args
+        .model
+        .as_deref()
+        .context("--model M.json is needed for this --format")?;
+    let model = CalibrationModel::load(model_path)?;
     let n = model.network().neurons;
     match args.format {
+        ExportFormat::Evaluator => {}
+        ExportFormat::Record => {
+            if args.precision.is_some() || args.max_error_dps.is_some() || args.lut_trend.is_some()
+            {
+                anyhow::bail!(
+                    "--precision, --max-error-dps and --lut-trend belong to --format c and lut; \
+                     a record is float32"
+                );
+            }
+            let options = RecordOptions {
+                out_of_range: args.out_of_range.map(Into::into),
+                hex_address: args.hex_address.unwrap_or(0),
+            };
+            let (built, written) = write_record(&model, &args.out, options, overwrite)?;
+            let r = &built.record;
+            let bytes = r.len();
+            println!(
+                "{}: {} target → calibration record of {bytes} bytes, model id {}, serial \"{}\", \
+                 out-of-range {}, {} of {} neurons kept ({} pruned: largest contribution below \
+                 {:e} of the float32 bound), trend {}",
+                model_path.display(),
+                model.target().as_str(),
+                model_id_hex(&r.model_id()),
+                r.identity.serial,
+                r.eval.policy.as_str(),
+                r.eval.neurons.len(),
+                built.neurons_in,
+                built.pruned,
+                fogcal::firmware::PRUNE_FRACTION,
+                r.eval
+                    .trend
+                    .as_ref()
+                    .map_or("none".to_owned(), |t| format!("degree {}", t.degree)),
+            );
+            println!(
+                "float32 bound {:.3e} deg/s over the in-range box (measured {:.3e} without FMA, \
+                 {:.3e} with, on a {g} × {g} grid that a finer one did not raise by {:.0} %; \
+                 margin ×{})",
+                built.bound.bound_dps,
+                built.bound.max_plain_dps,
+                built.bound.max_fma_dps,
+                fogcal::firmware::GRID_SETTLED * 100.0,
+                fogcal::firmware::BOUND_MARGIN,
+                g = built.bound.grid,
+            );
+            println!(
+                "temperature input: {}",
+                temperature_text(r.identity.temperature)
+            );
+            let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            println!("wrote {}", names.join(", "));
+        }
         ExportFormat::C => {
             if args.max_error_dps.is_some() {
                 anyhow::bail!("--max-error-dps belongs to --format lut, not --format c");
@@ -105,7 +232,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
             let written = write_c_with(&model, &args.out, precision, overwrite)?;
             println!(
                 "{}: {} target, {n} neurons → C99 {} ({} and {})",
-                args.model.display(),
+                model_path.display(),
                 model.target().as_str(),
                 match precision {
                     Precision::F32 => "float",
@@ -144,7 +271,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 "{}: {} target, {n} neurons → bilinear table of {} × {} = {} nodes \
                  (u × T){}, largest interpolation error {:.3e} deg/s (bound {:e}) \
                  ({}, {} and {})",
-                args.model.display(),
+                model_path.display(),
                 model.target().as_str(),
                 table.cols,
                 table.rows,

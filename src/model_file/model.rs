@@ -8,6 +8,7 @@ use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
 use crate::calib::Nominal;
+use crate::firmware::OutOfRange;
 use crate::poly::PolyModel;
 use crate::rbf::kernel::{dist2, radbas_sq};
 use crate::rbf::{InputMode, InputScaling, RbfModel};
@@ -191,6 +192,10 @@ pub struct CalibrationModel {
     /// Numerical health, measured when the model was made (absent in older files).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(super) health: Option<Health>,
+    /// What firmware evaluations outside the range return (absent: the default,
+    /// [`OutOfRange::Clamp`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) out_of_range: Option<OutOfRange>,
 }
 
 impl CalibrationModel {
@@ -216,6 +221,7 @@ impl CalibrationModel {
             nominal,
             provenance,
             health: None,
+            out_of_range: None,
         };
         validate(&model)?;
         let health = Health::of(&model);
@@ -253,6 +259,26 @@ impl CalibrationModel {
             nominal,
             provenance,
         )
+    }
+
+    /// What firmware evaluations outside the range return (model-file key
+    /// `out_of_range`; [`OutOfRange::Clamp`] when the file does not say).
+    pub fn out_of_range(&self) -> OutOfRange {
+        self.out_of_range.unwrap_or_default()
+    }
+
+    /// The model with the out-of-range policy `policy`.
+    pub fn with_out_of_range(self, policy: OutOfRange) -> Self {
+        Self {
+            out_of_range: Some(policy),
+            ..self
+        }
+    }
+
+    /// The model with the gyro serial `serial` in its provenance (`None` removes it).
+    pub fn with_serial(mut self, serial: Option<String>) -> Self {
+        self.provenance.serial = serial;
+        self
     }
 
     /// What the network predicts.

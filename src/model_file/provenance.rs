@@ -87,6 +87,10 @@ pub struct Provenance {
     /// `fogcal apply` reads its logs the same way.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub temperature: Option<TemperatureInput>,
+    /// The gyro's serial number (`fit --serial`), carried into every firmware export
+    /// and calibration record; absent when none was given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub serial: Option<String>,
 }
 
 /// Which temperature a model's input T is.
@@ -148,6 +152,7 @@ impl Provenance {
             fogcal_version: env!("CARGO_PKG_VERSION").to_owned(),
             created: utc_rfc3339(SystemTime::now()),
             temperature: None,
+            serial: None,
         }
     }
 }
