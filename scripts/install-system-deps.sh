@@ -10,6 +10,11 @@ pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libvulkan1 mesa-vulkan-drive
 # report to PDF with headless Chromium, then counts its pages (pdfinfo) and rasterises
 # page 1 (pdftoppm) to check that it is not blank.
 pkgs+=(chromium poppler-utils)
+# The firmware tests (tests/integration/firmware_record.rs) build the C evaluator for a
+# Cortex-M4F (arm-none-eabi-gcc, -size, -nm; newlib for its headers) and for ARM
+# hard-float Linux (with its C library's headers), and run the vectors under qemu-arm.
+pkgs+=(gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
+pkgs+=(gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user)
 if [ ${#pkgs[@]} -eq 0 ]; then exit 0; fi
 missing=()
 for p in "${pkgs[@]}"; do
