@@ -25,7 +25,7 @@ use crate::import::{
     ImportError, ImportSettings, LogSource, TempSource, TempUsed, ThermostatLog, TurntableMapping,
     stream_turntable,
 };
-use crate::model_file::{CalibrationModel, TemperatureKind};
+use crate::model_file::{CalibrationModel, Estimate, TemperatureInput, TemperatureKind};
 use crate::points::table::{PointsFileError, read_points_file};
 use crate::progress::CancelToken;
 
@@ -44,6 +44,33 @@ pub const LOG_COLUMNS: [&str; 5] = ["time_s", "command_dps", "rate_dps", "voltag
 /// this fraction of the range's span (the scatter of raw readings around the
 /// outermost plateaus' means stays within it).
 pub const RANGE_MARGIN_FRACTION: f64 = 0.02;
+
+/// What `apply` compensates with: a model file, or a calibration record
+/// ([`crate::firmware::RecordModel`]) evaluated in float32 as firmware does.
+pub trait Compensator {
+    /// ω_c, Δω̂ and ω̂ at (u in V, T in °C), deg/s.
+    fn estimate(&self, voltage_v: f64, temperature_c: f64) -> Estimate;
+    /// The modelling range `[u_min, u_max, T_min, T_max]`, V and °C.
+    fn modelling_range(&self) -> [f64; 4];
+    /// The temperature the model learned on, when recorded (an empty column: the
+    /// importer's usual column of that source).
+    fn temperature(&self) -> Option<TemperatureInput>;
+}
+
+impl Compensator for CalibrationModel {
+    fn estimate(&self, voltage_v: f64, temperature_c: f64) -> Estimate {
+        CalibrationModel::estimate(self, voltage_v, temperature_c)
+    }
+
+    fn modelling_range(&self) -> [f64; 4] {
+        let [u, t] = &self.inputs().variables;
+        [u.min, u.max, t.min, t.max]
+    }
+
+    fn temperature(&self) -> Option<TemperatureInput> {
+        self.provenance().temperature.clone()
+    }
+}
 
 /// Why data could not be compensated.
 #[derive(Debug, thiserror::Error)]
@@ -108,11 +135,11 @@ pub struct RangeCounts {
 impl RangeCounts {
     /// A warning for people when rows lie beyond the margin, saying what to do; `None`
     /// when none do.
-    pub fn warning(&self, model: &CalibrationModel) -> Option<String> {
+    pub fn warning(&self, model: &dyn Compensator) -> Option<String> {
         if self.beyond_margin == 0 {
             return None;
         }
-        let [u, t] = &model.inputs().variables;
+        let [u_min, u_max, t_min, t_max] = model.modelling_range();
         Some(format!(
             "{} of {} rows lie outside the modelling range (u {} … {} V, T {} … {} °C; \
              points rows at all, raw readings by more than {:.0} % of its span); the model \
@@ -121,29 +148,35 @@ impl RangeCounts {
              temperatures the data covers, or leave those rows out",
             self.beyond_margin,
             self.rows,
-            u.min,
-            u.max,
-            t.min,
-            t.max,
+            u_min,
+            u_max,
+            t_min,
+            t_max,
             RANGE_MARGIN_FRACTION * 100.0
         ))
     }
 }
 
-/// The modelling range widened by the margin, `[u_lo, u_hi, t_lo, t_hi]`.
+/// `[u_min, u_max, T_min, T_max]` widened on each side by [`RANGE_MARGIN_FRACTION`]
+/// of its span: the in-range box of `apply` and of every firmware format.
+pub fn widened([u_min, u_max, t_min, t_max]: [f64; 4]) -> [f64; 4] {
+    let mu = RANGE_MARGIN_FRACTION * (u_max - u_min);
+    let mt = RANGE_MARGIN_FRACTION * (t_max - t_min);
+    [u_min - mu, u_max + mu, t_min - mt, t_max + mt]
+}
+
+/// The modelling range and it widened by the margin, `[u_lo, u_hi, t_lo, t_hi]`.
 struct Range {
     inner: [f64; 4],
     outer: [f64; 4],
 }
 
 impl Range {
-    fn of(model: &CalibrationModel) -> Self {
-        let [u, t] = &model.inputs().variables;
-        let mu = RANGE_MARGIN_FRACTION * (u.max - u.min);
-        let mt = RANGE_MARGIN_FRACTION * (t.max - t.min);
+    fn of(model: &dyn Compensator) -> Self {
+        let inner = model.modelling_range();
         Self {
-            inner: [u.min, u.max, t.min, t.max],
-            outer: [u.min - mu, u.max + mu, t.min - mt, t.max + mt],
+            inner,
+            outer: widened(inner),
         }
     }
 
@@ -176,16 +209,16 @@ pub enum TemperaturePlan {
 /// without a thermostat log is an error. `mapping` gets the columns to use (a column
 /// the user named explicitly is kept).
 pub fn temperature_plan(
-    model: &CalibrationModel,
+    model: &dyn Compensator,
     mapping: &mut TurntableMapping,
     has_thermostat: bool,
 ) -> Result<TemperaturePlan, ApplyError> {
-    let Some(t) = &model.provenance().temperature else {
+    let Some(t) = model.temperature() else {
         return Ok(TemperaturePlan::AsFound);
     };
     Ok(match t.source {
         TemperatureKind::Gyro => {
-            if mapping.temp.is_none() {
+            if mapping.temp.is_none() && !t.column.is_empty() {
                 mapping.temp = Some(t.column.clone());
             }
             TemperaturePlan::Gyro(t.column.clone())
@@ -244,7 +277,7 @@ fn push_number(line: &mut String, x: f64) {
 /// ([`LOG_COLUMNS`] then [`ADDED`]); see the module docs. Memory does not grow with
 /// the log. On error the output is incomplete and must be discarded.
 pub fn apply_log(
-    model: &CalibrationModel,
+    model: &dyn Compensator,
     source: &LogSource,
     settings: &ImportSettings,
     thermostat: Option<&ThermostatLog>,
@@ -318,7 +351,7 @@ pub fn apply_log(
 /// Copy the points file `input` through `model` into `out` (cells as they are, then
 /// [`ADDED`]).
 pub fn apply_points(
-    model: &CalibrationModel,
+    model: &dyn Compensator,
     input: &Path,
     out: &mut dyn Write,
 ) -> Result<RangeCounts, ApplyError> {

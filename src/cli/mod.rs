@@ -11,6 +11,7 @@ mod job;
 mod job_args;
 mod nominal;
 mod points;
+mod record;
 mod simulate;
 mod split;
 mod tune;
@@ -43,6 +44,9 @@ enum Command {
     Apply(Box<apply::ApplyArgs>),
     /// Write a model file as C99 source for firmware.
     Export(export::ExportArgs),
+    /// Check a calibration record (from `export --format record`, or read back from a
+    /// unit).
+    Record(record::RecordCommand),
     /// Write a job file (how one gyro is calibrated) without running it.
     Job(job::JobCommand),
     /// Run job files into their output folders, in parallel, with a summary.
@@ -70,6 +74,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Tune(args)) => tune::run(*args),
         Some(Command::Apply(args)) => apply::run(*args),
         Some(Command::Export(args)) => export::run(args),
+        Some(Command::Record(cmd)) => record::run(cmd),
         Some(Command::Job(cmd)) => job::run_job_command(cmd),
         Some(Command::Run(args)) => job::run(args),
         Some(Command::Gui(args)) => gui(args),

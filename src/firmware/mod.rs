@@ -9,6 +9,7 @@
 //! - [`eval()`]: the record evaluated in `f32` as the C evaluator does.
 //! - [`files`]: what `fogcal export --format record|evaluator` writes.
 
+pub mod apply_model;
 mod bound;
 mod build;
 mod crc;
@@ -21,6 +22,7 @@ mod reader;
 mod record;
 mod vectors;
 
+pub use apply_model::{RecordFileError, RecordModel, is_record_file};
 pub use bound::{BOUND_MARGIN, F32Bound, GRID_MAX, GRID_SETTLED, GRID_START};
 pub use build::{BuildError, Built, PRUNE_FRACTION, build, largest_contributions};
 pub use crc::crc32;

@@ -116,9 +116,7 @@ impl OutOfRange {
 /// `m` = [`RANGE_MARGIN_FRACTION`]; `[u_lo, u_hi, t_lo, t_hi]`, V and °C.
 pub fn in_range_box(model: &CalibrationModel) -> [f64; 4] {
     let [u, t] = &model.inputs().variables;
-    let mu = RANGE_MARGIN_FRACTION * (u.max - u.min);
-    let mt = RANGE_MARGIN_FRACTION * (t.max - t.min);
-    [u.min - mu, u.max + mu, t.min - mt, t.max + mt]
+    crate::apply::widened([u.min, u.max, t.min, t.max])
 }
 
 #[cfg(test)]
