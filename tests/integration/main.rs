@@ -27,6 +27,7 @@ mod points_recovery;
 mod points_table;
 mod poly_baseline;
 mod real_logs;
+mod record_cli;
 mod report_html;
 mod simulate;
 mod simulate_cli;
