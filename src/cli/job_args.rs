@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use fogcal::model_file::Target;
+use fogcal::model_file::{FirmwareSettings, Target};
 use fogcal::rbf::InputMode;
 use fogcal::report::{Setting, TrendSetting};
 use fogcal::session::job::{AcceptanceLimits, GyroInfo, LabInfo};
@@ -204,6 +204,11 @@ pub struct JobArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub record: RecordArgs,
+    /// What firmware evaluations outside the range return: stored in the model file
+    /// (`out_of_range`) and in the job (`[settings.firmware] out_of_range`) [default:
+    /// clamp].
+    #[arg(long, value_enum)]
+    pub out_of_range: Option<super::export::OutOfRangeArg>,
 }
 
 impl JobArgs {
@@ -214,7 +219,10 @@ impl JobArgs {
             nominal: self.model.nominal_settings(),
             split: Default::default(),
             model: self.model.model_settings(),
-            firmware: Default::default(),
+            firmware: FirmwareSettings {
+                out_of_range: self.out_of_range.map(Into::into).unwrap_or_default(),
+                ..Default::default()
+            },
         }
     }
 

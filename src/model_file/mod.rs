@@ -58,6 +58,9 @@ pub struct FirmwareSettings {
     pub precision: Precision,
     /// The lookup table (`--format lut`).
     pub lut: LutParams,
+    /// What firmware evaluations outside the range return (`--out-of-range`; written
+    /// into the model file as `out_of_range` and into every record).
+    pub out_of_range: crate::firmware::OutOfRange,
 }
 pub use file::{LoadError, SaveError};
 pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};

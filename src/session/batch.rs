@@ -12,6 +12,9 @@ use super::artefacts::{
 use super::inputs::{InputError, RunKind, import_run};
 use super::job::{Job, JobError, JobFile};
 use super::stages::Session;
+use crate::firmware::files::{
+    EVALUATOR_FILES, FilesError, RECORD_FILES, RecordOptions, write_evaluator, write_record,
+};
 use crate::fsio::{Overwrite, WriteError};
 use crate::model_file::SaveError;
 use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c_with};
@@ -35,6 +38,10 @@ pub mod names {
     pub const HTML: &str = "report.html";
     /// The folder of the lookup-table export.
     pub const LUT_DIR: &str = "lut";
+    /// The folder of the calibration record (`[outputs] record`).
+    pub const RECORD_DIR: &str = "record";
+    /// The folder of the C evaluator (`[outputs] evaluator`).
+    pub const EVALUATOR_DIR: &str = "evaluator";
 }
 
 /// Why a job failed.
@@ -58,6 +65,9 @@ pub enum RunError {
     /// The C source could not be written.
     #[error(transparent)]
     Export(#[from] ExportError),
+    /// The calibration record or the evaluator could not be made or written.
+    #[error(transparent)]
+    Firmware(#[from] FilesError),
     /// The lookup table could not be made or written.
     #[error("lookup table ([settings.firmware.lut]): {0}")]
     Lut(#[from] LutError),
@@ -93,7 +103,15 @@ pub fn compute_job(
         session.set_run(run, Some(Arc::new(imported)));
     }
     let outcome = session.compute(progress, cancel).map_err(RunError::Stage)?;
-    Ok((session, outcome))
+    // The gyro's serial and the firmware policy belong to the model file: records and
+    // exports made from it later carry them.
+    let serial = Some(job.gyro.serial.trim().to_owned()).filter(|s| !s.is_empty());
+    let mut stamped = (*outcome).clone();
+    stamped.model = stamped
+        .model
+        .with_serial(serial)
+        .with_out_of_range(job.settings.firmware.out_of_range);
+    Ok((session, Arc::new(stamped)))
 }
 
 /// What a finished job reports.
@@ -137,6 +155,14 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     }
     if job.file.outputs.html {
         paths.push(dir.join(names::HTML));
+    }
+    let record_dir = dir.join(names::RECORD_DIR);
+    if job.file.outputs.record {
+        paths.extend(RECORD_FILES.map(|n| record_dir.join(n)));
+    }
+    let evaluator_dir = dir.join(names::EVALUATOR_DIR);
+    if job.file.outputs.evaluator {
+        paths.extend(EVALUATOR_FILES.map(|n| evaluator_dir.join(n)));
     }
     check_outputs(&paths, overwrite)?;
     if job.file.outputs.lut {
@@ -196,6 +222,16 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     if let Some(table) = &table {
         written
             .extend(write_lut(&outcome.model, table, &lut_dir, overwrite).map_err(LutError::from)?);
+    }
+    if job.file.outputs.record {
+        let options = RecordOptions {
+            out_of_range: None,
+            hex_address: 0,
+        };
+        written.extend(write_record(&outcome.model, &record_dir, options, overwrite)?.1);
+    }
+    if job.file.outputs.evaluator {
+        written.extend(write_evaluator(&evaluator_dir, overwrite)?);
     }
     if job.file.outputs.html
         && let Some(sets) = session.sets()

@@ -58,6 +58,13 @@ pub struct Outputs {
     pub lut: bool,
     /// Write the printable calibration report (`report.html`).
     pub html: bool,
+    /// Write the calibration record into the folder `record` (`calibration.bin`,
+    /// `calibration_record.c`, `calibration.hex`, `vectors.csv`) with the policy of
+    /// `[settings.firmware] out_of_range`.
+    pub record: bool,
+    /// Write the C evaluator of records into the folder `evaluator`
+    /// (`fogcal_status.h`, `fogcal_eval.h`, `fogcal_eval.c`).
+    pub evaluator: bool,
 }
 
 impl Default for Outputs {
@@ -67,6 +74,8 @@ impl Default for Outputs {
             c_source: true,
             lut: false,
             html: true,
+            record: false,
+            evaluator: false,
         }
     }
 }

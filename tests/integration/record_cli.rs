@@ -184,3 +184,103 @@ fn the_evaluator_export_needs_no_model_and_refuses_record_flags_elsewhere() {
     .failure()
     .stderr(contains("--hex-address belongs to --format record"));
 }
+
+#[test]
+fn fit_and_job_files_carry_the_serial_and_the_policy_into_the_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = common::sample_points_file(dir.path(), "modelling");
+    let v = common::sample_points_file(dir.path(), "verification");
+    common::training_command("fit", &m, &v)
+        .current_dir(dir.path())
+        .args([
+            "--serial",
+            "SN-0042",
+            "--out-of-range",
+            "nan",
+            "--out",
+            "model.json",
+        ])
+        .assert()
+        .success();
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("model.json")).unwrap()).unwrap();
+    assert_eq!(json["out_of_range"], "nan");
+    assert_eq!(json["provenance"]["serial"], "SN-0042");
+    fogcal(
+        dir.path(),
+        &[
+            "export",
+            "--model",
+            "model.json",
+            "--format",
+            "record",
+            "--out",
+            "rec",
+        ],
+    )
+    .success()
+    .stdout(contains("serial \"SN-0042\", out-of-range nan"));
+    // `export --out-of-range` overrides the model file's policy.
+    fogcal(
+        dir.path(),
+        &[
+            "export",
+            "--model",
+            "model.json",
+            "--format",
+            "record",
+            "--out",
+            "rec2",
+            "--out-of-range",
+            "clamp",
+        ],
+    )
+    .success();
+    fogcal(dir.path(), &["record", "verify", "rec2/calibration.bin"])
+        .success()
+        .stdout(contains("SN-0042"))
+        .stdout(contains("out of range       clamp"));
+
+    // A job: `job new --out-of-range`, then `[outputs] record` and `evaluator`.
+    fogcal(
+        dir.path(),
+        &[
+            "job",
+            "new",
+            "--modelling",
+            "modelling.csv",
+            "--verification",
+            "verification.csv",
+            "--out-dir",
+            "out",
+            "--serial",
+            "SN-7",
+            "--out-of-range",
+            "extrapolate",
+            "--out",
+            "job.toml",
+        ],
+    )
+    .success();
+    let job = fs::read_to_string(dir.path().join("job.toml")).unwrap();
+    assert!(job.contains("out_of_range = \"extrapolate\""), "{job}");
+    let job = job
+        .replace("record = false", "record = true")
+        .replace("evaluator = false", "evaluator = true");
+    fs::write(dir.path().join("job.toml"), job).unwrap();
+    fogcal(dir.path(), &["run", "job.toml"]).success();
+    for f in [
+        "record/calibration.bin",
+        "record/vectors.csv",
+        "evaluator/fogcal_eval.c",
+    ] {
+        assert!(dir.path().join("out").join(f).exists(), "{f}");
+    }
+    fogcal(
+        dir.path(),
+        &["record", "verify", "out/record/calibration.bin"],
+    )
+    .success()
+    .stdout(contains("SN-7"))
+    .stdout(contains("out of range       extrapolate"));
+}
