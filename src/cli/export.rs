@@ -8,11 +8,14 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use fogcal::firmware::files::{RecordOptions, temperature_text, write_evaluator, write_record};
+use fogcal::firmware::prefix::{
+    DEFAULT_PREFIX, c_named, check_prefix, file_names, lut_named, write_named,
+};
 use fogcal::firmware::{OutOfRange, model_id_hex};
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::CalibrationModel;
-use fogcal::model_file::export_c::{Precision, write_c_with};
-use fogcal::model_file::export_lut::{DEFAULT_MAX_NODES, LutParams, LutTrend, lut, write_lut};
+use fogcal::model_file::export_c::Precision;
+use fogcal::model_file::export_lut::{DEFAULT_MAX_NODES, LutParams, LutTrend, lut};
 
 /// Target languages of `fogcal export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -122,13 +125,19 @@ pub struct ExportArgs {
     /// `--format lut`: where a model's polynomial trend goes [default: table].
     #[arg(long, value_enum)]
     pub lut_trend: Option<LutTrendArg>,
-    /// `--format record`: what evaluations outside the range return [default: the
+    /// What firmware evaluations outside the range return (`record`, and `PREFIX_eval`
+    /// of `c` and `lut`) [default: the
     /// model file's `out_of_range`, else clamp].
     #[arg(long, value_enum)]
     pub out_of_range: Option<OutOfRangeArg>,
     /// `--format record`: start address of `calibration.hex` (decimal or 0x…).
     #[arg(long, value_name = "ADDR", value_parser = parse_address)]
     pub hex_address: Option<u64>,
+    /// `--format c` and `lut`: prefix of every external symbol, macro and the include
+    /// guard, and of the file names (`PREFIX_model.h`, `PREFIX_model.c`) [default:
+    /// fogcal].
+    #[arg(long, value_name = "PREFIX")]
+    pub name: Option<String>,
     /// Directory for the generated files (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -139,14 +148,26 @@ pub struct ExportArgs {
 
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
     let overwrite = Overwrite::from_force(args.force);
-    if args.format != ExportFormat::Record {
-        if args.out_of_range.is_some() {
-            anyhow::bail!("--out-of-range belongs to --format record");
-        }
-        if args.hex_address.is_some() {
-            anyhow::bail!("--hex-address belongs to --format record");
-        }
+    if args.format != ExportFormat::Record && args.hex_address.is_some() {
+        anyhow::bail!("--hex-address belongs to --format record");
     }
+    if matches!(args.format, ExportFormat::Record | ExportFormat::Evaluator) && args.name.is_some()
+    {
+        anyhow::bail!(
+            "--name belongs to --format c and lut; a record is data and the evaluator's \
+             names are fixed"
+        );
+    }
+    if args.format == ExportFormat::Evaluator && args.out_of_range.is_some() {
+        anyhow::bail!(
+            "--out-of-range belongs to the model's export; the evaluator reads it from the record"
+        );
+    }
+    let prefix = args
+        .name
+        .clone()
+        .unwrap_or_else(|| DEFAULT_PREFIX.to_owned());
+    check_prefix(&prefix)?;
     if args.format == ExportFormat::Evaluator {
         if args.model.is_some() {
             anyhow::bail!(
@@ -229,7 +250,12 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 anyhow::bail!("--lut-trend belongs to --format lut, not --format c");
             }
             let precision: Precision = args.precision.map(Into::into).unwrap_or_default();
-            let written = write_c_with(&model, &args.out, precision, overwrite)?;
+            let policy = args
+                .out_of_range
+                .map_or_else(|| model.out_of_range(), Into::into);
+            let (header, source) = c_named(&model, precision, &prefix, policy);
+            let [h, c] = file_names(&prefix);
+            let written = write_named(&args.out, &[(h, header), (c, source)], overwrite)?;
             println!(
                 "{}: {} target, {n} neurons → C99 {} ({} and {})",
                 model_path.display(),
@@ -241,6 +267,13 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 written[0].display(),
                 written[1].display()
             );
+            if precision == Precision::F64 {
+                eprintln!(
+                    "note: --precision f64 evaluates in double, which single-precision FPUs \
+                     (Cortex-M4F) emulate in software, tens to hundreds of times slower; \
+                     use --precision f32 or --format record there"
+                );
+            }
             if precision == Precision::F32 {
                 let health = model.health_or_measure();
                 println!(
@@ -266,7 +299,13 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 trend: args.lut_trend.map(Into::into).unwrap_or_default(),
             };
             let table = lut(&model, params)?;
-            let written = write_lut(&model, &table, &args.out, overwrite)?;
+            let policy = args
+                .out_of_range
+                .map_or_else(|| model.out_of_range(), Into::into);
+            let (header, source, csv) = lut_named(&model, &table, &prefix, policy);
+            let [h, c] = file_names(&prefix);
+            let files = [(h, header), (c, source), (format!("{prefix}_lut.csv"), csv)];
+            let written = write_named(&args.out, &files, overwrite)?;
             println!(
                 "{}: {} target, {n} neurons → bilinear table of {} × {} = {} nodes \
                  (u × T){}, largest interpolation error {:.3e} deg/s (bound {:e}) \

@@ -18,6 +18,7 @@ pub mod files;
 mod hex;
 pub mod layout;
 mod policy;
+pub mod prefix;
 mod reader;
 mod record;
 mod vectors;

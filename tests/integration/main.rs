@@ -12,6 +12,7 @@ mod bad_input;
 mod export_c;
 mod export_cli;
 mod export_firmware;
+mod export_prefix;
 mod firmware_record;
 mod fit_cli;
 mod fuzz_inputs;
