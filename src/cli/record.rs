@@ -45,7 +45,8 @@ fn verify(args: &VerifyArgs) -> anyhow::Result<()> {
     for (k, v) in r.vectors.iter().enumerate() {
         let (rate, status) = eval::<false>(e, v.u_v, v.t_c);
         let off = (rate - v.rate_dps).abs();
-        if status != v.status || (v.rate_dps.is_finite() && !(off <= bound)) {
+        let within = off <= bound; // false for a NaN rate
+        if status != v.status || (v.rate_dps.is_finite() && !within) {
             anyhow::bail!(
                 "{}: check vector #{k} at u = {} V, T = {} °C gives {rate} deg/s ({}) but the \
                  record expects {} deg/s ({}) within {bound:e}: the record's numbers are wrong",
