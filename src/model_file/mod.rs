@@ -51,7 +51,7 @@ use export_lut::LutParams;
 /// How a model is written for firmware: the precision of the C source and the
 /// lookup table's settings. `fogcal export`'s flags, the job file's
 /// `[settings.firmware]` and the workbench's Export step all read these fields.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FirmwareSettings {
     /// Floating-point type of the C source (`--precision`).
@@ -61,6 +61,9 @@ pub struct FirmwareSettings {
     /// What firmware evaluations outside the range return (`--out-of-range`; written
     /// into the model file as `out_of_range` and into every record).
     pub out_of_range: crate::firmware::OutOfRange,
+    /// Prefix of the C source's symbols and file names (`--name`; absent: `fogcal`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c_prefix: Option<String>,
 }
 pub use file::{LoadError, SaveError};
 pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};

@@ -15,9 +15,10 @@ use super::stages::Session;
 use crate::firmware::files::{
     EVALUATOR_FILES, FilesError, RECORD_FILES, RecordOptions, write_evaluator, write_record,
 };
+use crate::firmware::prefix::{DEFAULT_PREFIX, c_named, check_prefix, file_names, write_named};
 use crate::fsio::{Overwrite, WriteError};
 use crate::model_file::SaveError;
-use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c_with};
+use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME};
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
@@ -146,8 +147,17 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     .iter()
     .map(|n| dir.join(n))
     .collect();
+    let prefix = job
+        .file
+        .settings
+        .firmware
+        .c_prefix
+        .clone()
+        .unwrap_or_else(|| DEFAULT_PREFIX.to_owned());
     if job.file.outputs.c_source {
-        paths.extend([dir.join(HEADER_NAME), dir.join(SOURCE_NAME)]);
+        check_prefix(&prefix)
+            .map_err(|e| RunError::Stage(format!("[settings.firmware] c_prefix: {e}")))?;
+        paths.extend(file_names(&prefix).map(|n| dir.join(n)));
     }
     let lut_dir = dir.join(names::LUT_DIR);
     if job.file.outputs.lut {
@@ -212,12 +222,14 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
         written.push(p);
     }
     if job.file.outputs.c_source {
-        written.extend(write_c_with(
+        let (header, source) = c_named(
             &outcome.model,
-            dir,
             firmware.precision,
-            overwrite,
-        )?);
+            &prefix,
+            outcome.model.out_of_range(),
+        );
+        let [h, c] = file_names(&prefix);
+        written.extend(write_named(dir, &[(h, header), (c, source)], overwrite)?);
     }
     if let Some(table) = &table {
         written

@@ -266,13 +266,20 @@ fn fit_and_job_files_carry_the_serial_and_the_policy_into_the_record() {
     assert!(job.contains("out_of_range = \"extrapolate\""), "{job}");
     let job = job
         .replace("record = false", "record = true")
-        .replace("evaluator = false", "evaluator = true");
+        .replace("evaluator = false", "evaluator = true")
+        .replace(
+            "out_of_range = \"extrapolate\"",
+            "out_of_range = \"extrapolate\"\nc_prefix = \"gx\"",
+        );
     fs::write(dir.path().join("job.toml"), job).unwrap();
     fogcal(dir.path(), &["run", "job.toml"]).success();
     for f in [
         "record/calibration.bin",
         "record/vectors.csv",
         "evaluator/fogcal_eval.c",
+        "gx_model.h",
+        "gx_model.c",
+        "fogcal_status.h",
     ] {
         assert!(dir.path().join("out").join(f).exists(), "{f}");
     }

@@ -167,8 +167,8 @@ impl WorkbenchApp {
     /// node limit and where the trend goes (the job file's `[settings.firmware]`).
     fn firmware_ui(&mut self, ui: &mut Ui, has_model: bool) {
         ui.label(RichText::new("Firmware").strong());
-        let current = self.session.settings().firmware;
-        let mut f = current;
+        let current = self.session.settings().firmware.clone();
+        let mut f = current.clone();
         ui.horizontal(|ui| {
             if ui
                 .add_enabled(has_model, egui::Button::new("C source for firmware"))
