@@ -8,6 +8,7 @@ use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
 use crate::calib::Nominal;
+use crate::firmware::OutOfRange;
 use crate::poly::PolyModel;
 use crate::rbf::kernel::{dist2, radbas_sq};
 use crate::rbf::{InputMode, InputScaling, RbfModel};
@@ -195,6 +196,10 @@ pub struct CalibrationModel {
     /// The uncertainty budget's data (absent: no budget was made).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(super) uncertainty: Option<UncertaintyModel>,
+    /// What firmware evaluations outside the range return (absent: the default,
+    /// [`OutOfRange::Clamp`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) out_of_range: Option<OutOfRange>,
 }
 
 impl CalibrationModel {
@@ -221,6 +226,7 @@ impl CalibrationModel {
             provenance,
             health: None,
             uncertainty: None,
+            out_of_range: None,
         };
         validate(&model)?;
         let health = Health::of(&model);
@@ -288,6 +294,26 @@ impl CalibrationModel {
             nominal,
             provenance,
         )
+    }
+
+    /// What firmware evaluations outside the range return (model-file key
+    /// `out_of_range`; [`OutOfRange::Clamp`] when the file does not say).
+    pub fn out_of_range(&self) -> OutOfRange {
+        self.out_of_range.unwrap_or_default()
+    }
+
+    /// The model with the out-of-range policy `policy`.
+    pub fn with_out_of_range(self, policy: OutOfRange) -> Self {
+        Self {
+            out_of_range: Some(policy),
+            ..self
+        }
+    }
+
+    /// The model with the gyro serial `serial` in its provenance (`None` removes it).
+    pub fn with_serial(mut self, serial: Option<String>) -> Self {
+        self.provenance.serial = serial;
+        self
     }
 
     /// What the network predicts.
