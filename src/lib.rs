@@ -13,6 +13,7 @@
 //! - [`calib`]: nominal calibration (K0, u0), Δω, error statistics, scale-factor
 //!   figures and modelling/verification splits;
 //! - [`poly`]: the bivariate polynomial least-squares baseline p(u, T);
+//! - [`trend`]: the trend under the network: the polynomial or the inverse of Eq. 1;
 //! - [`rbf`]: the `newrb` training rule, the fitted model, tuning and baselines;
 //! - [`report`]: fit, evaluate and compare (the paper's table), for CLI and workbench;
 //! - [`session`]: the session core — one calibration job's inputs, settings and
@@ -39,6 +40,7 @@ pub mod rbf;
 pub mod report;
 pub mod session;
 pub mod sim;
+pub mod trend;
 
 #[cfg(feature = "gui")]
 pub mod app;

@@ -186,7 +186,7 @@ impl ValidPolyParams {
 }
 
 /// Lengths equal, at least one sample, everything finite.
-fn check_samples(inputs: &[[f64; 2]], targets: &[f64]) -> Result<(), PolyError> {
+pub(crate) fn check_samples(inputs: &[[f64; 2]], targets: &[f64]) -> Result<(), PolyError> {
     if inputs.len() != targets.len() {
         return Err(PolyError::LengthMismatch {
             inputs: inputs.len(),
