@@ -13,7 +13,7 @@ use fogcal::fsio::{self, Overwrite};
 use fogcal::model_file::Target;
 use fogcal::progress::CancelToken;
 use fogcal::rbf::tune::{Samples, TuneParams, TuneResult, tune};
-use fogcal::report::{training_samples, trend_degree, tune_params};
+use fogcal::report::{training_samples, trend_plan, tune_params};
 use fogcal::session::{RunKind, Session, import_run};
 
 use super::import_args::PlateauArgs;
@@ -65,11 +65,13 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let target: Target = settings.model.target;
     let (xm, tm) = training_samples(&job.modelling, target, &job.nominal);
     let (xv, tv) = training_samples(&job.verification, target, &job.nominal);
+    let plan = trend_plan::plan(&settings.model, target, &job.nominal);
     // The grids of spreads and goals are this command's own flags.
     let params = TuneParams {
         spreads: args.spreads.clone(),
         goals: args.goals.clone(),
-        trend: trend_degree(&settings.model, &xm, &tm)?,
+        trend: plan.given,
+        trend_candidates: plan.candidates,
         ..tune_params(&settings.model)
     };
     let result = tune(

@@ -72,14 +72,14 @@ impl Precision {
         }
     }
 
-    fn c_type(self) -> &'static str {
+    pub(super) fn c_type(self) -> &'static str {
         match self {
             Self::F32 => "float",
             Self::F64 => "double",
         }
     }
 
-    fn exp(self) -> &'static str {
+    pub(super) fn exp(self) -> &'static str {
         match self {
             Self::F32 => "expf",
             Self::F64 => "exp",
@@ -88,7 +88,7 @@ impl Precision {
 
     /// `x` as a constant of this type that reads back to the same value (for `f32`,
     /// `x` rounded to the nearest `float`).
-    fn literal(self, x: f64) -> String {
+    pub(super) fn literal(self, x: f64) -> String {
         match self {
             Self::F32 => c_float(x as f32),
             Self::F64 => c_double(x),
@@ -171,7 +171,7 @@ fn banner(model: &CalibrationModel, what: &str, precision: Precision) -> String 
         n.spread,
         model
             .trend()
-            .map(|t| format!(", on a polynomial trend of degree {}", t.degree()))
+            .map(super::export_c_trend::describe)
             .unwrap_or_default(),
         p.train_mse
     );
@@ -288,7 +288,7 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
     let network_sum = match model.trend() {
         Some(p) => {
             s.push_str("};\n\n");
-            trend(&mut s, p, precision);
+            super::export_c_trend::trend_code(&mut s, p, precision);
             "fogcal_trend(u_v, t_c) + (acc + fogcal_output_bias)"
         }
         None => {
@@ -330,7 +330,8 @@ fn source(model: &CalibrationModel, precision: Precision) -> String {
          {ty} fogcal_rate_dps({ty} u_v, {ty} t_c)\n{{\n    return {rate};\n}}\n\n\
          int fogcal_in_range({ty} u_v, {ty} t_c)\n{{\n\
          \x20   return u_v >= FOGCAL_U_MIN_V && u_v <= FOGCAL_U_MAX_V\n\
-         \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C;\n}}\n"
+         \x20       && t_c >= FOGCAL_T_MIN_C && t_c <= FOGCAL_T_MAX_C{on_curve};\n}}\n",
+        on_curve = super::export_c_trend::domain_condition(model.trend()),
     );
     s
 }

@@ -33,6 +33,7 @@
 
 mod bounded;
 pub mod export_c;
+pub(crate) mod export_c_trend;
 pub mod export_lut;
 mod file;
 mod health;

@@ -8,9 +8,9 @@ use super::provenance::Provenance;
 use super::validate::{ModelError, validate};
 use super::{FORMAT_NAME, SCHEMA_VERSION};
 use crate::calib::Nominal;
-use crate::poly::PolyModel;
 use crate::rbf::kernel::{dist2, radbas_sq};
 use crate::rbf::{InputMode, InputScaling, RbfModel};
+use crate::trend::Trend;
 
 /// What the network learnt (the paper's comparison, section 4.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -183,9 +183,10 @@ pub struct CalibrationModel {
     pub(super) target: Target,
     pub(super) inputs: Inputs,
     pub(super) network: Network,
-    /// The polynomial trend under the network (absent: none, as in `newrb`).
+    /// The trend under the network (absent: none, as in `newrb`): a polynomial
+    /// object as it always was, or one with `"kind": "physical"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(super) trend: Option<PolyModel>,
+    pub(super) trend: Option<Trend>,
     pub(super) nominal: Nominal,
     pub(super) provenance: Provenance,
     /// Numerical health, measured when the model was made (absent in older files).
@@ -202,7 +203,7 @@ impl CalibrationModel {
         target: Target,
         inputs: Inputs,
         network: Network,
-        trend: Option<PolyModel>,
+        trend: Option<Trend>,
         nominal: Nominal,
         provenance: Provenance,
     ) -> Result<Self, ModelError> {
@@ -280,8 +281,8 @@ impl CalibrationModel {
         &self.provenance
     }
 
-    /// The polynomial trend under the network, if any.
-    pub fn trend(&self) -> Option<&PolyModel> {
+    /// The trend under the network, if any.
+    pub fn trend(&self) -> Option<&Trend> {
         self.trend.as_ref()
     }
 
@@ -345,8 +346,11 @@ impl CalibrationModel {
     }
 
     /// Whether (u, T) lies outside the modelling range of u or of T, where the network
-    /// extrapolates and its estimate is not backed by calibration data.
+    /// extrapolates and its estimate is not backed by calibration data, or, with a
+    /// physical trend, off the sensor curve (`|u − u0(T)| > kd(T)`), where the
+    /// arcsine has no value and the trend returns the curve's end.
     pub fn is_extrapolation(&self, voltage_v: f64, temperature_c: f64) -> bool {
         self.inputs.is_extrapolation(voltage_v, temperature_c)
+            || matches!(&self.trend, Some(Trend::Physical(p)) if !p.in_domain(voltage_v, temperature_c))
     }
 }

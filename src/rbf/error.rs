@@ -15,9 +15,13 @@ pub enum ParamError {
     /// `regularization` must be a finite ridge parameter `λ ≥ 0`.
     #[error("regularization = {0}: expected a finite ridge parameter λ ≥ 0 (0: exact newrb)")]
     Regularization(f64),
-    /// The trend's degree is beyond the polynomial's limit.
-    #[error("trend degree {0}: expected 0 to {max}", max = crate::poly::MAX_DEGREE)]
-    Trend(usize),
+    /// The trend's degree is beyond its family's limit.
+    #[error(
+        "{1} trend degree {0}: expected 0 to {max} for a polynomial, 0 to {pmax} for physical",
+        max = crate::poly::MAX_DEGREE,
+        pmax = crate::trend::MAX_PHYSICAL_DEGREE
+    )]
+    Trend(usize, &'static str),
 }
 
 /// Why a network could not be trained.
@@ -26,8 +30,8 @@ pub enum FitError {
     /// There is nothing to train on.
     #[error("no training samples")]
     NoSamples,
-    /// The polynomial trend could not be fitted.
-    #[error("polynomial trend: {0}")]
+    /// The trend could not be fitted.
+    #[error("trend: {0}")]
     Trend(#[from] crate::poly::PolyError),
     /// Inputs and targets differ in length.
     #[error("{inputs} inputs but {targets} targets: expected one target per input")]

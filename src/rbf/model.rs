@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::kernel::{dist2, radbas_sq};
 use super::scaling::{Input, InputScaling};
 use super::train::StopReason;
-use crate::poly::PolyModel;
+use crate::trend::Trend;
 
 /// How a network was trained (kept with the model and in its file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,7 +66,7 @@ pub struct RbfModel {
     centres: Vec<[f64; 2]>,
     weights: Vec<f64>,
     bias: f64,
-    trend: Option<PolyModel>,
+    trend: Option<Trend>,
     training: TrainingRecord,
 }
 
@@ -79,7 +79,7 @@ impl RbfModel {
         centres: Vec<[f64; 2]>,
         weights: Vec<f64>,
         bias: f64,
-        trend: Option<PolyModel>,
+        trend: Option<Trend>,
         training: TrainingRecord,
     ) -> Self {
         debug_assert_eq!(centres.len(), weights.len());
@@ -111,8 +111,8 @@ impl RbfModel {
         }
     }
 
-    /// The polynomial trend under the network, if it was trained with one.
-    pub fn trend(&self) -> Option<&PolyModel> {
+    /// The trend under the network, if it was trained with one.
+    pub fn trend(&self) -> Option<&Trend> {
         self.trend.as_ref()
     }
 

@@ -41,7 +41,7 @@ pub struct RbfParams {
     #[serde(default)]
     regularization: f64,
     #[serde(default)]
-    trend: Option<usize>,
+    trend: Option<crate::trend::TrendSpec>,
 }
 
 impl Default for RbfParams {
@@ -108,18 +108,21 @@ impl RbfParams {
         self
     }
 
-    /// A polynomial trend of total degree `degree` under the network (`None`, the
-    /// default: none, as in `newrb`). Training first fits the bivariate Chebyshev
-    /// polynomial of that degree by least squares ([`PolyParams`](crate::poly::PolyParams)),
-    /// then selects the network's neurons on its residuals; the model's output is the
-    /// sum of both, and the goal is the MSE of that sum.
+    /// A trend under the network (`None`, the default: none, as in `newrb`):
+    /// [`TrendSpec::Polynomial`](crate::trend::TrendSpec::Polynomial) of a total
+    /// degree, or the inverse sensor equation
+    /// [`TrendSpec::Physical`](crate::trend::TrendSpec::Physical). Training first fits
+    /// the trend (the polynomial by least squares, [`PolyParams`](crate::poly::PolyParams);
+    /// the physical one by Levenberg–Marquardt), then selects the network's neurons
+    /// on its residuals; the model's output is the sum of both, and the goal is the
+    /// MSE of that sum.
     ///
     /// A Gaussian network that must build a smooth, polynomial-like surface (the
     /// arcsine of the open-loop output) out of wide neurons needs huge weights of
     /// opposite sign, which single precision cannot add up; with the trend taking that
     /// part, the neurons only model what the polynomial misses, with small weights.
-    pub fn trend(mut self, degree: Option<usize>) -> Self {
-        self.trend = degree;
+    pub fn trend(mut self, trend: Option<crate::trend::TrendSpec>) -> Self {
+        self.trend = trend;
         self
     }
 
@@ -137,8 +140,8 @@ impl RbfParams {
         if !(self.regularization.is_finite() && self.regularization >= 0.0) {
             return Err(ParamError::Regularization(self.regularization));
         }
-        if let Some(d) = self.trend.filter(|&d| d > crate::poly::MAX_DEGREE) {
-            return Err(ParamError::Trend(d));
+        if let Some(t) = self.trend.filter(|t| !t.is_valid()) {
+            return Err(ParamError::Trend(t.degree(), t.family()));
         }
         Ok(CheckedParams(self))
     }
@@ -195,8 +198,8 @@ impl CheckedParams {
         self.0.regularization
     }
 
-    /// The degree of the polynomial trend under the network, if any.
-    pub fn trend(&self) -> Option<usize> {
+    /// The trend under the network, if any.
+    pub fn trend(&self) -> Option<crate::trend::TrendSpec> {
         self.0.trend
     }
 

@@ -4,10 +4,10 @@
 //! order of the double-precision model and of the `--precision f32` C export:
 //! `x = (input − offset)/half_range`, `b² = b·b`, `Σ_j w_j·exp(−(b²·‖x − c_j‖²))` in
 //! centre order, then the output bias, and the polynomial trend (if any,
-//! [`PolyModel::predict_f32`]) plus that.
+//! [`Trend::predict_f32`]) plus that.
 
 use super::model::RbfModel;
-use crate::poly::PolyModel;
+use crate::trend::Trend;
 
 /// Largest deviation of the `f32` evaluation from the `f64` one over the modelling
 /// range, deg/s, for a model to count as float32-safe.
@@ -22,7 +22,7 @@ pub struct F32Network {
     output_bias: f32,
     centres: Vec<[f32; 2]>,
     weights: Vec<f32>,
-    trend: Option<PolyModel>,
+    trend: Option<Trend>,
 }
 
 impl F32Network {
@@ -35,7 +35,7 @@ impl F32Network {
         centres: &[[f64; 2]],
         weights: &[f64],
         output_bias: f64,
-        trend: Option<&PolyModel>,
+        trend: Option<&Trend>,
     ) -> Self {
         let b = b as f32;
         Self {

@@ -34,8 +34,8 @@ use super::model::{RbfModel, TrainingRecord};
 use super::params::{CheckedParams, MAX_SAMPLES, TrainProgress};
 use super::scaling::{Input, InputScaling};
 use super::select::{Candidates, Rule};
-use crate::poly::{PolyModel, PolyParams};
 use crate::progress::CancelToken;
+use crate::trend::{Trend, TrendSpec};
 
 /// Why training stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -318,7 +318,7 @@ pub(super) fn fit_goals(
     check_samples(goals, inputs, targets)?;
     let trend = params
         .trend()
-        .map(|d| fit_trend(d, inputs, targets))
+        .map(|spec| fit_trend(spec, inputs, targets))
         .transpose()?;
     fit_goals_on(params, trend, goals, inputs, targets, progress, cancel)
 }
@@ -362,24 +362,24 @@ fn check_samples(goals: &[f64], inputs: &[Input], targets: &[f64]) -> Result<(),
     Ok(())
 }
 
-/// The polynomial trend of total degree `degree` fitted to `inputs` → `targets`.
+/// The trend `spec` fitted to `inputs` → `targets`.
 pub(crate) fn fit_trend(
-    degree: usize,
+    spec: TrendSpec,
     inputs: &[Input],
     targets: &[f64],
-) -> Result<PolyModel, FitError> {
+) -> Result<Trend, FitError> {
     let xy: Vec<[f64; 2]> = inputs
         .iter()
         .map(|p| [p.voltage_v, p.temperature_c])
         .collect();
-    Ok(PolyParams::new(degree).fit(&xy, targets)?)
+    Ok(spec.fit(&xy, targets)?)
 }
 
 /// [`fit_goals`] on a trend already fitted to these samples (the settings' trend
 /// degree is not used): the search fits each fold's trend once for all its settings.
 pub(crate) fn fit_goals_on(
     params: &CheckedParams,
-    trend: Option<PolyModel>,
+    trend: Option<Trend>,
     goals: &[f64],
     inputs: &[Input],
     targets: &[f64],

@@ -12,13 +12,14 @@ pub mod html;
 mod pipeline;
 mod spec;
 mod table;
+pub mod trend_plan;
 
 use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-pub use pipeline::{FitOutcome, fit_and_report, training_samples, trend_degree, tune_params};
+pub use pipeline::{FitOutcome, fit_and_report, training_samples, tune_params};
 pub use spec::{
     FitStage, ModelSettings, NominalSource, PAPER_GOAL, PAPER_SPREAD, POLY_MAX_DEGREE, ReportError,
     Sources,
@@ -121,9 +122,16 @@ pub enum TrendSetting {
     Auto,
     /// No trend: the network alone, as in the paper.
     None,
-    /// This total degree.
+    /// A polynomial of this total degree.
     Degree(usize),
+    /// The inverse sensor equation (paper Eq. 1) with u0, kd, kg of this degree in T
+    /// (`physical[:D]`, D from 0 to [`MAX_PHYSICAL_DEGREE`](crate::trend::MAX_PHYSICAL_DEGREE),
+    /// default [`PHYSICAL_DEFAULT_DEGREE`]).
+    Physical(usize),
 }
+
+/// The degree of `--trend physical` without `:D`: u0, kd, kg quadratic in T.
+pub const PHYSICAL_DEFAULT_DEGREE: usize = 2;
 
 impl Serialize for TrendSetting {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -152,9 +160,21 @@ impl<'de> Deserialize<'de> for TrendSetting {
 impl FromStr for TrendSetting {
     type Err = String;
 
-    /// `auto`, `none`, or a degree from 0 to [`POLY_MAX_DEGREE`].
+    /// `auto`, `none`, a degree from 0 to [`POLY_MAX_DEGREE`], or `physical[:D]`.
     fn from_str(s: &str) -> Result<Self, String> {
         let t = s.trim();
+        let max = crate::trend::MAX_PHYSICAL_DEGREE;
+        if t.eq_ignore_ascii_case("physical") {
+            return Ok(Self::Physical(PHYSICAL_DEFAULT_DEGREE));
+        }
+        if let Some(d) = t.strip_prefix("physical:") {
+            return match d.trim().parse::<usize>() {
+                Ok(d) if d <= max => Ok(Self::Physical(d)),
+                _ => Err(format!(
+                    "'{s}': expected 'physical' or 'physical:D' with D from 0 to {max}"
+                )),
+            };
+        }
         if t.eq_ignore_ascii_case("auto") {
             return Ok(Self::Auto);
         }
@@ -164,7 +184,8 @@ impl FromStr for TrendSetting {
         match t.parse::<usize>() {
             Ok(d) if d <= POLY_MAX_DEGREE => Ok(Self::Degree(d)),
             _ => Err(format!(
-                "'{s}': expected 'auto', 'none' or a degree from 0 to {POLY_MAX_DEGREE}"
+                "'{s}': expected 'auto', 'none', a degree from 0 to {POLY_MAX_DEGREE} or \
+                 'physical[:D]'"
             )),
         }
     }
@@ -176,6 +197,7 @@ impl fmt::Display for TrendSetting {
             Self::Auto => write!(f, "auto"),
             Self::None => write!(f, "none"),
             Self::Degree(d) => write!(f, "{d}"),
+            Self::Physical(d) => write!(f, "physical:{d}"),
         }
     }
 }
@@ -185,7 +207,7 @@ impl TrendSetting {
     pub fn source(self) -> &'static str {
         match self {
             Self::Auto => "auto",
-            Self::None | Self::Degree(_) => "given",
+            Self::None | Self::Degree(_) | Self::Physical(_) => "given",
         }
     }
 }
@@ -210,6 +232,9 @@ pub struct ModelSummary {
     /// Total degree of the polynomial trend under the network (`None`: no trend).
     #[serde(default)]
     pub trend_degree: Option<usize>,
+    /// The trend's family, `polynomial` or `physical` (absent without a trend).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trend_family: Option<String>,
     /// `given` or `auto`.
     #[serde(default)]
     pub trend_source: String,

@@ -2,17 +2,20 @@
 
 use super::spec::{FitStage, ModelSettings, NominalSource, POLY_MAX_DEGREE, ReportError, Sources};
 use super::target_value_dps;
+use super::trend_plan;
 use super::{
     Method, MethodReport, ModelSummary, NominalSummary, Report, ReportProvenance, SetReport,
-    Setting, TrendSetting, TuningReport,
+    Setting, TuningReport,
 };
 use crate::calib::{ErrorStats, Nominal, Reduction};
 use crate::model_file::{CalibrationModel, Provenance, Target};
 use crate::points::CalibrationPoint;
-use crate::poly::{PolyModel, PolyParams, choose_degree};
+use crate::poly::{DegreeChoice, PolyModel, PolyParams, choose_degree};
 use crate::progress::CancelToken;
+use crate::rbf::tune::TrendCell;
 use crate::rbf::tune::{Samples, TuneParams, TuneResult, tune};
 use crate::rbf::{Input, RbfModel, RbfParams};
+use crate::trend::TrendSpec;
 
 /// The pipeline's results: the model to save, and, when the comparison was asked for,
 /// the other target's model and the polynomial baseline; and the report.
@@ -80,29 +83,13 @@ pub fn tune_params(spec: &ModelSettings) -> TuneParams {
     }
 }
 
-/// The trend degree `spec` asks for on the samples `x` → `t` (see [`TrendSetting`]).
-pub fn trend_degree(
-    spec: &ModelSettings,
-    x: &[Input],
-    t: &[f64],
-) -> Result<Option<usize>, ReportError> {
-    Ok(match spec.trend {
-        TrendSetting::None => None,
-        TrendSetting::Degree(d) => Some(d),
-        TrendSetting::Auto if spec.regularization == Setting::Given(0.0) => None,
-        TrendSetting::Auto => {
-            let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
-            let folds = spec.folds.min(x.len());
-            Some(choose_degree(&xy, t, POLY_MAX_DEGREE, folds)?.degree)
-        }
-    })
-}
-
 /// One target's network, trained (after a search if a setting is `auto`).
 struct Trained {
     fit: RbfModel,
     model: CalibrationModel,
     tuning: Option<TuneResult>,
+    /// The candidate trends alone, when `auto` scored them without a network search.
+    trend_cells: Vec<TrendCell>,
 }
 
 /// The points and where they came from.
@@ -126,43 +113,70 @@ fn train_target(
         sources,
     } = *data;
     let (x, t) = training_samples(modelling, target, &nominal);
-    let trend = trend_degree(spec, &x, &t)?;
-    let (spread, goal, regularization, tuning) = match (spec.spread, spec.goal, spec.regularization)
-    {
-        (Setting::Given(spread), Setting::Given(goal), lambda) => {
-            let lambda = match lambda {
-                Setting::Given(l) => l,
-                Setting::Auto => crate::rbf::tune::RIDGE_FLOOR,
-            };
-            (spread, goal, lambda, None)
-        }
-        _ => {
-            let (xv, tv) = training_samples(verification, target, &nominal);
-            let params = TuneParams {
-                trend,
-                ..tune_params(spec)
-            };
-            let result = tune(
-                &params,
-                Samples {
-                    inputs: &x,
-                    targets: &t,
-                },
-                Some(Samples {
-                    inputs: &xv,
-                    targets: &tv,
-                }),
-                &mut |p| progress(FitStage::Tuning(target, p)),
-                cancel,
-            )
-            .map_err(|source| ReportError::Tune {
-                target: target.as_str(),
-                source,
-            })?;
-            let best = *result.best_cell();
-            (best.spread, best.goal, best.regularization, Some(result))
-        }
-    };
+    let plan = trend_plan::plan(spec, target, &nominal);
+    let (spread, goal, regularization, tuning, trend, trend_cells) =
+        match (spec.spread, spec.goal, spec.regularization) {
+            (Setting::Given(spread), Setting::Given(goal), lambda) => {
+                let lambda = match lambda {
+                    Setting::Given(l) => l,
+                    Setting::Auto => crate::rbf::tune::RIDGE_FLOOR,
+                };
+                let (trend, cells) = trend_plan::choose(&plan, &tune_params(spec), &x, &t)?;
+                (spread, goal, lambda, None, trend, cells)
+            }
+            _ => {
+                let (xv, tv) = training_samples(verification, target, &nominal);
+                let params = TuneParams {
+                    trend: plan.given,
+                    trend_candidates: plan.candidates.clone(),
+                    ..tune_params(spec)
+                };
+                let result = tune(
+                    &params,
+                    Samples {
+                        inputs: &x,
+                        targets: &t,
+                    },
+                    Some(Samples {
+                        inputs: &xv,
+                        targets: &tv,
+                    }),
+                    &mut |p| progress(FitStage::Tuning(target, p)),
+                    cancel,
+                )
+                .map_err(|source| ReportError::Tune {
+                    target: target.as_str(),
+                    source,
+                })?;
+                let best = *result.best_cell();
+                match result.trend_alone.map(|i| result.trends[i].trend) {
+                    // The trend alone beat every network on the searched trend: that
+                    // trend with the network's smallest goal, what leaves it alone.
+                    Some(alone) => {
+                        let goal = trend_alone_goal(alone, &x, &t)?;
+                        (
+                            best.spread,
+                            goal,
+                            best.regularization,
+                            Some(result),
+                            Some(alone),
+                            Vec::new(),
+                        )
+                    }
+                    None => {
+                        let trend = result.trend;
+                        (
+                            best.spread,
+                            best.goal,
+                            best.regularization,
+                            Some(result),
+                            trend,
+                            Vec::new(),
+                        )
+                    }
+                }
+            }
+        };
     let mut params = RbfParams::new()
         .spread(spread)
         .goal(goal)
@@ -183,7 +197,27 @@ fn train_target(
     provenance.split = sources.split.clone();
     provenance.temperature = sources.temperature.clone();
     let model = CalibrationModel::from_fit(target, &fit, nominal, provenance)?;
-    Ok(Trained { fit, model, tuning })
+    Ok(Trained {
+        fit,
+        model,
+        tuning,
+        trend_cells,
+    })
+}
+
+/// The goal at which a network on `trend` adds next to nothing: the variance of what
+/// the trend leaves, the top of the search's goal grid.
+fn trend_alone_goal(trend: TrendSpec, x: &[Input], t: &[f64]) -> Result<f64, ReportError> {
+    let xy: Vec<[f64; 2]> = x.iter().map(|p| [p.voltage_v, p.temperature_c]).collect();
+    let fitted = trend.fit(&xy, t)?;
+    let left: Vec<f64> = xy
+        .iter()
+        .zip(t)
+        .map(|(p, y)| y - fitted.predict(p[0], p[1]))
+        .collect();
+    Ok(crate::rbf::tune::default_goals(&left)
+        .into_iter()
+        .fold(0.0, f64::max))
 }
 
 /// Train the `settings.target` network on `modelling` (after a settings search where a
@@ -227,7 +261,17 @@ pub fn fit_and_report(
             .map(|p| [p.voltage_v, p.temperature_c])
             .collect();
         let dm = nominal.delta_omegas_dps(modelling);
-        let choice = choose_degree(&xm, &dm, POLY_MAX_DEGREE, spec.folds.min(modelling.len()))?;
+        // The error target's trend search already scored every polynomial degree on
+        // these Δω samples: the baseline takes the best of them rather than
+        // cross-validating the degrees a second time.
+        let error_side = match spec.target {
+            Target::Error => &main,
+            Target::Rate => &other,
+        };
+        let choice = match polynomial_choice(error_side) {
+            Some(c) => c,
+            None => choose_degree(&xm, &dm, POLY_MAX_DEGREE, spec.folds.min(modelling.len()))?,
+        };
         let baseline = PolyParams::new(choice.degree).fit(&xm, &dm)?;
         Some((other, baseline, choice))
     } else {
@@ -315,6 +359,7 @@ pub fn fit_and_report(
             regularization: tr.regularization,
             regularization_source: spec.regularization.source().into(),
             trend_degree: main.fit.trend().map(|p| p.degree()),
+            trend_family: main.fit.trend().map(|p| p.family().to_owned()),
             trend_source: spec.trend.source().into(),
             health: main.model.health().copied(),
         },
@@ -369,6 +414,34 @@ pub fn fit_and_report(
         baseline: compared.map(|(_, baseline, _)| baseline),
         verification_residuals_dps: res_v,
         report,
+    })
+}
+
+/// The polynomial degrees of a trend search, as a [`DegreeChoice`] (the best by CV),
+/// when the search scored any.
+fn polynomial_choice(t: &Trained) -> Option<DegreeChoice> {
+    let cells = t
+        .tuning
+        .as_ref()
+        .map_or(t.trend_cells.as_slice(), |r| r.trends.as_slice());
+    let mut cv_rms = vec![None; POLY_MAX_DEGREE + 1];
+    for c in cells {
+        if let TrendSpec::Polynomial(d) = c.trend
+            && d <= POLY_MAX_DEGREE
+        {
+            cv_rms[d] = c.cv_rms;
+        }
+    }
+    let degree = cv_rms
+        .iter()
+        .enumerate()
+        .filter_map(|(d, r)| r.map(|r| (d, r)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?
+        .0;
+    Some(DegreeChoice {
+        degree,
+        cv_rms,
+        folds: t.tuning.as_ref().map_or(0, |r| r.folds),
     })
 }
 

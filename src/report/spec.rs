@@ -11,7 +11,7 @@ use crate::rbf::tune::TuneError;
 use crate::rbf::{FitError, InputMode, ParamError, TrainProgress};
 
 /// Highest polynomial degree the baseline may choose.
-pub const POLY_MAX_DEGREE: usize = 8;
+pub const POLY_MAX_DEGREE: usize = 10;
 
 /// The paper's spread (section 4.4).
 pub const PAPER_SPREAD: f64 = 0.96;

@@ -151,14 +151,16 @@ impl WorkbenchApp {
         });
         ui.horizontal(|ui| {
             let label = |t: TrendSetting| match t {
-                TrendSetting::Auto => "auto (cross-validated degree)".to_owned(),
+                TrendSetting::Auto => "auto (cross-validated family and degree)".to_owned(),
                 TrendSetting::None => "none (the paper)".to_owned(),
                 TrendSetting::Degree(d) => format!("degree {d}"),
+                TrendSetting::Physical(d) => format!("physical, degree {d} in T"),
             };
             let choices = [TrendSetting::Auto, TrendSetting::None]
                 .into_iter()
-                .chain((0..=POLY_MAX_DEGREE).map(TrendSetting::Degree));
-            egui::ComboBox::from_label("polynomial trend")
+                .chain((0..=POLY_MAX_DEGREE).map(TrendSetting::Degree))
+                .chain((0..=crate::trend::MAX_PHYSICAL_DEGREE).map(TrendSetting::Physical));
+            egui::ComboBox::from_label("trend")
                 .selected_text(label(s.trend))
                 .show_ui(ui, |ui| {
                     for t in choices {
@@ -169,7 +171,7 @@ impl WorkbenchApp {
                     }
                 })
                 .response
-                .on_hover_text("A polynomial in (u, T) under the network: the neurons model what it leaves, with small weights that single precision can add up");
+                .on_hover_text("A polynomial in (u, T), or the inverse of the sensor equation u = u0 + kd·sin(kg·ω) with u0, kd, kg polynomials in T, under the network: the neurons model what it leaves, with small weights that single precision can add up");
         });
         ui.horizontal(|ui| {
             let tuning = self.model.job.as_ref().is_some_and(|j| j.tune);
@@ -213,7 +215,7 @@ impl WorkbenchApp {
                 verification_rms_ui(ui, t, palette);
                 let tr = t.network().training();
                 let trend = match t.network().trend() {
-                    Some(p) => format!(" on a degree-{} trend", p.degree()),
+                    Some(p) => format!(" on a degree-{} {} trend", p.degree(), p.family()),
                     None => String::new(),
                 };
                 ui.label(

@@ -20,7 +20,7 @@
 //! extrapolated); `fogcal_in_range` says, as in the other export, whether they were
 //! inside.
 //!
-//! With [`LutTrend::Code`], the model's polynomial trend is not tabulated but
+//! With [`LutTrend::Code`], the model's trend is not tabulated but
 //! evaluated in `float` by the generated code (the Chebyshev recurrence of the C
 //! export), and the table holds the rest, `Δω̂ − trend`. Where the trend is steep
 //! and curved (a gyro whose output saturates), the rest is far smoother than Δω̂: on
@@ -29,7 +29,7 @@
 
 use super::export_c::ExportError;
 use super::model::CalibrationModel;
-use crate::poly::PolyModel;
+use crate::trend::Trend;
 
 mod source;
 
@@ -44,7 +44,7 @@ pub const DEFAULT_MAX_NODES: usize = 16_384;
 /// The check grid has this many points per table cell along each axis.
 pub const CHECK_SUBDIVISION: usize = 8;
 
-/// Where a model's polynomial trend goes (see the module docs).
+/// Where a model's trend goes (see the module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LutTrend {
@@ -78,7 +78,7 @@ pub struct LutParams {
     pub max_error_dps: f64,
     /// Most table nodes (rows × columns) allowed, at least 4.
     pub max_nodes: usize,
-    /// Where the model's polynomial trend goes.
+    /// Where the model's trend goes.
     pub trend: LutTrend,
 }
 
@@ -153,7 +153,7 @@ pub enum LutError {
     },
     /// [`LutTrend::Code`] for a model without a trend.
     #[error(
-        "--lut-trend code: the model has no polynomial trend (it was fitted with --trend \
+        "--lut-trend code: the model has no trend (it was fitted with --trend \
          none); use --lut-trend table"
     )]
     NoTrend,
@@ -180,7 +180,7 @@ pub struct Lut {
     /// The bound it was made for, deg/s.
     pub max_error_dps: f64,
     /// The trend the code adds to the table ([`LutTrend::Code`]), else `None`.
-    pub trend: Option<PolyModel>,
+    pub trend: Option<Trend>,
 }
 
 impl Lut {
@@ -284,7 +284,7 @@ fn split(x: f32, n: usize) -> (usize, f32) {
 /// Δω̂ of `model`, less `trend` if given, at the nodes of a `cols × rows` grid.
 fn tabulate(
     model: &CalibrationModel,
-    trend: Option<&PolyModel>,
+    trend: Option<&Trend>,
     [u, t]: [[f64; 2]; 2],
     cols: usize,
     rows: usize,
@@ -363,7 +363,7 @@ pub fn lut(model: &CalibrationModel, params: LutParams) -> Result<Lut, LutError>
 /// The grid search of [`lut`], the table holding Δω̂ less `trend`.
 fn search(
     model: &CalibrationModel,
-    trend: Option<&PolyModel>,
+    trend: Option<&Trend>,
     params: LutParams,
 ) -> Result<Lut, LutError> {
     let e = params.max_error_dps;

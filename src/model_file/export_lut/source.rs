@@ -40,9 +40,10 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
         CHECK_SUBDIVISION,
         match &lut.trend {
             Some(p) => format!(
-                "\n *\n * The model's polynomial trend (total degree {}) is evaluated in float by\n \
+                "\n *\n * The model's {} trend (degree {}) is evaluated in float by\n \
                  * fogcal_trend at the clamped inputs; the table holds delta_omega minus the\n \
                  * trend, and fogcal_delta_omega_dps adds the two.",
+                p.family(),
                 p.degree()
             ),
             None => String::new(),
@@ -100,7 +101,7 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
         dt = c_float(dt),
         err = c_float(lut.achieved_error_dps),
         content = if lut.trend.is_some() {
-            "Rate correction delta_omega less the polynomial trend"
+            "Rate correction delta_omega less the trend"
         } else {
             "Rate correction delta_omega"
         },
@@ -142,7 +143,7 @@ pub fn lut_source(model: &CalibrationModel, lut: &Lut) -> (String, String, Strin
                  \x20   if (!(v > lo)) {\n        return lo;\n    }\n\
                  \x20   return v > hi ? hi : v;\n}\n\n",
             );
-            crate::model_file::export_c::trend(&mut code, p, Precision::F32);
+            crate::model_file::export_c_trend::trend_code(&mut code, p, Precision::F32);
             code
         }
         None => String::new(),

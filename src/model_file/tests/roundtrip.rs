@@ -57,7 +57,7 @@ prop_compose! {
                 })
                 .collect();
             let y: Vec<f64> = xy.iter().map(|p| scale * (0.1 * p[0]).sin() + 1e-3 * p[1] * p[1]).collect();
-            crate::poly::PolyParams::new(degree).fit(&xy, &y).unwrap()
+            crate::trend::Trend::Polynomial(crate::poly::PolyParams::new(degree).fit(&xy, &y).unwrap())
         });
         CalibrationModel::from_parts(target, inputs, network, trend, nominal, provenance).unwrap()
     }

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::{Samples, TuneError, TuneParams};
 use crate::rbf::scaling::Input;
 
 /// How samples are grouped into folds.
@@ -60,4 +61,48 @@ pub fn assign(grouping: FoldGrouping, inputs: &[Input], k: usize) -> Option<Vec<
         fold[i] = level % k;
     }
     (level + 1 >= k).then_some(fold)
+}
+
+/// The folds of a search: each fold's training inputs and targets and the indices of
+/// the modelling samples it holds out (after [`assign`]; without
+/// [`TuneParams::score_extrapolation`], held-out samples outside the box of their
+/// fold's training inputs are trained on instead).
+pub(super) fn build(
+    params: &TuneParams,
+    modelling: Samples<'_>,
+    k: usize,
+) -> Result<Vec<(Vec<Input>, Vec<f64>, Vec<usize>)>, TuneError> {
+    let fold_of = assign(params.grouping, modelling.inputs, k).ok_or(TuneError::Groups {
+        folds: k,
+        grouping: params.grouping.as_str(),
+    })?;
+    let folds_data: Vec<(Vec<Input>, Vec<f64>, Vec<usize>)> = (0..k)
+        .map(|f| {
+            let (mut x, mut y, mut held) = (Vec::new(), Vec::new(), Vec::new());
+            for (i, (p, &t)) in modelling.inputs.iter().zip(modelling.targets).enumerate() {
+                if fold_of[i] == f {
+                    held.push(i);
+                } else {
+                    x.push(*p);
+                    y.push(t);
+                }
+            }
+            (x, y, held)
+        })
+        .collect();
+    let folds_data = if params.score_extrapolation {
+        folds_data
+    } else {
+        super::score::interpolation_folds(folds_data, modelling)
+    };
+    if folds_data
+        .iter()
+        .any(|(x, _, held)| x.is_empty() || held.is_empty())
+    {
+        return Err(TuneError::Folds {
+            folds: k,
+            samples: modelling.inputs.len(),
+        });
+    }
+    Ok(folds_data)
 }

@@ -30,6 +30,7 @@ mod choose;
 pub mod folds;
 pub mod grid;
 mod score;
+pub mod trends;
 
 #[cfg(test)]
 mod tests;
@@ -42,13 +43,14 @@ use super::scaling::{Input, InputMode};
 use super::single::f32_max_deviation;
 use super::train;
 use crate::progress::{CancelToken, Progress};
-use score::{Fold, PairScores, interpolation_folds, score_pair};
+use score::{Fold, PairScores, score_pair};
 
 pub use folds::FoldGrouping;
 pub use grid::{
     DEFAULT_SPREADS, Edge, RIDGE_FLOOR, Widening, default_goals, default_regularizations,
     default_spreads,
 };
+pub use trends::TrendCell;
 
 /// Default number of folds.
 pub const DEFAULT_FOLDS: usize = 5;
@@ -99,10 +101,17 @@ pub struct TuneParams {
     /// modelling range does).
     #[serde(default)]
     pub score_extrapolation: bool,
-    /// Degree of the polynomial trend under every network ([`RbfParams::trend`]);
+    /// The trend under every network ([`RbfParams::trend`]);
     /// each fold fits its own trend on its training samples.
     #[serde(default)]
-    pub trend: Option<usize>,
+    pub trend: Option<crate::trend::TrendSpec>,
+    /// Trends to score alone by the same folds (every family and degree of `auto`).
+    /// When given, the networks are trained on the best float32-safe one of them
+    /// (instead of [`trend`](Self::trend)), and a network choice whose CV RMS exceeds
+    /// that trend alone's by more than the trend's standard error gives way to the
+    /// trend alone ([`TuneResult::trend_alone`]).
+    #[serde(default)]
+    pub trend_candidates: Vec<crate::trend::TrendSpec>,
 }
 
 /// Why a search could not run.
@@ -210,6 +219,17 @@ pub struct TuneResult {
     /// ([`EDGE_TIE_SE`]) inside every grid.
     #[serde(default)]
     pub edge_cell: usize,
+    /// The trend under every network of the search.
+    #[serde(default)]
+    pub trend: Option<crate::trend::TrendSpec>,
+    /// The candidate trends alone, scored by the same folds.
+    #[serde(default)]
+    pub trends: Vec<TrendCell>,
+    /// Index into [`trends`](Self::trends) when the chosen network's CV RMS exceeded
+    /// the best float32-safe trend alone's by more than its standard error: the model
+    /// is then that trend with the network's smallest goal (the trend alone).
+    #[serde(default)]
+    pub trend_alone: Option<usize>,
 }
 
 impl TuneResult {
@@ -326,9 +346,14 @@ pub fn tune(
         &|| default_spreads(modelling.inputs, params.inputs),
         false,
     );
+    let folds_data = folds::build(params, modelling, k)?;
+    let trends = trends::score(&params.trend_candidates, &folds_data, modelling)?;
+    let trend = match trends::best(&trends) {
+        Some(i) => Some(trends[i].trend),
+        None => params.trend,
+    };
     // With a trend, the networks model (and the goals measure) what it leaves.
-    let full_trend = params
-        .trend
+    let full_trend = trend
         .map(|d| train::fit_trend(d, modelling.inputs, modelling.targets))
         .transpose()?;
     let left: Vec<f64> = match &full_trend {
@@ -347,50 +372,15 @@ pub fn tune(
             "no spreads, goals or regularizations to try".into(),
         ));
     }
-    let fold_of = folds::assign(params.grouping, modelling.inputs, k).ok_or(TuneError::Groups {
-        folds: k,
-        grouping: params.grouping.as_str(),
-    })?;
-    let folds_data: Vec<(Vec<Input>, Vec<f64>, Vec<usize>)> = (0..k)
-        .map(|f| {
-            let (mut x, mut y, mut held) = (Vec::new(), Vec::new(), Vec::new());
-            for (i, (p, &t)) in modelling.inputs.iter().zip(modelling.targets).enumerate() {
-                if fold_of[i] == f {
-                    held.push(i);
-                } else {
-                    x.push(*p);
-                    y.push(t);
-                }
-            }
-            (x, y, held)
-        })
-        .collect();
-    let folds_data = if params.score_extrapolation {
-        folds_data
-    } else {
-        interpolation_folds(folds_data, modelling)
-    };
-    if folds_data
-        .iter()
-        .any(|(x, _, held)| x.is_empty() || held.is_empty())
-    {
-        return Err(TuneError::Folds {
-            folds: k,
-            samples: q,
-        });
-    }
     let folds_data: Vec<Fold> = folds_data
         .into_iter()
         .map(|(x, y, held)| {
-            let trend = params
-                .trend
-                .map(|d| train::fit_trend(d, &x, &y))
-                .transpose()?;
+            let trend = trend.map(|d| train::fit_trend(d, &x, &y)).transpose()?;
             Ok(Fold { x, y, held, trend })
         })
         .collect::<Result<_, FitError>>()?;
     let base = {
-        let p = RbfParams::new().inputs(params.inputs).trend(params.trend);
+        let p = RbfParams::new().inputs(params.inputs).trend(trend);
         match params.max_neurons {
             Some(n) => p.max_neurons(n),
             None => p,
@@ -471,7 +461,15 @@ pub fn tune(
             | lambdas.widen_at(best.regularization)
             | goals.widen_at(best.goal);
         if !widened {
+            let trend_alone = trends::best(&trends).filter(|&i| {
+                let t = &trends[i];
+                t.cv_rms
+                    .is_some_and(|r| cells[choice.chosen].cv_rms > r + t.cv_se)
+            });
             return Ok(TuneResult {
+                trend,
+                trends,
+                trend_alone,
                 folds: k,
                 grouping: params.grouping,
                 widening: Widening {

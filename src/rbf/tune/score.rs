@@ -2,12 +2,12 @@
 //! their trends, and the cells of every goal.
 
 use super::{Samples, TuneCell, TuneError};
-use crate::poly::PolyModel;
 use crate::progress::CancelToken;
 use crate::rbf::model::RbfModel;
 use crate::rbf::params::CheckedParams;
 use crate::rbf::scaling::Input;
 use crate::rbf::train;
+use crate::trend::Trend;
 
 fn rms_of(sum_sq: f64, n: usize) -> f64 {
     (sum_sq / n.max(1) as f64).sqrt()
@@ -20,7 +20,7 @@ pub(super) struct Fold {
     pub(super) x: Vec<Input>,
     pub(super) y: Vec<f64>,
     pub(super) held: Vec<usize>,
-    pub(super) trend: Option<PolyModel>,
+    pub(super) trend: Option<Trend>,
 }
 
 /// The scores of one (spread, λ) pair for each goal, and the networks trained on the
@@ -36,7 +36,7 @@ pub(super) fn score_pair(
     p: &CheckedParams,
     goals: &[f64],
     folds_data: &[Fold],
-    full_trend: Option<&PolyModel>,
+    full_trend: Option<&Trend>,
     modelling: Samples<'_>,
     verification: Option<Samples<'_>>,
     progress: &mut dyn FnMut(),
@@ -102,7 +102,7 @@ pub(super) fn score_pair(
 }
 
 /// `sd(x)/√n` with the `n − 1` denominator (0 for fewer than two values).
-fn standard_error(x: &[f64]) -> f64 {
+pub(super) fn standard_error(x: &[f64]) -> f64 {
     let n = x.len();
     if n < 2 {
         return 0.0;

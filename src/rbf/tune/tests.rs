@@ -206,6 +206,9 @@ fn a_network_that_single_precision_cannot_add_up_never_wins_over_a_safe_one() {
         min_cv: 0,
         f32_safe,
         edge_cell: 0,
+        trend: None,
+        trends: Vec::new(),
+        trend_alone: None,
         widening: Widening {
             spread: Edge::AtLimit { steps: 2 },
             ..Widening::default()
@@ -237,7 +240,7 @@ fn with_a_trend_every_fold_fits_its_own_and_the_goals_measure_what_it_leaves() {
         regularizations: Some(vec![1e-6]),
         folds: Some(3),
         score_extrapolation: true,
-        trend: Some(2),
+        trend: Some(crate::trend::TrendSpec::Polynomial(2)),
         ..TuneParams::default()
     };
     let r = run(&params, &x, &t);
@@ -261,7 +264,7 @@ fn with_a_trend_every_fold_fits_its_own_and_the_goals_measure_what_it_leaves() {
     // training samples alone.
     let cell = r.best_cell();
     let fit = cell
-        .params(RbfParams::new().trend(Some(2)))
+        .params(RbfParams::new().trend(Some(crate::trend::TrendSpec::Polynomial(2))))
         .check()
         .unwrap();
     let mut sse = 0.0;

@@ -61,7 +61,7 @@ pub fn trained_with(target: Target, mode: InputMode, trend: Option<usize>) -> Ca
         .spread(spread)
         .goal(1e-4)
         .inputs(mode)
-        .trend(trend)
+        .trend(trend.map(fogcal::trend::TrendSpec::Polynomial))
         .check()
         .unwrap()
         .fit(&inputs, &targets, |_| {}, &CancelToken::new())

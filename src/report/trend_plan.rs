@@ -1,0 +1,89 @@
+//! Which trends a fit tries under the network: the one `--trend` names, or, for
+//! `auto`, every polynomial degree up to [`POLY_MAX_DEGREE`] and every physical degree
+//! up to [`MAX_PHYSICAL_DEGREE`], scored alone by the search's own folds.
+
+use super::spec::{ModelSettings, POLY_MAX_DEGREE, ReportError};
+use super::{Setting, TrendSetting};
+use crate::calib::Nominal;
+use crate::model_file::Target;
+use crate::rbf::Input;
+use crate::rbf::tune::{Samples, TrendCell, TuneParams, trends};
+use crate::trend::{MAX_PHYSICAL_DEGREE, TrendSpec};
+
+/// The trends a fit of `target` tries: the one to use when nothing is searched, and
+/// the candidates the search scores alone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrendPlan {
+    /// The trend given (`None` with `auto`: the search chooses; or with `none`).
+    pub given: Option<TrendSpec>,
+    /// Every trend scored alone.
+    pub candidates: Vec<TrendSpec>,
+}
+
+/// The physical trend of degree `degree` for `target`: for the error target it
+/// predicts Δω of the nominal calibration `nominal`.
+pub fn physical(degree: usize, target: Target, nominal: &Nominal) -> TrendSpec {
+    TrendSpec::Physical {
+        degree,
+        nominal: match target {
+            Target::Error => Some(*nominal),
+            Target::Rate => None,
+        },
+    }
+}
+
+/// The plan of `spec` for `target` (see the module docs); none for exact `newrb`
+/// (`regularization = 0`) with `auto`.
+pub fn plan(spec: &ModelSettings, target: Target, nominal: &Nominal) -> TrendPlan {
+    let given = |t: TrendSpec| TrendPlan {
+        given: Some(t),
+        candidates: vec![t],
+    };
+    match spec.trend {
+        TrendSetting::None => TrendPlan {
+            given: None,
+            candidates: Vec::new(),
+        },
+        TrendSetting::Degree(d) => given(TrendSpec::Polynomial(d)),
+        TrendSetting::Physical(d) => given(physical(d, target, nominal)),
+        TrendSetting::Auto if spec.regularization == Setting::Given(0.0) => TrendPlan {
+            given: None,
+            candidates: Vec::new(),
+        },
+        TrendSetting::Auto => TrendPlan {
+            given: None,
+            candidates: (0..=POLY_MAX_DEGREE)
+                .map(TrendSpec::Polynomial)
+                .chain((0..=MAX_PHYSICAL_DEGREE).map(|d| physical(d, target, nominal)))
+                .collect(),
+        },
+    }
+}
+
+/// The trend to train on without a search: the given one, or the best float32-safe
+/// candidate alone by cross-validation (with its scores).
+pub fn choose(
+    plan: &TrendPlan,
+    params: &TuneParams,
+    x: &[Input],
+    t: &[f64],
+) -> Result<(Option<TrendSpec>, Vec<TrendCell>), ReportError> {
+    if plan.given.is_some() || plan.candidates.is_empty() {
+        return Ok((plan.given, Vec::new()));
+    }
+    let cells = trends::score_all(
+        &TuneParams {
+            trend_candidates: plan.candidates.clone(),
+            ..params.clone()
+        },
+        Samples {
+            inputs: x,
+            targets: t,
+        },
+    )
+    .map_err(|source| ReportError::Tune {
+        target: "trend",
+        source,
+    })?;
+    Ok((trends::best(&cells).map(|i| cells[i].trend), cells))
+}
