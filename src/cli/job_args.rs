@@ -107,12 +107,14 @@ pub struct ModelArgs {
     /// included).
     #[arg(long, value_name = "λ|auto", default_value_t = ModelSettings::default().regularization)]
     pub regularization: Setting,
-    /// A polynomial trend under the network: `auto` (its total degree chosen by
-    /// cross-validation on the modelling set, as the polynomial baseline's; none with
-    /// `--regularization 0`, exact newrb), `none` (the network alone, as in the
-    /// paper), or a degree 0 to 8. The network then models what the polynomial
-    /// leaves, with small weights that single precision can add up.
-    #[arg(long, value_name = "auto|none|D", default_value_t = ModelSettings::default().trend)]
+    /// A trend under the network: `auto` (the family and degree whose trend alone has
+    /// the smallest float32-safe CV RMS on the modelling set: polynomial degrees 0 to
+    /// 10 and physical degrees 0 to 4; none with `--regularization 0`, exact newrb),
+    /// `none` (the network alone, as in the paper), a polynomial degree 0 to 10, or
+    /// `physical[:D]`: the inverse of the sensor equation u = u0 + kd·sin(kg·ω) with
+    /// u0, kd, kg polynomials of degree D (default 2) in T. The network then models
+    /// what the trend leaves, with small weights that single precision can add up.
+    #[arg(long, value_name = "auto|none|D|physical[:D]", default_value_t = ModelSettings::default().trend)]
     pub trend: TrendSetting,
     /// Most neurons to add [default: one per modelling point].
     #[arg(long, value_name = "N")]

@@ -1,14 +1,22 @@
 //! Which trends a fit tries under the network: the one `--trend` names, or, for
-//! `auto`, every polynomial degree up to [`POLY_MAX_DEGREE`] and every physical degree
+//! `auto`, every polynomial degree up to [`TREND_MAX_DEGREE`] and every physical degree
 //! up to [`MAX_PHYSICAL_DEGREE`], scored alone by the search's own folds.
 
-use super::spec::{ModelSettings, POLY_MAX_DEGREE, ReportError};
+use super::spec::{ModelSettings, ReportError};
 use super::{Setting, TrendSetting};
 use crate::calib::Nominal;
 use crate::model_file::Target;
 use crate::rbf::Input;
 use crate::rbf::tune::{Samples, TrendCell, TuneParams, trends};
 use crate::trend::{MAX_PHYSICAL_DEGREE, TrendSpec};
+
+/// Highest polynomial degree `auto` tries as a trend. Degrees 9 and 10 scored best
+/// alone by interleaved cross-validation on the `rough` simulated gyro (CV RMS 0.029
+/// deg/s at degree 9 against 0.066 at 7) but oscillate between its temperature set
+/// points: verification RMS 0.109 deg/s, against 0.026 for a network on the degree-8
+/// search. The polynomial baseline goes up to
+/// [`POLY_MAX_DEGREE`](super::POLY_MAX_DEGREE) when it cross-validates its own degree.
+pub const TREND_MAX_DEGREE: usize = 8;
 
 /// The trends a fit of `target` tries: the one to use when nothing is searched, and
 /// the candidates the search scores alone.
@@ -52,7 +60,7 @@ pub fn plan(spec: &ModelSettings, target: Target, nominal: &Nominal) -> TrendPla
         },
         TrendSetting::Auto => TrendPlan {
             given: None,
-            candidates: (0..=POLY_MAX_DEGREE)
+            candidates: (0..=TREND_MAX_DEGREE)
                 .map(TrendSpec::Polynomial)
                 .chain((0..=MAX_PHYSICAL_DEGREE).map(|d| physical(d, target, nominal)))
                 .collect(),

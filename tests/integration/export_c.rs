@@ -98,9 +98,29 @@ fn the_exported_c_model_predicts_what_the_rust_model_does_inside_and_outside_the
     for (target, mode, trend) in cases {
         let model = model_support::trained_with(target, mode, trend);
         assert_eq!(model.trend().map(|p| p.degree()), trend);
+        check_in_c(cc, &model);
+    }
+}
+
+#[test]
+fn the_exported_c_physical_trend_predicts_what_the_rust_model_does_and_flags_off_curve_readings() {
+    let Some(cc) = c_compiler() else { return };
+    for (target, degree) in [(Target::Error, 2), (Target::Rate, 1)] {
+        let model = model_support::trained_physical(target, InputMode::Scaled, degree);
+        assert_eq!(model.trend().map(|p| p.family()), Some("physical"));
+        check_in_c(cc, &model);
+    }
+}
+
+/// Compile `model` with a driver over a grid across its range edge and compare every
+/// figure and the range flag with the Rust model.
+fn check_in_c(cc: &str, model: &fogcal::model_file::CalibrationModel) {
+    let target = model.target();
+    let mode = model.inputs().mode;
+    {
         let dir = tempfile::tempdir().unwrap();
-        let points = grid(&model);
-        let output = run_in_c(cc, &model, &points, dir.path());
+        let points = grid(model);
+        let output = run_in_c(cc, model, &points, dir.path());
         let lines: Vec<&str> = output.lines().collect();
         assert_eq!(lines.len(), points.len());
         let (mut outside, mut bit_equal) = (0, 0);

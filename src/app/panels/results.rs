@@ -52,7 +52,7 @@ impl WorkbenchApp {
                     t.network().neurons(),
                     t.network()
                         .trend()
-                        .map(|p| format!(" on a degree-{} trend", p.degree()))
+                        .map(|p| format!(" on a degree-{} {} trend", p.degree(), p.family()))
                         .unwrap_or_default(),
                     crate::app::plots::figure::short(t.outcome.report.model.spread),
                     t.outcome.report.model.goal,

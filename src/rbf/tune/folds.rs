@@ -63,6 +63,10 @@ pub fn assign(grouping: FoldGrouping, inputs: &[Input], k: usize) -> Option<Vec<
     (level + 1 >= k).then_some(fold)
 }
 
+/// One fold before its trend is fitted: training inputs, training targets, and the
+/// indices of the modelling samples it holds out.
+pub(super) type RawFold = (Vec<Input>, Vec<f64>, Vec<usize>);
+
 /// The folds of a search: each fold's training inputs and targets and the indices of
 /// the modelling samples it holds out (after [`assign`]; without
 /// [`TuneParams::score_extrapolation`], held-out samples outside the box of their
@@ -71,7 +75,7 @@ pub(super) fn build(
     params: &TuneParams,
     modelling: Samples<'_>,
     k: usize,
-) -> Result<Vec<(Vec<Input>, Vec<f64>, Vec<usize>)>, TuneError> {
+) -> Result<Vec<RawFold>, TuneError> {
     let fold_of = assign(params.grouping, modelling.inputs, k).ok_or(TuneError::Groups {
         folds: k,
         grouping: params.grouping.as_str(),

@@ -348,8 +348,8 @@ pub fn tune(
     );
     let folds_data = folds::build(params, modelling, k)?;
     let trends = trends::score(&params.trend_candidates, &folds_data, modelling)?;
-    let trend = match trends::best(&trends) {
-        Some(i) => Some(trends[i].trend),
+    let trend = match trends::best(&trends).map(|i| trends[i].trend) {
+        Some(t) => Some(t),
         None => params.trend,
     };
     // With a trend, the networks model (and the goals measure) what it leaves.

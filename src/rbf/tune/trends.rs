@@ -5,7 +5,6 @@
 use serde::{Deserialize, Serialize};
 
 use super::{F32_CHECK_GRID, Samples, TuneError, TuneParams, choose::screens};
-use crate::rbf::scaling::Input;
 use crate::rbf::single::range_grid;
 use crate::rbf::train;
 use crate::trend::{Trend, TrendSpec};
@@ -36,7 +35,7 @@ impl TrendCell {
 /// held-out indices into `modelling`).
 pub(super) fn score(
     candidates: &[TrendSpec],
-    folds: &[(Vec<Input>, Vec<f64>, Vec<usize>)],
+    folds: &[super::folds::RawFold],
     modelling: Samples<'_>,
 ) -> Result<Vec<TrendCell>, TuneError> {
     let (lo, hi) = modelling.inputs.iter().fold(

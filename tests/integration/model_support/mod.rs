@@ -43,6 +43,33 @@ pub fn trained(target: Target, mode: InputMode) -> CalibrationModel {
 
 /// [`trained`] on a polynomial trend of degree `trend`, if given.
 pub fn trained_with(target: Target, mode: InputMode, trend: Option<usize>) -> CalibrationModel {
+    trained_on(
+        target,
+        mode,
+        trend.map(fogcal::trend::TrendSpec::Polynomial),
+    )
+}
+
+/// [`trained`] on the physical trend of degree `degree` (for the error target, on
+/// the Δω of [`nominal`]).
+pub fn trained_physical(target: Target, mode: InputMode, degree: usize) -> CalibrationModel {
+    let nominal = match target {
+        Target::Error => Some(nominal()),
+        Target::Rate => None,
+    };
+    trained_on(
+        target,
+        mode,
+        Some(fogcal::trend::TrendSpec::Physical { degree, nominal }),
+    )
+}
+
+/// [`trained`] on `trend`, if given.
+pub fn trained_on(
+    target: Target,
+    mode: InputMode,
+    trend: Option<fogcal::trend::TrendSpec>,
+) -> CalibrationModel {
     let pts = points();
     let inputs: Vec<Input> = pts.iter().map(|&(_, t, u)| Input::new(u, t)).collect();
     let n = nominal();
@@ -61,7 +88,7 @@ pub fn trained_with(target: Target, mode: InputMode, trend: Option<usize>) -> Ca
         .spread(spread)
         .goal(1e-4)
         .inputs(mode)
-        .trend(trend.map(fogcal::trend::TrendSpec::Polynomial))
+        .trend(trend)
         .check()
         .unwrap()
         .fit(&inputs, &targets, |_| {}, &CancelToken::new())
