@@ -58,6 +58,12 @@ pub trait Compensator {
     /// The temperature the model learned on, when recorded (an empty column: the
     /// importer's usual column of that source).
     fn temperature(&self) -> Option<TemperatureInput>;
+    /// The expanded uncertainty U at (u, T) for a result averaged over `samples`
+    /// readings, deg/s; `None` when the model carries no uncertainty budget (a
+    /// calibration record carries none).
+    fn expanded_uncertainty_dps(&self, _voltage_v: f64, _temperature_c: f64, _samples: u64) -> Option<f64> {
+        None
+    }
 }
 
 impl Compensator for CalibrationModel {
@@ -72,6 +78,10 @@ impl Compensator for CalibrationModel {
 
     fn temperature(&self) -> Option<TemperatureInput> {
         self.provenance().temperature.clone()
+    }
+
+    fn expanded_uncertainty_dps(&self, voltage_v: f64, temperature_c: f64, samples: u64) -> Option<f64> {
+        CalibrationModel::expanded_uncertainty_dps(self, voltage_v, temperature_c, samples)
     }
 }
 
@@ -219,7 +229,7 @@ impl Range {
 /// verification set has no point in the reading's rate band.
 fn push_uncertainty(
     line: &mut String,
-    model: &CalibrationModel,
+    model: &dyn Compensator,
     u: f64,
     t: f64,
     samples: u64,

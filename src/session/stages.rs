@@ -355,7 +355,7 @@ impl Session {
         Ok(ModelJob {
             settings: self.settings.model,
             uncertainty: self.settings.uncertainty.clone(),
-            firmware: self.settings.firmware,
+            firmware: self.settings.firmware.clone(),
             nominal: nominal.nominal(),
             nominal_source: nominal.source(),
             modelling: sets.modelling(),
