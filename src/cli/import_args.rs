@@ -81,7 +81,7 @@ pub struct MappingArgs {
     #[arg(long, value_name = "C|K|F")]
     pub thermo_temp_unit: Option<TempUnit>,
     /// Both logs: N lines come before the data (blank and `#` lines not counted),
-    /// the first holding the column names; a later one made only of units
+    /// the first holding the column names; a later one holding units
     /// (`s,rad/s,V,degC`) applies them. Without it a units row right under the names
     /// is recognised by itself.
     #[arg(long, value_name = "N")]

@@ -520,15 +520,13 @@ fn utf16_text_is_named_as_such_with_the_way_to_convert_it() {
 #[test]
 fn a_thermostat_logging_once_a_minute_gives_the_points_within_a_measured_error() {
     // The clean thermostat log samples every second; keep every 60th row.
-    let mut k = 0;
     let header = clean().1.lines().next().unwrap().to_owned();
     let mut sparse = format!("{header}\n");
-    for line in clean().1.lines().skip(1) {
+    for (k, line) in clean().1.lines().skip(1).enumerate() {
         if k % 60 == 0 {
             sparse.push_str(line);
             sparse.push('\n');
         }
-        k += 1;
     }
     let settings = ImportSettings {
         temp_source: TempSource::Chamber,
