@@ -29,6 +29,7 @@ mod source;
 mod thermostat;
 mod time;
 mod turntable;
+mod turntable_stream;
 mod unit_choice;
 mod warning;
 
