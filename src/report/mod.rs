@@ -367,6 +367,66 @@ pub struct Report {
     pub comparison: Vec<MethodReport>,
     /// The searches run for `auto` settings.
     pub tuning: Vec<TuningReport>,
+    /// Verification points at temperatures outside the modelling set's, where the
+    /// model extrapolates in T (absent when there are none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extrapolation: Option<Extrapolation>,
     /// Inputs.
     pub provenance: ReportProvenance,
+}
+
+/// Verification points at temperatures the model was not trained on.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Extrapolation {
+    /// Verification points below or above the modelling temperatures.
+    pub points: usize,
+    /// Verification points in all.
+    pub of: usize,
+    /// The modelling set's temperatures, `[min, max]`, °C.
+    pub modelling_t_range_c: [f64; 2],
+    /// The verification set's temperatures, `[min, max]`, °C.
+    pub verification_t_range_c: [f64; 2],
+}
+
+impl Extrapolation {
+    /// The points of `verification` outside the temperatures of `modelling`; `None`
+    /// when every one is inside (or a set is empty).
+    pub fn of(
+        modelling: &[crate::points::CalibrationPoint],
+        verification: &[crate::points::CalibrationPoint],
+    ) -> Option<Self> {
+        let range = |p: &[crate::points::CalibrationPoint]| {
+            p.iter()
+                .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], q| {
+                    [lo.min(q.temperature_c), hi.max(q.temperature_c)]
+                })
+        };
+        let m = range(modelling);
+        let v = range(verification);
+        let points = verification
+            .iter()
+            .filter(|p| !(m[0]..=m[1]).contains(&p.temperature_c))
+            .count();
+        (points > 0 && !modelling.is_empty()).then_some(Self {
+            points,
+            of: verification.len(),
+            modelling_t_range_c: m,
+            verification_t_range_c: v,
+        })
+    }
+
+    /// The sentence for people.
+    pub fn warning(&self) -> String {
+        format!(
+            "{} of {} verification points lie at temperatures the model was not trained on \
+             ({:.1} … {:.1} °C against the modelling set's {:.1} … {:.1} °C): there it \
+             extrapolates in T, and their errors measure extrapolation, not calibration",
+            self.points,
+            self.of,
+            self.verification_t_range_c[0],
+            self.verification_t_range_c[1],
+            self.modelling_t_range_c[0],
+            self.modelling_t_range_c[1]
+        )
+    }
 }

@@ -389,6 +389,7 @@ pub fn fit_and_report(
                 })
             })
             .collect(),
+        extrapolation: super::Extrapolation::of(modelling, verification),
         provenance: ReportProvenance {
             input_files: sources.input_files.clone(),
             split: sources.split.clone(),

@@ -43,6 +43,10 @@ pub fn render_table(r: &Report) -> String {
         m.regularization,
         m.regularization_source,
         match m.trend_degree {
+            Some(d) if m.trend_family.as_deref() == Some("physical") => format!(
+                "physical trend (inverse of Eq. 1, u0, kd, kg of degree {d} in T) ({})",
+                m.trend_source
+            ),
             Some(d) => format!("polynomial trend of degree {d} ({})", m.trend_source),
             // `auto` gives no trend only to exact newrb.
             None if m.trend_source == "auto" => {
@@ -132,6 +136,9 @@ pub fn render_table(r: &Report) -> String {
             p.min_pct,
             p.rms_pct
         );
+    }
+    if let Some(e) = &r.extrapolation {
+        let _ = writeln!(o, "Warning: {}", e.warning());
     }
     o
 }

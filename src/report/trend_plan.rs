@@ -95,3 +95,54 @@ pub fn choose(
     })?;
     Ok((trends::best(&cells).map(|i| cells[i].trend), cells))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trend_flag_values_parse_and_print_as_the_flag_spells_them() {
+        for (text, setting) in [
+            ("physical", TrendSetting::Physical(2)),
+            ("physical:3", TrendSetting::Physical(3)),
+            ("physical:0", TrendSetting::Physical(0)),
+            ("7", TrendSetting::Degree(7)),
+            ("auto", TrendSetting::Auto),
+        ] {
+            let parsed: TrendSetting = text.parse().unwrap();
+            assert_eq!(parsed, setting);
+            assert_eq!(parsed.to_string().parse::<TrendSetting>().unwrap(), setting);
+        }
+        let e = "physical:5".parse::<TrendSetting>().unwrap_err();
+        assert!(e.contains("0 to 4"), "{e}");
+        assert!("physical:x".parse::<TrendSetting>().is_err());
+    }
+
+    #[test]
+    fn auto_tries_every_family_and_degree_and_physical_error_trends_carry_the_nominal() {
+        let nominal = Nominal {
+            k0_v_per_dps: 8.4e-3,
+            u0_v: 0.0126,
+        };
+        let p = plan(&ModelSettings::default(), Target::Error, &nominal);
+        assert_eq!(p.given, None);
+        assert_eq!(
+            p.candidates.len(),
+            TREND_MAX_DEGREE + 1 + MAX_PHYSICAL_DEGREE + 1
+        );
+        assert!(p.candidates.contains(&TrendSpec::Physical {
+            degree: 3,
+            nominal: Some(nominal)
+        }));
+        let given = ModelSettings {
+            trend: TrendSetting::Physical(1),
+            ..ModelSettings::default()
+        };
+        let p = plan(&given, Target::Rate, &nominal);
+        let one = TrendSpec::Physical {
+            degree: 1,
+            nominal: None,
+        };
+        assert_eq!((p.given, p.candidates), (Some(one), vec![one]));
+    }
+}

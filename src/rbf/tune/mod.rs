@@ -264,8 +264,16 @@ impl TuneResult {
                 _ => "float32-safe".to_owned(),
             }
         };
+        let trend = match (self.trend_alone, self.trend) {
+            (Some(i), _) => format!("; the {} trend alone", self.trends[i].trend),
+            (None, Some(t)) if !self.trends.is_empty() => format!(
+                "; networks on the {t} trend (best of {} trends alone)",
+                self.trends.len()
+            ),
+            _ => String::new(),
+        };
         format!(
-            "{}-fold CV ({}), {} settings: {}; {}; {}; choice {}",
+            "{}-fold CV ({}), {} settings: {}; {}; {}; choice {}{trend}",
             self.folds,
             self.grouping.as_str(),
             self.cells.len(),
@@ -294,6 +302,16 @@ impl TuneResult {
                  the best one's {:.3e} (not float32-safe); a polynomial trend (--trend auto) \
                  usually keeps both",
                 chosen.cv_rms, min.cv_rms
+            ));
+        }
+        if let Some(t) = self.trend_alone.map(|i| &self.trends[i]) {
+            out.push(format!(
+                "every network cross-validated worse than the {} trend alone (CV RMS {:.3e} \
+                 against {:.3e} ± {:.1e}): the model is that trend alone",
+                t.trend,
+                chosen.cv_rms,
+                t.cv_rms.unwrap_or(f64::NAN),
+                t.cv_se
             ));
         }
         out

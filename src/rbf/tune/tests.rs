@@ -452,3 +452,57 @@ fn temperature_folds_hold_out_whole_temperatures() {
     }
     assert!(folds::assign(FoldGrouping::Temperature, &x, 6).is_none());
 }
+
+/// Readings of Eq. 1 (kd = 4 V, kg = 2.1e-3 rad per deg/s, u0 drifting with T) with a
+/// little noise, and their Δω for K0 = kd·kg, u0 = 0.
+fn eq1_samples() -> (Vec<Input>, Vec<f64>, crate::calib::Nominal) {
+    let nominal = crate::calib::Nominal {
+        k0_v_per_dps: 4.0 * 2.1e-3,
+        u0_v: 0.0,
+    };
+    let (mut x, mut t) = (Vec::new(), Vec::new());
+    let mut k = 0u32;
+    for temp in [-30.0, -10.0, 10.0, 30.0, 50.0] {
+        for i in -6..=6 {
+            let w = 50.0 * f64::from(i);
+            // Deterministic ±0.5 mV "noise".
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            let noise = (f64::from(k >> 16) / 65_536.0 - 0.5) * 1e-3;
+            let u = 1e-4 * temp + 4.0 * (2.1e-3 * w).sin() + noise;
+            x.push(Input::new(u, temp));
+            t.push(w - nominal.omega_c_dps(u));
+        }
+    }
+    (x, t, nominal)
+}
+
+#[test]
+fn the_choice_never_loses_to_the_best_float32_safe_trend_alone_by_more_than_its_standard_error() {
+    let (x, t, nominal) = eq1_samples();
+    let candidates: Vec<crate::trend::TrendSpec> = (0..=4)
+        .map(crate::trend::TrendSpec::Polynomial)
+        .chain((0..=2).map(|degree| crate::trend::TrendSpec::Physical {
+            degree,
+            nominal: Some(nominal),
+        }))
+        .collect();
+    let params = TuneParams {
+        spreads: Some(vec![0.3, 1.0]),
+        regularizations: Some(vec![1e-6]),
+        trend_candidates: candidates.clone(),
+        ..TuneParams::default()
+    };
+    let r = run(&params, &x, &t);
+    assert_eq!(r.trends.len(), candidates.len());
+    // The physical trend is the sensor's own curve: it beats every polynomial here.
+    let best = trends::best(&r.trends).unwrap();
+    assert_eq!(r.trends[best].trend.family(), "physical");
+    assert_eq!(r.trend, Some(r.trends[best].trend));
+    let b = &r.trends[best];
+    let limit = b.cv_rms.unwrap() + b.cv_se;
+    assert!(
+        r.trend_alone.is_some() || r.best_cell().cv_rms <= limit,
+        "chosen CV RMS {} against the trend alone's {limit}",
+        r.best_cell().cv_rms
+    );
+}

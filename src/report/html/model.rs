@@ -59,8 +59,13 @@ pub fn model(o: &mut String, i: &ReportInputs<'_>) {
                 ),
             ),
             (
-                "polynomial trend",
+                "trend",
                 match m.trend_degree {
+                    Some(d) if m.trend_family.as_deref() == Some("physical") => format!(
+                        "physical: asin((u − u0)/kd)/kg, u0, kd, kg of degree {d} in T, under \
+                         the network ({})",
+                        esc(&m.trend_source)
+                    ),
                     Some(d) => format!(
                         "total degree {d} in (u, T), under the network ({})",
                         esc(&m.trend_source)
@@ -96,6 +101,13 @@ pub fn model(o: &mut String, i: &ReportInputs<'_>) {
         for w in t.result.warnings() {
             let _ = write!(o, "<p class=\"warning\">Warning: {}.</p>", esc(&w));
         }
+    }
+    if let Some(e) = &i.report.extrapolation {
+        let _ = write!(
+            o,
+            "<p class=\"warning\">Warning: {}.</p>",
+            esc(&e.warning())
+        );
     }
     if i.report.tuning.is_empty() {
         o.push_str("<p>Spread and goal were given, so no settings search ran.</p>");
