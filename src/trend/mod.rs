@@ -5,6 +5,7 @@
 //! In a model file a polynomial trend is stored as it always was (a [`PolyModel`]
 //! object, no `kind`); a physical one carries `"kind": "physical"`.
 
+mod fit;
 pub mod physical;
 
 use serde::{Deserialize, Serialize};
