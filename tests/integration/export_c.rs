@@ -167,3 +167,21 @@ fn export_refuses_to_replace_either_file_and_writes_neither() {
     write_c(&model, dir.path(), Overwrite::Allow).unwrap();
     assert!(dir.path().join(HEADER_NAME).exists());
 }
+
+#[test]
+fn a_model_on_a_physical_trend_loads_back_and_predicts_bit_for_bit_and_stays_float32_safe() {
+    let model = model_support::trained_physical(Target::Error, InputMode::Scaled, 2);
+    assert!(model.health().is_some_and(|h| h.is_f32_safe()));
+    let dir = tempfile::tempdir().unwrap();
+    let path = model_support::save(&model, dir.path(), "physical.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"kind\": \"physical\""), "{text}");
+    let back = CalibrationModel::load(&path).unwrap();
+    for (u, t) in grid(&model) {
+        assert_eq!(
+            back.rate_est_dps(u, t).to_bits(),
+            model.rate_est_dps(u, t).to_bits()
+        );
+        assert_eq!(back.is_extrapolation(u, t), model.is_extrapolation(u, t));
+    }
+}
