@@ -1,6 +1,7 @@
-//! Accuracy and deployability of the auto-tuned model on the rough simulated gyro
-//! (soft saturation of the output amplifier, a bias step with temperature), from raw
-//! logs through `fogcal fit --spread auto --goal auto`, as a user runs it.
+//! Accuracy and deployability of the auto-tuned model on the simulated gyros: `rough`
+//! (soft saturation of the output amplifier, a bias step with temperature), and
+//! `default` and `alt`, which follow Eq. 1; from raw logs through `fogcal fit --spread
+//! auto --goal auto`, as a user runs it.
 //!
 //! The references are computed independently of the model: the oracle floor (the
 //! exact inverse of the true curve at the measured voltages, from `truth.json`), the
@@ -37,6 +38,57 @@ fn fit(dir: &Path, name: &str, extra: &[&str]) -> Value {
         .assert()
         .success();
     serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap()
+}
+
+/// The verification run's oracle floor from `truth.json` in `dir`, deg/s.
+fn floor_of(dir: &Path) -> f64 {
+    let truth: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("truth.json")).unwrap()).unwrap();
+    truth["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "verification")
+        .unwrap()["oracle_rms_dps"]
+        .as_f64()
+        .unwrap()
+}
+
+#[test]
+fn on_the_gyros_that_follow_eq_1_auto_takes_the_physical_trend_and_beats_the_polynomial() {
+    for gyro in ["default", "alt"] {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        fogcal()
+            .args(["simulate", "--gyro", gyro, "--out"])
+            .arg(d)
+            .assert()
+            .success();
+        let floor = floor_of(d);
+        let auto = fit(d, "auto", &["--compare"]);
+        let rms = verification_rms(&auto);
+        assert_eq!(auto["model"]["trend_family"], "physical", "{gyro}");
+        let poly = auto["comparison"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["method"] == "polynomial")
+            .unwrap()["verification_after"]["rms_dps"]
+            .as_f64()
+            .unwrap();
+        let f32_dev = auto["model"]["health"]["f32_max_deviation_dps"]
+            .as_f64()
+            .unwrap();
+        eprintln!(
+            "{gyro}: auto {rms:.5} ({:.3} × floor {floor:.5}), polynomial {poly:.5}, float32 \
+             deviation {f32_dev:.2e}",
+            rms / floor
+        );
+        assert!(f32_dev <= 1e-3, "{gyro}: not float32-safe: {f32_dev}");
+        assert!(rms < poly, "{gyro}: auto {rms} vs polynomial {poly}");
+        // Measured 1.038 (default) and 1.045 (alt) times the floor.
+        assert!(rms <= 1.05 * floor, "{gyro}: auto {rms} vs floor {floor}");
+    }
 }
 
 fn verification_rms(report: &Value) -> f64 {
