@@ -418,13 +418,21 @@ pub fn fit_and_report(
     })
 }
 
-/// The polynomial degrees of a trend search, as a [`DegreeChoice`] (the best by CV),
-/// when the search scored any.
+/// The polynomial degrees of an `auto` trend search, as a [`DegreeChoice`] (the best
+/// by CV), when the search scored several.
 fn polynomial_choice(t: &Trained) -> Option<DegreeChoice> {
     let cells = t
         .tuning
         .as_ref()
         .map_or(t.trend_cells.as_slice(), |r| r.trends.as_slice());
+    // A given trend is one cell: the baseline then chooses its own degree.
+    let polynomials = cells
+        .iter()
+        .filter(|c| matches!(c.trend, TrendSpec::Polynomial(_)))
+        .count();
+    if polynomials < 2 {
+        return None;
+    }
     let mut cv_rms = vec![None; POLY_MAX_DEGREE + 1];
     for c in cells {
         if let TrendSpec::Polynomial(d) = c.trend
