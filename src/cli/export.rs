@@ -11,7 +11,7 @@ use fogcal::firmware::files::{RecordOptions, temperature_text, write_evaluator, 
 use fogcal::firmware::prefix::{
     DEFAULT_PREFIX, c_named, check_prefix, file_names, lut_named, write_named,
 };
-use fogcal::firmware::{OutOfRange, model_id_hex};
+use fogcal::firmware::{Operations, OutOfRange, model_id_hex};
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::CalibrationModel;
 use fogcal::model_file::export_c::Precision;
@@ -238,6 +238,13 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
             println!(
                 "temperature input: {}",
                 temperature_text(r.identity.temperature)
+            );
+            let ops = Operations::of(&r.eval);
+            println!(
+                "cost per sample in range: {} multiplications, {} additions, {} divisions, {} expf \
+                 (float32); flash: {bytes} bytes of record data plus the evaluator's code \
+                 (fogcal export --format evaluator)",
+                ops.mul, ops.add, ops.div, ops.exp
             );
             let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             println!("wrote {}", names.join(", "));

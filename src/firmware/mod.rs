@@ -12,6 +12,7 @@
 pub mod apply_model;
 mod bound;
 mod build;
+mod cost;
 mod crc;
 mod eval;
 pub mod files;
@@ -26,6 +27,7 @@ mod vectors;
 pub use apply_model::{RecordFileError, RecordModel, is_record_file};
 pub use bound::{BOUND_MARGIN, F32Bound, GRID_MAX, GRID_SETTLED, GRID_START};
 pub use build::{BuildError, Built, PRUNE_FRACTION, build, largest_contributions};
+pub use cost::Operations;
 pub use crc::crc32;
 pub use eval::{eval, rate_unchecked};
 pub use hex::{HexError, intel_hex};
