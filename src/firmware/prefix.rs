@@ -78,12 +78,12 @@ fn with_eval_declarations(header: &str, prefix: &str) -> String {
 }
 
 /// `PREFIX_eval`'s definition: NaN/infinite inputs, the in-range box, the policy.
-fn eval_definition(model: &CalibrationModel, prefix: &str, ty: &str, policy: OutOfRange) -> String {
-    let [u_lo, u_hi, t_lo, t_hi] = in_range_box(model).map(|x| x as f32);
+fn eval_definition(range: [f64; 4], prefix: &str, ty: &str, policy: OutOfRange) -> String {
+    let [u_lo, u_hi, t_lo, t_hi] = range.map(|x| x as f32);
     let mut s = String::new();
     let _ = write!(
         s,
-        "\n#include <math.h> /* NAN */\n\n/* In range: the modelling range widened by 2 % of its span on each side. */\n\
+        "\n#include <math.h> /* NAN */\n\n/* In range: u {u_lo:e} … {u_hi:e} V, T {t_lo:e} … {t_hi:e} °C. */\n\
          static const float {prefix}_in_range_box[4] = {{{u_lo:e}f, {u_hi:e}f, {t_lo:e}f, {t_hi:e}f}};\n\n\
          /* Out-of-range policy: {policy}. */\n\
          fogcal_status {prefix}_eval(float u_v, float t_c, float *rate_dps)\n{{\n\
@@ -139,7 +139,8 @@ pub fn c_named(
         Precision::F64 => "double",
     };
     let header = with_eval_declarations(&rename(&code.header, prefix), prefix);
-    let source = rename(&code.source, prefix) + &eval_definition(model, prefix, ty, policy);
+    let source =
+        rename(&code.source, prefix) + &eval_definition(in_range_box(model), prefix, ty, policy);
     (header, source)
 }
 
@@ -152,7 +153,11 @@ pub fn lut_named(
 ) -> (String, String, String) {
     let (header, source, csv) = lut_source(model, table);
     let header = with_eval_declarations(&rename(&header, prefix), prefix);
-    let source = rename(&source, prefix) + &eval_definition(model, prefix, "float", policy);
+    // The table covers the modelling range only: beyond it (the records' 2 % margin
+    // included) its value is the clamped one, so the policy applies from there.
+    let [u, t] = &model.inputs().variables;
+    let range = [u.min, u.max, t.min, t.max];
+    let source = rename(&source, prefix) + &eval_definition(range, prefix, "float", policy);
     (header, source, csv)
 }
 

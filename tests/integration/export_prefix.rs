@@ -181,3 +181,145 @@ fn three_models_link_into_one_program_and_each_agrees_with_its_model_file() {
         assert_eq!(axis, ["status 3 1", "status 1 0", "status 0 0"]);
     }
 }
+
+/// The record, the float C (`--name gc`) and the lookup table (`--name gl`) of one
+/// model give the same status on every input of `vectors.csv` (inside, on the edges,
+/// beyond, NaN) and, where they give a rate, agree within their stated bounds.
+#[test]
+fn every_format_gives_the_same_status_and_agreeing_rates_on_the_vectors() {
+    use fogcal::firmware::files::{RecordOptions, write_evaluator, write_record};
+    use fogcal::firmware::prefix::{c_named, lut_named, write_named};
+    use fogcal::firmware::{OutOfRange, parse_vectors};
+    use fogcal::fsio::Overwrite;
+    use fogcal::model_file::export_c::Precision;
+    use fogcal::model_file::export_lut::{LutParams, lut};
+    use fogcal::model_file::{InputMode, Target};
+
+    let found = Command::new("cc").arg("--version").output();
+    if !found.is_ok_and(|o| o.status.success()) {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "cc is missing but CI is set"
+        );
+        eprintln!("skipping the cross-format check: no C compiler `cc`");
+        return;
+    }
+    let model = crate::model_support::trained_with(Target::Error, InputMode::Scaled, Some(3));
+    for policy in [OutOfRange::Clamp, OutOfRange::Nan] {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        write_evaluator(d, Overwrite::Refuse).unwrap();
+        let options = RecordOptions {
+            out_of_range: Some(policy),
+            hex_address: 0,
+        };
+        let (built, _) = write_record(&model, d, options, Overwrite::Refuse).unwrap();
+        let (h, c) = c_named(&model, Precision::F32, "gc", policy);
+        let table = lut(&model, LutParams::new(0.005)).unwrap();
+        let (lh, lc, _) = lut_named(&model, &table, "gl", policy);
+        let files = [
+            ("gc_model.h".to_owned(), h),
+            ("gc_model.c".to_owned(), c),
+            ("gl_model.h".to_owned(), lh),
+            ("gl_model.c".to_owned(), lc),
+        ];
+        write_named(d, &files, Overwrite::Allow).unwrap();
+        let text = std::fs::read_to_string(d.join("vectors.csv")).unwrap();
+        let vectors = parse_vectors(&text).unwrap();
+        let mut driver = String::from(
+            "#include <stdio.h>\n#include <math.h>\n#include \"fogcal_eval.h\"\n\
+             #include \"gc_model.h\"\n#include \"gl_model.h\"\n\
+             extern const unsigned char fogcal_calibration_record[];\n\
+             extern const size_t fogcal_calibration_record_len;\n\
+             int main(void)\n{\n    fogcal_record rec;\n    float a, b, c;\n\
+             \x20   if (fogcal_record_open(fogcal_calibration_record, fogcal_calibration_record_len, &rec) != FOGCAL_OK) return 1;\n",
+        );
+        let spell = |x: f32| {
+            if x.is_nan() {
+                "NAN".to_owned()
+            } else if x.is_infinite() {
+                if x > 0.0 { "INFINITY" } else { "-INFINITY" }.to_owned()
+            } else {
+                format!("{x:e}f")
+            }
+        };
+        for (u, t, _, _) in &vectors {
+            writeln!(
+                driver,
+                "    {{ int s1 = (int)fogcal_eval(&rec, {u}, {t}, &a), s2 = (int)gc_eval({u}, {t}, &b), \
+                 s3 = (int)gl_eval({u}, {t}, &c);\n\
+                 \x20     printf(\"%d %d %d %.9g %.9g %.9g\\n\", s1, s2, s3, (double)a, (double)b, (double)c); }}",
+                u = spell(*u),
+                t = spell(*t)
+            )
+            .unwrap();
+        }
+        driver.push_str("    return 0;\n}\n");
+        std::fs::write(d.join("driver.c"), driver).unwrap();
+        let out = Command::new("cc")
+            .current_dir(d)
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-ffp-contract=off",
+                "-O1",
+            ])
+            .args(["driver.c", "fogcal_eval.c", "calibration_record.c"])
+            .args(["gc_model.c", "gl_model.c", "-lm", "-o", "driver"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let run = Command::new(d.join("driver")).output().unwrap();
+        assert!(run.status.success());
+        let text = String::from_utf8(run.stdout).unwrap();
+        let bound = f64::from(built.record.identity.f32_bound_dps);
+        let lut_bound = table.achieved_error_dps + bound;
+        let [uv, tv] = &model.inputs().variables;
+        let in_table = |u: f32, t: f32| {
+            (uv.min as f32..=uv.max as f32).contains(&u)
+                && (tv.min as f32..=tv.max as f32).contains(&t)
+        };
+        let outside = match policy {
+            OutOfRange::Clamp => "1",
+            _ => "2",
+        };
+        for (line, (u, t, _, status)) in text.lines().zip(&vectors) {
+            let f: Vec<&str> = line.split(' ').collect();
+            let code = status.code().to_string();
+            assert_eq!(
+                &f[..2],
+                [code.as_str(); 2],
+                "{policy:?} at ({u}, {t}): {line}"
+            );
+            // In the 2 % margin beyond the table the lookup table applies the policy.
+            let margin = *status == fogcal::firmware::Status::Ok && !in_table(*u, *t);
+            let lut_code = if margin { outside } else { code.as_str() };
+            assert_eq!(f[2], lut_code, "{policy:?} lut at ({u}, {t}): {line}");
+            let rate = |k: usize| -> f64 { f[k].parse().unwrap_or(f64::NAN) };
+            let (a, b, c) = (rate(3), rate(4), rate(5));
+            if a.is_nan() {
+                assert!(b.is_nan(), "{policy:?} at ({u}, {t}): {line}");
+            } else {
+                assert!(
+                    (a - b).abs() <= 2.0 * bound,
+                    "record vs c at ({u}, {t}): {line}"
+                );
+            }
+            if !margin && f[2] == "0" {
+                assert!(
+                    (a - c).abs() <= lut_bound,
+                    "record vs lut at ({u}, {t}): {line}"
+                );
+            }
+            if f[2] == "3" || (f[2] == "2" && policy == OutOfRange::Nan) {
+                assert!(c.is_nan(), "{policy:?} lut at ({u}, {t}): {line}");
+            }
+        }
+    }
+}
