@@ -119,7 +119,8 @@ pub fn record_c(built: &Built, bytes: &[u8]) -> String {
          const unsigned char fogcal_calibration_record[{}] = {{",
         bytes.len(),
         model_id_hex(&built.record.model_id()),
-        id.serial.escape_default(),
+        // A serial cannot end the comment early.
+        id.serial.escape_default().to_string().replace("*/", "*\\/"),
         env!("CARGO_PKG_VERSION"),
         temperature_text(id.temperature),
         bytes.len(),

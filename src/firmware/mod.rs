@@ -22,6 +22,7 @@ mod policy;
 pub mod prefix;
 mod reader;
 mod record;
+mod record_error;
 mod vectors;
 
 pub use apply_model::{RecordFileError, RecordModel, is_record_file};
