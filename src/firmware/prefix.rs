@@ -8,8 +8,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::files::{EVALUATOR_FILES, evaluator_sources};
+use super::files::{EVALUATOR_FILES, evaluator_sources, temperature_text};
 use super::policy::{OutOfRange, in_range_box};
+use super::record::temperature_code;
 use crate::fsio::{Overwrite, ensure_writable, write_atomic};
 use crate::model_file::CalibrationModel;
 use crate::model_file::export_c::{ExportError, Precision, c_source_with};
@@ -61,15 +62,33 @@ fn rename(text: &str, prefix: &str) -> String {
         .replace("FOGCAL_", &format!("{}_", prefix.to_ascii_uppercase()))
 }
 
-/// Insert the status API's declarations before the header's closing include guard.
-fn with_eval_declarations(header: &str, prefix: &str) -> String {
+/// Insert the identity macros and the status API's declarations before the header's
+/// closing include guard.
+fn with_eval_declarations(header: &str, prefix: &str, model: &CalibrationModel) -> String {
+    let up = prefix.to_ascii_uppercase();
+    let p = model.provenance();
+    let source = temperature_code(p.temperature.as_ref().map(|t| t.source));
+    let serial: String = p
+        .serial
+        .as_deref()
+        .unwrap_or("")
+        .chars()
+        .filter(|c| c.is_ascii_graphic() || *c == ' ')
+        .map(|c| if c == '"' || c == '\\' { '_' } else { c })
+        .collect::<String>()
+        .replace("*/", "*_");
     let decl = format!(
-        "/* Status API: the compensated rate under the out-of-range policy, as\n \
+        "/* Which temperature to feed as t_c: {}. */\n\
+         #define {up}_TEMPERATURE_SOURCE {source}u /* 0 not recorded, 1 gyro sensor, 2 chamber */\n\
+         /* The gyro's serial (\"\" when none was given). */\n\
+         #define {up}_SERIAL \"{serial}\"\n\n\
+         /* Status API: the compensated rate under the out-of-range policy, as\n \
          * fogcal_eval does for a record (fogcal_status.h). */\n\
          #include \"fogcal_status.h\"\n\n\
          #ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
          fogcal_status {prefix}_eval(float u_v, float t_c, float *rate_dps);\n\n\
-         #ifdef __cplusplus\n}}\n#endif\n\n"
+         #ifdef __cplusplus\n}}\n#endif\n\n",
+        temperature_text(p.temperature.as_ref().map(|t| t.source))
     );
     match header.rfind("#endif") {
         Some(at) => format!("{}{decl}{}", &header[..at], &header[at..]),
@@ -138,7 +157,7 @@ pub fn c_named(
         Precision::F32 => "float",
         Precision::F64 => "double",
     };
-    let header = with_eval_declarations(&rename(&code.header, prefix), prefix);
+    let header = with_eval_declarations(&rename(&code.header, prefix), prefix, model);
     let source =
         rename(&code.source, prefix) + &eval_definition(in_range_box(model), prefix, ty, policy);
     (header, source)
@@ -152,7 +171,7 @@ pub fn lut_named(
     policy: OutOfRange,
 ) -> (String, String, String) {
     let (header, source, csv) = lut_source(model, table);
-    let header = with_eval_declarations(&rename(&header, prefix), prefix);
+    let header = with_eval_declarations(&rename(&header, prefix), prefix, model);
     // The table covers the modelling range only: beyond it (the records' 2 % margin
     // included) its value is the clamped one, so the policy applies from there.
     let [u, t] = &model.inputs().variables;

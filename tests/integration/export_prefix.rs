@@ -85,6 +85,16 @@ fn three_models_link_into_one_program_and_each_agrees_with_its_model_file() {
             ],
         );
     }
+    for (_, p) in axes {
+        let up = p.to_ascii_uppercase();
+        let h = std::fs::read_to_string(d.join("fw").join(format!("{p}_model.h"))).unwrap();
+        for macro_name in ["TEMPERATURE_SOURCE", "SERIAL", "MODEL_NEURONS", "MODEL_H"] {
+            assert!(
+                h.contains(&format!("#define {up}_{macro_name}")),
+                "{p}: {macro_name}"
+            );
+        }
+    }
     let neurons: Vec<usize> = models.iter().map(|m| m.network().neurons).collect();
     assert!(neurons[0] != neurons[2], "the models differ: {neurons:?}");
     // Including all three headers in one file keeps each model's own constants.
