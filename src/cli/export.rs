@@ -11,7 +11,7 @@ use fogcal::firmware::files::{RecordOptions, temperature_text, write_evaluator, 
 use fogcal::firmware::prefix::{
     DEFAULT_PREFIX, c_named, check_prefix, file_names, lut_named, write_named,
 };
-use fogcal::firmware::{Operations, OutOfRange, model_id_hex};
+use fogcal::firmware::{Operations, OutOfRange, RecordTrend, model_id_hex};
 use fogcal::fsio::Overwrite;
 use fogcal::model_file::CalibrationModel;
 use fogcal::model_file::export_c::Precision;
@@ -222,7 +222,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 r.eval
                     .trend
                     .as_ref()
-                    .map_or("none".to_owned(), |t| format!("degree {}", t.degree)),
+                    .map_or("none".to_owned(), RecordTrend::describe),
             );
             println!(
                 "float32 bound {:.3e} deg/s over the in-range box (measured {:.3e} without FMA, \
@@ -241,10 +241,10 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
             );
             let ops = Operations::of(&r.eval);
             println!(
-                "cost per sample in range: {} multiplications, {} additions, {} divisions, {} expf \
-                 (float32); flash: {bytes} bytes of record data plus the evaluator's code \
+                "cost per sample in range: {} multiplications, {} additions, {} divisions, {} expf, \
+                 {} asinf (float32); flash: {bytes} bytes of record data plus the evaluator's code \
                  (fogcal export --format evaluator)",
-                ops.mul, ops.add, ops.div, ops.exp
+                ops.mul, ops.add, ops.div, ops.exp, ops.asin
             );
             let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             println!("wrote {}", names.join(", "));

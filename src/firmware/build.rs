@@ -5,9 +5,12 @@
 use super::bound::{self, F32Bound};
 use super::layout::{MAX_NEURONS, MAX_TREND_DEGREE, SERIAL_LEN, VECTORS};
 use super::policy::{OutOfRange, Status, in_range_box};
-use super::record::{CheckVector, EvalBlock, Identity, Neuron, Record, RecordTrend};
+use super::record::{
+    ChebyshevTrend, CheckVector, EvalBlock, Identity, Neuron, PhysicalTrend, Record, RecordTrend,
+};
 use crate::model_file::CalibrationModel;
 use crate::poly::PolyModel;
+use crate::trend::{PhysicalModel, Trend};
 
 /// A neuron is pruned when its largest contribution over the in-range box,
 /// `|w_j|·exp(−b²·dist²(box, c_j))`, is below this fraction of the float32 bound of
@@ -59,8 +62,32 @@ pub struct Built {
     pub pruned: usize,
 }
 
-/// The trend in record order (by rising j, then rising i).
-fn record_trend(p: &PolyModel) -> RecordTrend {
+/// The model's trend as the record holds it, every number rounded to `f32`.
+fn record_trend(t: &Trend) -> RecordTrend {
+    match t {
+        Trend::Polynomial(p) => RecordTrend::Polynomial(chebyshev_trend(p)),
+        Trend::Physical(p) => RecordTrend::Physical(physical_trend(p)),
+    }
+}
+
+/// A physical trend: the T scaling, the nominal it subtracts and the three series.
+fn physical_trend(p: &PhysicalModel) -> PhysicalTrend {
+    let [lo, hi] = p.t_range_c();
+    let f = |c: &[f64]| c.iter().map(|&x| x as f32).collect();
+    PhysicalTrend {
+        degree: p.degree(),
+        t_scale: [(hi + lo) as f32, (hi - lo) as f32],
+        nominal: p
+            .nominal()
+            .map_or([0.0, 0.0], |n| [n.k0_v_per_dps as f32, n.u0_v as f32]),
+        u0_v: f(p.u0_v()),
+        kd_v: f(p.kd_v()),
+        kg_rad_per_dps: f(p.kg_rad_per_dps()),
+    }
+}
+
+/// A polynomial trend in record order (by rising j, then rising i).
+fn chebyshev_trend(p: &PolyModel) -> ChebyshevTrend {
     let d = p.degree();
     let c = p.coefficients();
     // The model's order: by total degree s = i + j, then rising j; index of (i, j) is
@@ -73,7 +100,7 @@ fn record_trend(p: &PolyModel) -> RecordTrend {
         }
     }
     let scale = |[lo, hi]: [f64; 2]| [(hi + lo) as f32, (hi - lo) as f32];
-    RecordTrend {
+    ChebyshevTrend {
         degree: d,
         u_scale: scale(p.u_range_v()),
         t_scale: scale(p.t_range_c()),

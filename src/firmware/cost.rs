@@ -1,7 +1,7 @@
 //! Operations per evaluation of a record in range, counted from the evaluator's code
 //! (`fogcal_eval.c`, `rate_unchecked`): what a sample costs on a float-only FPU.
 
-use super::record::EvalBlock;
+use super::record::{EvalBlock, RecordTrend};
 
 /// Floating-point operations of one evaluation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -14,6 +14,8 @@ pub struct Operations {
     pub div: usize,
     /// `expf` calls.
     pub exp: usize,
+    /// `asinf` calls (the physical trend).
+    pub asin: usize,
 }
 
 /// Clenshaw's sum of `n` terms: `x2 = x + x`, then `n − 1` steps of
@@ -24,6 +26,7 @@ fn clenshaw(n: usize) -> Operations {
         add: 1 + 2 * n,
         div: 0,
         exp: 0,
+        asin: 0,
     }
 }
 
@@ -34,6 +37,7 @@ impl Operations {
             add: self.add + o.add,
             div: self.div + o.div,
             exp: self.exp + o.exp,
+            asin: self.asin + o.asin,
         }
     }
 
@@ -47,8 +51,25 @@ impl Operations {
             add: 2 + 4 * n + 1,
             div: 2,
             exp: n,
+            asin: 0,
         };
-        if let Some(t) = &e.trend {
+        if let Some(RecordTrend::Physical(t)) = &e.trend {
+            let n = t.degree + 1;
+            // The T scaling (2T − sum)/width; u0, kd, kg by Clenshaw; z = (u − u0)/kd,
+            // its two comparisons and clamp, asinf(z)/kg; the nominal term
+            // (u − u0_nom)/K0 subtracted; trend + network.
+            ops = ops.plus(Self {
+                mul: 1,
+                add: 1 + 1 + 2 + 1,
+                div: 1 + 1 + 1 + 1,
+                exp: 0,
+                asin: 1,
+            });
+            for _ in 0..3 {
+                ops = ops.plus(clenshaw(n));
+            }
+        }
+        if let Some(RecordTrend::Polynomial(t)) = &e.trend {
             let d = t.degree;
             // Two scalings (2x − sum)/width, a series along u per j, one along T, the
             // sum trend + network.
@@ -57,6 +78,7 @@ impl Operations {
                 add: 2 + 1,
                 div: 2,
                 exp: 0,
+                asin: 0,
             });
             for j in 0..=d {
                 ops = ops.plus(clenshaw(d - j + 1));
@@ -70,6 +92,7 @@ impl Operations {
                 add: 2,
                 div: 1,
                 exp: 0,
+                asin: 0,
             });
         }
         ops
@@ -79,7 +102,7 @@ impl Operations {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::firmware::{Neuron, OutOfRange, RecordTrend};
+    use crate::firmware::{ChebyshevTrend, Neuron, OutOfRange};
     use crate::model_file::Target;
 
     #[test]
@@ -94,12 +117,12 @@ mod tests {
             half_range: [1.0; 2],
             b2: 1.0,
             output_bias: 0.0,
-            trend: Some(RecordTrend {
+            trend: Some(RecordTrend::Polynomial(ChebyshevTrend {
                 degree: 1,
                 u_scale: [0.0, 2.0],
                 t_scale: [0.0, 2.0],
                 coefficients: vec![0.0; 3],
-            }),
+            })),
             neurons: vec![Neuron {
                 centre: [0.0; 2],
                 weight: 1.0,
@@ -118,6 +141,7 @@ mod tests {
                 add: 2 + 4 + 1 + 2 + 5 + 3 + 5 + 1 + 2,
                 div: 2 + 2 + 1,
                 exp: 1,
+                asin: 0,
             }
         );
     }

@@ -11,13 +11,18 @@
 //! (`b_k = c_k + 2x·b_(k+1) − b_(k+2)`, sum `c_0 + x·b_1 − b_2`), first along u for
 //! each j, then along T: (d + 1)(d + 2)/2 multiply-adds and no power table.
 //!
+//! The physical trend `asin(z)/kg(T) − (u − u0_nom)/K0_nom`, `z = (u − u0(T))/kd(T)`,
+//! evaluates u0, kd and kg by the same recurrence in T; a reading with |z| > 1 lies off
+//! the sensor curve, where the arcsine is taken at z = ±1 and the reading is out of
+//! range (the policy decides value and status as outside the range box).
+//!
 //! `FMA = true` fuses every `a·b + c` into one rounding (`f32::mul_add`), as a
 //! compiler that contracts floating-point expressions does on a Cortex-M4F (VFMA);
 //! the float32 bound covers both.
 
 use super::layout::MAX_TREND_DEGREE;
 use super::policy::{OutOfRange, Status};
-use super::record::{EvalBlock, RecordTrend};
+use super::record::{ChebyshevTrend, EvalBlock, PhysicalTrend, RecordTrend};
 use crate::model_file::Target;
 
 /// `a·b + c`, fused when `FMA`.
@@ -49,8 +54,43 @@ fn scale(x: f32, [sum, width]: [f32; 2]) -> f32 {
     }
 }
 
-/// The trend at (u, T).
-fn trend<const FMA: bool>(t: &RecordTrend, u_v: f32, t_c: f32) -> f32 {
+/// The trend at (u, T), and whether (u, T) lies on the sensor curve (always for a
+/// polynomial).
+fn trend<const FMA: bool>(t: &RecordTrend, u_v: f32, t_c: f32) -> (f32, bool) {
+    match t {
+        RecordTrend::Polynomial(p) => (polynomial::<FMA>(p, u_v, t_c), true),
+        RecordTrend::Physical(p) => physical::<FMA>(p, u_v, t_c),
+    }
+}
+
+/// The physical trend at (u, T) and whether |z| ≤ 1 (false for a NaN z).
+fn physical<const FMA: bool>(t: &PhysicalTrend, u_v: f32, t_c: f32) -> (f32, bool) {
+    let xt = scale(t_c, t.t_scale);
+    let u0 = clenshaw::<FMA>(&t.u0_v, xt);
+    let kd = clenshaw::<FMA>(&t.kd_v, xt);
+    let kg = clenshaw::<FMA>(&t.kg_rad_per_dps, xt);
+    let z = (u_v - u0) / kd;
+    let on_curve = (-1.0..=1.0).contains(&z);
+    // Explicit comparisons, as in C: a NaN z stays NaN.
+    let z = if z < -1.0 {
+        -1.0
+    } else if z > 1.0 {
+        1.0
+    } else {
+        z
+    };
+    let rate = z.asin() / kg;
+    let [k0, u0_nom] = t.nominal;
+    let rate = if k0 != 0.0 {
+        rate - (u_v - u0_nom) / k0
+    } else {
+        rate
+    };
+    (rate, on_curve)
+}
+
+/// The polynomial trend at (u, T).
+fn polynomial<const FMA: bool>(t: &ChebyshevTrend, u_v: f32, t_c: f32) -> f32 {
     let xu = scale(u_v, t.u_scale);
     let xt = scale(t_c, t.t_scale);
     let d = t.degree.min(MAX_TREND_DEGREE);
@@ -66,6 +106,12 @@ fn trend<const FMA: bool>(t: &RecordTrend, u_v: f32, t_c: f32) -> f32 {
 
 /// The compensated rate at (u, T) with no range check, deg/s.
 pub fn rate_unchecked<const FMA: bool>(e: &EvalBlock, u_v: f32, t_c: f32) -> f32 {
+    rate_on_curve::<FMA>(e, u_v, t_c).0
+}
+
+/// The compensated rate at (u, T) with no range check, deg/s, and whether (u, T) lies
+/// on the trend's sensor curve.
+fn rate_on_curve<const FMA: bool>(e: &EvalBlock, u_v: f32, t_c: f32) -> (f32, bool) {
     let x0 = (u_v - e.offset[0]) / e.half_range[0];
     let x1 = (t_c - e.offset[1]) / e.half_range[1];
     let mut acc = 0.0f32;
@@ -76,14 +122,18 @@ pub fn rate_unchecked<const FMA: bool>(e: &EvalBlock, u_v: f32, t_c: f32) -> f32
         acc = madd::<FMA>(n.weight, (-(e.b2 * r2)).exp(), acc);
     }
     let network = acc + e.output_bias;
-    let y = match &e.trend {
-        Some(t) => trend::<FMA>(t, u_v, t_c) + network,
-        None => network,
+    let (y, on_curve) = match &e.trend {
+        Some(t) => {
+            let (trend, on_curve) = trend::<FMA>(t, u_v, t_c);
+            (trend + network, on_curve)
+        }
+        None => (network, true),
     };
-    match e.target {
+    let rate = match e.target {
         Target::Error => (u_v - e.u0) / e.k0 + y,
         Target::Rate => y,
-    }
+    };
+    (rate, on_curve)
 }
 
 /// The compensated rate and status at (u in V, T in °C) under the record's policy:
@@ -95,7 +145,13 @@ pub fn eval<const FMA: bool>(e: &EvalBlock, u_v: f32, t_c: f32) -> (f32, Status)
     let [u_lo, u_hi, t_lo, t_hi] = e.range;
     let inside = u_lo <= u_v && u_v <= u_hi && t_lo <= t_c && t_c <= t_hi;
     if inside {
-        return (rate_unchecked::<FMA>(e, u_v, t_c), Status::Ok);
+        let (rate, on_curve) = rate_on_curve::<FMA>(e, u_v, t_c);
+        return match (on_curve, e.policy) {
+            (true, _) => (rate, Status::Ok),
+            (false, OutOfRange::Clamp) => (rate, Status::Clamped),
+            (false, OutOfRange::Extrapolate) => (rate, Status::OutOfRange),
+            (false, OutOfRange::Nan) => (f32::NAN, Status::OutOfRange),
+        };
     }
     match e.policy {
         OutOfRange::Clamp => {

@@ -15,6 +15,14 @@ pub const HEADER_LEN: usize = 64;
 pub const SERIAL_LEN: usize = 16;
 /// Largest trend degree a record holds.
 pub const MAX_TREND_DEGREE: usize = 12;
+/// Trend kind byte: no trend.
+pub const TREND_NONE: u8 = 0;
+/// Trend kind byte: a Chebyshev polynomial in (u, T).
+pub const TREND_POLYNOMIAL: u8 = 1;
+/// Trend kind byte: the inverse of the sensor equation (paper Eq. 1).
+pub const TREND_PHYSICAL: u8 = 2;
+/// Largest degree in T of a physical trend's u0, kd and kg.
+pub const MAX_PHYSICAL_DEGREE: usize = crate::trend::MAX_PHYSICAL_DEGREE;
 /// Largest network a record holds, neurons (a record is meant for an EEPROM).
 pub const MAX_NEURONS: usize = 4096;
 /// Check vectors in every record.
@@ -57,7 +65,7 @@ pub mod off {
     pub const POLICY: usize = 64;
     /// `u8` target: 0 error (ω̂ = ω_c + y), 1 rate (ω̂ = y).
     pub const TARGET: usize = 65;
-    /// `u8` trend kind: 0 none, 1 Chebyshev polynomial.
+    /// `u8` trend kind: 0 none, 1 Chebyshev polynomial, 2 physical (inverse of Eq. 1).
     pub const TREND_KIND: usize = 66;
     /// `u8` trend degree d (0 without a trend).
     pub const TREND_DEGREE: usize = 67;
@@ -83,23 +91,27 @@ pub mod off {
     pub const TREND: usize = 120;
 }
 
-/// Bytes of the trend section for `degree` (kind 1): scaling `f32[4]`
-/// (u_max + u_min, u_max − u_min, T_max + T_min, T_max − T_min) and
-/// (d + 1)(d + 2)/2 coefficients.
-pub fn trend_len(has_trend: bool, degree: usize) -> usize {
-    if has_trend {
-        4 * (4 + crate::poly::term_count(degree))
-    } else {
-        0
+/// Bytes of the trend section of `kind` and `degree`:
+/// - kind 1 (polynomial): scaling `f32[4]` (u_max + u_min, u_max − u_min, T_max + T_min,
+///   T_max − T_min) and (d + 1)(d + 2)/2 coefficients;
+/// - kind 2 (physical): `f32[4]` (T_max + T_min, T_max − T_min, nominal K0, nominal u0;
+///   K0 = 0 when the trend subtracts no nominal rate) and the d + 1 Chebyshev
+///   coefficients in T of each of u0 (V), kd (V) and kg (rad per deg/s);
+/// - kind 0 or any other: none.
+pub fn trend_len(kind: u8, degree: usize) -> usize {
+    match kind {
+        TREND_POLYNOMIAL => 4 * (4 + crate::poly::term_count(degree)),
+        TREND_PHYSICAL => 4 * (4 + 3 * (degree + 1)),
+        _ => 0,
     }
 }
 
 /// Offset of the check vectors (= end of the evaluator block).
-pub fn vectors_offset(has_trend: bool, degree: usize, neurons: usize) -> usize {
-    off::TREND + trend_len(has_trend, degree) + 12 * neurons
+pub fn vectors_offset(kind: u8, degree: usize, neurons: usize) -> usize {
+    off::TREND + trend_len(kind, degree) + 12 * neurons
 }
 
 /// Total record length, CRC included.
-pub fn record_len(has_trend: bool, degree: usize, neurons: usize) -> usize {
-    vectors_offset(has_trend, degree, neurons) + VECTORS * VECTOR_LEN + 4
+pub fn record_len(kind: u8, degree: usize, neurons: usize) -> usize {
+    vectors_offset(kind, degree, neurons) + VECTORS * VECTOR_LEN + 4
 }

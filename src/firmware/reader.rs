@@ -4,7 +4,9 @@
 use super::crc::crc32;
 use super::layout::{self, MAGIC, MAX_NEURONS, MAX_TREND_DEGREE, SERIAL_LEN, VERSION, off};
 use super::policy::{OutOfRange, Status};
-use super::record::{CheckVector, EvalBlock, Identity, Neuron, Record, RecordTrend};
+use super::record::{
+    ChebyshevTrend, CheckVector, EvalBlock, Identity, Neuron, PhysicalTrend, Record, RecordTrend,
+};
 pub use super::record_error::RecordError;
 use crate::model_file::{Target, TemperatureKind};
 
@@ -60,7 +62,7 @@ impl Record {
     /// Check `bytes` as `fogcal_record_open` does and read them: magic, version,
     /// lengths, CRC, model id, every code and every number.
     pub fn parse(bytes: &[u8]) -> Result<Self, RecordError> {
-        let min = layout::record_len(false, 0, 0);
+        let min = layout::record_len(layout::TREND_NONE, 0, 0);
         if bytes.len() < min {
             return Err(RecordError::TooShort {
                 len: bytes.len(),
@@ -105,21 +107,26 @@ impl Record {
             });
         }
         let kind = b.u8(off::TREND_KIND);
-        if kind > 1 {
+        if kind > layout::TREND_PHYSICAL {
             return Err(code(
                 off::TREND_KIND,
                 "trend kind",
                 kind.into(),
-                "0 (none) or 1 (Chebyshev)",
+                "0 (none), 1 (Chebyshev) or 2 (physical)",
             ));
         }
         let degree = usize::from(b.u8(off::TREND_DEGREE));
-        if degree > MAX_TREND_DEGREE || (kind == 0 && degree != 0) {
+        let max_degree = match kind {
+            layout::TREND_NONE => 0,
+            layout::TREND_PHYSICAL => layout::MAX_PHYSICAL_DEGREE,
+            _ => MAX_TREND_DEGREE,
+        };
+        if degree > max_degree {
             return Err(code(
                 off::TREND_DEGREE,
                 "trend degree",
                 degree as u32,
-                "0 to 12 (0 without a trend)",
+                "0 to 12 (Chebyshev), 0 to 4 (physical), 0 without a trend",
             ));
         }
         let neurons = usize::from(b.u16(off::NEURONS));
@@ -131,8 +138,7 @@ impl Record {
                 "at most 4096",
             ));
         }
-        let has_trend = kind == 1;
-        let expected = layout::record_len(has_trend, degree, neurons);
+        let expected = layout::record_len(kind, degree, neurons);
         if expected != bytes.len() {
             return Err(RecordError::BadLength {
                 offset: 0,
@@ -141,7 +147,7 @@ impl Record {
                 expected,
             });
         }
-        let vectors_at = layout::vectors_offset(has_trend, degree, neurons);
+        let vectors_at = layout::vectors_offset(kind, degree, neurons);
         let stored_vectors = b.u32(off::VECTORS) as usize;
         if stored_vectors != vectors_at {
             return Err(RecordError::BadLength {
@@ -165,7 +171,7 @@ impl Record {
             }
         }
         let id = Identity::read(&b)?;
-        let eval = EvalBlock::read(&b, has_trend, degree, neurons)?;
+        let eval = EvalBlock::read(&b, kind, degree, neurons)?;
         let vectors = read_vectors(&b, vectors_at)?;
         let record = Record {
             identity: id,
@@ -243,7 +249,7 @@ impl Identity {
 }
 
 impl EvalBlock {
-    fn read(b: &In, has_trend: bool, degree: usize, neurons: usize) -> Result<Self, RecordError> {
+    fn read(b: &In, kind: u8, degree: usize, neurons: usize) -> Result<Self, RecordError> {
         let p = b.u8(off::POLICY);
         let policy = OutOfRange::from_code(p).ok_or_else(|| {
             code(
@@ -315,7 +321,7 @@ impl EvalBlock {
         }
         let output_bias = finite(b, off::OUTPUT_BIAS, "output bias")?;
         let mut at = off::TREND;
-        let trend = if has_trend {
+        let trend = if kind == layout::TREND_POLYNOMIAL {
             let mut s = [0.0f32; 4];
             for (k, v) in s.iter_mut().enumerate() {
                 *v = finite(b, at + 4 * k, "trend scaling")?;
@@ -337,12 +343,50 @@ impl EvalBlock {
                 coefficients.push(finite(b, at, format!("trend coefficient #{k}"))?);
                 at += 4;
             }
-            Some(RecordTrend {
+            Some(RecordTrend::Polynomial(ChebyshevTrend {
                 degree,
                 u_scale: [s[0], s[1]],
                 t_scale: [s[2], s[3]],
                 coefficients,
-            })
+            }))
+        } else if kind == layout::TREND_PHYSICAL {
+            let s = [0, 1, 2, 3].map(|k| b.f32(at + 4 * k));
+            let t_scale = [
+                finite(b, at, "trend T scaling")?,
+                finite(b, at + 4, "trend T width")?,
+            ];
+            if t_scale[1] < 0.0 {
+                return Err(RecordError::BadNumber {
+                    offset: at + 4,
+                    field: "trend T width".to_owned(),
+                    value: s[1],
+                    expected: "≥ 0",
+                });
+            }
+            let nominal = [
+                finite(b, at + 8, "trend nominal K0")?,
+                finite(b, at + 12, "trend nominal u0")?,
+            ];
+            at += 16;
+            let mut series = |name: &str| -> Result<Vec<f32>, RecordError> {
+                let mut c = Vec::with_capacity(degree + 1);
+                for k in 0..=degree {
+                    c.push(finite(b, at, format!("trend {name} coefficient #{k}"))?);
+                    at += 4;
+                }
+                Ok(c)
+            };
+            let u0_v = series("u0")?;
+            let kd_v = series("kd")?;
+            let kg_rad_per_dps = series("kg")?;
+            Some(RecordTrend::Physical(PhysicalTrend {
+                degree,
+                t_scale,
+                nominal,
+                u0_v,
+                kd_v,
+                kg_rad_per_dps,
+            }))
         } else {
             None
         };

@@ -12,10 +12,68 @@ use super::layout::{self, MAGIC, SERIAL_LEN, VERSION, off};
 use super::policy::{OutOfRange, Status};
 use crate::model_file::{Target, TemperatureKind};
 
-/// The trend of a record: a Chebyshev polynomial
+/// The trend of a record, one of the model file's trend kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RecordTrend {
+    /// A Chebyshev polynomial in (u, T) (kind 1).
+    Polynomial(ChebyshevTrend),
+    /// The inverse of the sensor equation (kind 2).
+    Physical(PhysicalTrend),
+}
+
+impl RecordTrend {
+    /// The kind byte ([`layout::TREND_POLYNOMIAL`] or [`layout::TREND_PHYSICAL`]).
+    pub fn kind(&self) -> u8 {
+        match self {
+            Self::Polynomial(_) => layout::TREND_POLYNOMIAL,
+            Self::Physical(_) => layout::TREND_PHYSICAL,
+        }
+    }
+
+    /// The degree byte: the polynomial's total degree, or the physical trend's degree
+    /// in T.
+    pub fn degree(&self) -> usize {
+        match self {
+            Self::Polynomial(t) => t.degree,
+            Self::Physical(t) => t.degree,
+        }
+    }
+
+    /// A short description (`Chebyshev degree 7`, `physical degree 3`).
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Polynomial(t) => format!("Chebyshev degree {}", t.degree),
+            Self::Physical(t) => format!("physical degree {}", t.degree),
+        }
+    }
+}
+
+/// The inverse of the sensor equation `u = u0(T) + kd(T)·sin(kg(T)·ω)` (paper Eq. 1):
+/// `trend = asin(z)/kg(T) − (u − u0_nom)/K0_nom` with `z = (u − u0(T))/kd(T)`, where
+/// u0, kd, kg are Chebyshev series `Σ_k c_k·T_k(T')` in `T' = (2T − sum)/width` (0 when
+/// width is 0), and the nominal term is left out when `nominal[0]` (K0) is 0. A reading
+/// with |z| > 1 lies off the sensor curve: it is out of range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhysicalTrend {
+    /// Degree D in T of u0, kd and kg.
+    pub degree: usize,
+    /// `[T_max + T_min, T_max − T_min]`, °C.
+    pub t_scale: [f32; 2],
+    /// The nominal calibration the trend subtracts, `[K0 (V per deg/s), u0 (V)]`;
+    /// `[0, 0]` for none (the rate target).
+    pub nominal: [f32; 2],
+    /// u0(T)'s D + 1 coefficients, V.
+    pub u0_v: Vec<f32>,
+    /// kd(T)'s D + 1 coefficients, V.
+    pub kd_v: Vec<f32>,
+    /// kg(T)'s D + 1 coefficients, rad per deg/s.
+    pub kg_rad_per_dps: Vec<f32>,
+}
+
+/// A Chebyshev polynomial trend
 /// `Σ_{i+j≤d} c_ij·T_i(u')·T_j(T')`, `x' = (2x − sum)/width` (0 when width is 0).
 #[derive(Clone, Debug, PartialEq)]
-pub struct RecordTrend {
+pub struct ChebyshevTrend {
     /// Total degree d.
     pub degree: usize,
     /// `[u_max + u_min, u_max − u_min]`, V.
@@ -138,8 +196,8 @@ impl Record {
     pub fn len(&self) -> usize {
         let t = &self.eval.trend;
         layout::record_len(
-            t.is_some(),
-            t.as_ref().map_or(0, |t| t.degree),
+            t.as_ref().map_or(layout::TREND_NONE, RecordTrend::kind),
+            t.as_ref().map_or(0, RecordTrend::degree),
             self.eval.neurons.len(),
         )
     }
@@ -158,10 +216,10 @@ impl Record {
             Target::Error => 0,
             Target::Rate => 1,
         });
-        o.u8(u8::from(e.trend.is_some()));
+        o.u8(e.trend.as_ref().map_or(layout::TREND_NONE, RecordTrend::kind));
         // The degree is at most MAX_TREND_DEGREE and the neurons at most MAX_NEURONS
-        // (checked by `from_model` and `parse`), so both fit.
-        o.u8(e.trend.as_ref().map_or(0, |t| t.degree as u8));
+        // (checked by `build` and `parse`), so both fit.
+        o.u8(e.trend.as_ref().map_or(0, |t| t.degree() as u8));
         o.u16(e.neurons.len() as u16);
         o.u16(0);
         for x in e.range {
@@ -173,13 +231,24 @@ impl Record {
         for x in [e.half_range[0], e.half_range[1], e.b2, e.output_bias] {
             o.f32(x);
         }
-        if let Some(t) = &e.trend {
-            for x in [t.u_scale[0], t.u_scale[1], t.t_scale[0], t.t_scale[1]] {
-                o.f32(x);
+        match &e.trend {
+            Some(RecordTrend::Polynomial(t)) => {
+                for x in [t.u_scale[0], t.u_scale[1], t.t_scale[0], t.t_scale[1]] {
+                    o.f32(x);
+                }
+                for &c in &t.coefficients {
+                    o.f32(c);
+                }
             }
-            for &c in &t.coefficients {
-                o.f32(c);
+            Some(RecordTrend::Physical(t)) => {
+                for x in [t.t_scale[0], t.t_scale[1], t.nominal[0], t.nominal[1]] {
+                    o.f32(x);
+                }
+                for &c in t.u0_v.iter().chain(&t.kd_v).chain(&t.kg_rad_per_dps) {
+                    o.f32(c);
+                }
             }
+            None => {}
         }
         for n in &e.neurons {
             o.f32(n.centre[0]);

@@ -1,5 +1,5 @@
 /* fogcal_eval.c: evaluates a fogcal calibration record (fogcal FOGCAL_VERSION_TEXT).
- * C99, float only, no malloc, no libm beyond expf; see fogcal_eval.h and the README's
+ * C99, float only, no malloc, no libm beyond expf and asinf (the physical trend); see fogcal_eval.h and the README's
  * record layout. The operations and their order are those of fogcal's Rust
  * evaluator (src/firmware/eval.rs), so both give the same float results. */
 #include "fogcal_eval.h"
@@ -26,6 +26,7 @@
 #define OFF_K0 88u
 #define OFF_TREND 120u
 #define MAX_DEGREE 12u
+#define MAX_PHYSICAL_DEGREE 4u
 #define MAX_NEURONS 4096u
 #define VECTORS 4u
 
@@ -88,12 +89,14 @@ fogcal_status fogcal_record_open(const unsigned char *bytes, size_t len, fogcal_
     kind = bytes[OFF_KIND];
     degree = bytes[OFF_DEGREE];
     neurons = (unsigned)rd_u16(bytes + OFF_NEURONS);
-    if (kind > 1u || degree > MAX_DEGREE || (kind == 0u && degree != 0u) ||
+    if (kind > 2u || degree > (kind == 0u ? 0u : (kind == 1u ? MAX_DEGREE : MAX_PHYSICAL_DEGREE)) ||
         neurons > MAX_NEURONS || bytes[OFF_POLICY] > 2u || bytes[OFF_TARGET] > 1u ||
         bytes[OFF_TEMP] > 2u || bytes[47] != 0u || rd_u16(bytes + 70) != 0u) {
         return FOGCAL_BAD_RECORD;
     }
-    trend_len = kind ? 4u * (4u + (degree + 1u) * (degree + 2u) / 2u) : 0u;
+    trend_len = kind == 1u   ? 4u * (4u + (degree + 1u) * (degree + 2u) / 2u)
+                : kind == 2u ? 4u * (4u + 3u * (degree + 1u))
+                             : 0u;
     vectors_at = OFF_TREND + trend_len + 12u * neurons;
     if (vectors_at + VECTORS * 16u + 4u != len || rd_u32(bytes + OFF_VECTORS) != vectors_at) {
         return FOGCAL_BAD_RECORD;
@@ -110,6 +113,7 @@ fogcal_status fogcal_record_open(const unsigned char *bytes, size_t len, fogcal_
     }
     rec->bytes = bytes;
     rec->len = len;
+    rec->trend_kind = kind;
     rec->degree = degree;
     rec->neuron_count = neurons;
     rec->policy = bytes[OFF_POLICY];
@@ -130,7 +134,8 @@ fogcal_status fogcal_record_open(const unsigned char *bytes, size_t len, fogcal_
     rec->output_bias = rd_f32(p + 28);
     if (rec->range[0] > rec->range[1] || rec->range[2] > rec->range[3] || rec->k0 == 0.0f ||
         !(rec->half_range[0] > 0.0f) || !(rec->half_range[1] > 0.0f) || rec->b2 < 0.0f ||
-        (kind && (rd_f32(bytes + OFF_TREND + 4) < 0.0f || rd_f32(bytes + OFF_TREND + 12) < 0.0f))) {
+        (kind != 0u && rd_f32(bytes + OFF_TREND + 4) < 0.0f) ||
+        (kind == 1u && rd_f32(bytes + OFF_TREND + 12) < 0.0f)) {
         return FOGCAL_BAD_RECORD;
     }
     return FOGCAL_OK;
@@ -156,7 +161,25 @@ static float clenshaw(const unsigned char *c, unsigned n, float x)
     return x * b1 + rd_f32(c) - b2;
 }
 
-static float trend(const fogcal_record *r, float u_v, float t_c)
+/* The physical trend asin(z)/kg(T) - (u - u0_nom)/K0_nom, z = (u - u0(T))/kd(T), with
+ * z taken at +-1 off the sensor curve; *on_curve is 0 there (and for a NaN z). */
+static float physical(const fogcal_record *r, float u_v, float t_c, int *on_curve)
+{
+    const unsigned char *p = r->trend;
+    unsigned n = r->degree + 1u;
+    float xt = scale(t_c, p);
+    float k0 = rd_f32(p + 8), u0_nom = rd_f32(p + 12);
+    float u0 = clenshaw(p + 16, n, xt);
+    float kd = clenshaw(p + 16 + 4u * n, n, xt);
+    float kg = clenshaw(p + 16 + 8u * n, n, xt);
+    float z = (u_v - u0) / kd, rate;
+    *on_curve = z >= -1.0f && z <= 1.0f;
+    z = z < -1.0f ? -1.0f : (z > 1.0f ? 1.0f : z);
+    rate = asinf(z) / kg;
+    return k0 != 0.0f ? rate - (u_v - u0_nom) / k0 : rate;
+}
+
+static float polynomial(const fogcal_record *r, float u_v, float t_c)
 {
     float along_t[MAX_DEGREE + 1u];
     const unsigned char *c = r->trend + 16;
@@ -179,7 +202,8 @@ static float trend(const fogcal_record *r, float u_v, float t_c)
     }
 }
 
-static float rate_unchecked(const fogcal_record *r, float u_v, float t_c)
+/* The rate with no range check; *on_curve is 0 off the physical trend's curve. */
+static float rate_unchecked(const fogcal_record *r, float u_v, float t_c, int *on_curve)
 {
     float x0 = (u_v - r->offset[0]) / r->half_range[0];
     float x1 = (t_c - r->offset[1]) / r->half_range[1];
@@ -192,7 +216,10 @@ static float rate_unchecked(const fogcal_record *r, float u_v, float t_c)
         acc = rd_f32(n + 8) * expf(-(r->b2 * r2)) + acc;
     }
     network = acc + r->output_bias;
-    y = r->trend != NULL ? trend(r, u_v, t_c) + network : network;
+    *on_curve = 1;
+    y = r->trend_kind == 1u   ? polynomial(r, u_v, t_c) + network
+        : r->trend_kind == 2u ? physical(r, u_v, t_c, on_curve) + network
+                              : network;
     return r->target == 0u ? (u_v - r->u0) / r->k0 + y : y;
 }
 
@@ -200,6 +227,7 @@ fogcal_status fogcal_eval(const fogcal_record *rec, float u_v, float t_c, float 
 {
     const float *g;
     float u, t;
+    int on_curve;
     if (rec == NULL || rate_dps == NULL) {
         return FOGCAL_BAD_RECORD;
     }
@@ -209,17 +237,30 @@ fogcal_status fogcal_eval(const fogcal_record *rec, float u_v, float t_c, float 
     }
     g = rec->range;
     if (g[0] <= u_v && u_v <= g[1] && g[2] <= t_c && t_c <= g[3]) {
-        *rate_dps = rate_unchecked(rec, u_v, t_c);
-        return FOGCAL_OK;
+        *rate_dps = rate_unchecked(rec, u_v, t_c, &on_curve);
+        if (on_curve) {
+            return FOGCAL_OK;
+        }
+        /* Inside the box but off the sensor curve: out of range, as outside the box
+         * (the value is the arcsine's at z = +-1). */
+        switch (rec->policy) {
+        case FOGCAL_POLICY_CLAMP:
+            return FOGCAL_CLAMPED;
+        case FOGCAL_POLICY_EXTRAPOLATE:
+            return FOGCAL_OUT_OF_RANGE;
+        default:
+            *rate_dps = NAN;
+            return FOGCAL_OUT_OF_RANGE;
+        }
     }
     switch (rec->policy) {
     case FOGCAL_POLICY_CLAMP:
         u = u_v < g[0] ? g[0] : (u_v > g[1] ? g[1] : u_v);
         t = t_c < g[2] ? g[2] : (t_c > g[3] ? g[3] : t_c);
-        *rate_dps = rate_unchecked(rec, u, t);
+        *rate_dps = rate_unchecked(rec, u, t, &on_curve);
         return FOGCAL_CLAMPED;
     case FOGCAL_POLICY_EXTRAPOLATE:
-        *rate_dps = rate_unchecked(rec, u_v, t_c);
+        *rate_dps = rate_unchecked(rec, u_v, t_c, &on_curve);
         return FOGCAL_OUT_OF_RANGE;
     default:
         *rate_dps = NAN;
@@ -274,7 +315,7 @@ fogcal_status fogcal_record_info(const fogcal_record *rec, fogcal_info *info)
     info->f32_bound_dps = rd_f32(b + OFF_BOUND);
     info->neurons = (uint16_t)rec->neuron_count;
     info->trend_degree = (uint8_t)rec->degree;
-    info->trend_kind = rec->trend != NULL ? 1u : 0u;
+    info->trend_kind = (uint8_t)rec->trend_kind;
     info->record_bytes = (uint32_t)rec->len;
     return FOGCAL_OK;
 }

@@ -43,6 +43,7 @@ typedef struct fogcal_record {
     size_t len;
     const unsigned char *trend;   /* scaling f32[4] then coefficients, or NULL */
     const unsigned char *neurons; /* N × (c_u, c_T, w) f32 */
+    unsigned trend_kind;          /* 0 none, 1 Chebyshev, 2 physical (inverse of Eq. 1) */
     unsigned degree;              /* trend degree */
     unsigned neuron_count;
     unsigned policy; /* FOGCAL_POLICY_* */
@@ -65,7 +66,7 @@ typedef struct fogcal_info {
     float f32_bound_dps;           /* stated float32 bound, deg/s */
     uint16_t neurons;
     uint8_t trend_degree;
-    uint8_t trend_kind;            /* 0 none, 1 Chebyshev */
+    uint8_t trend_kind;            /* 0 none, 1 Chebyshev, 2 physical */
     uint32_t record_bytes;
 } fogcal_info;
 
