@@ -61,8 +61,8 @@ pub struct FirmwareSettings {
     pub lut: LutParams,
 }
 pub use file::{LoadError, SaveError};
-pub use id::{model_id, model_id_hex};
 pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};
+pub use id::{model_id, model_id_hex};
 pub use model::{CalibrationModel, Estimate, InputVariable, Inputs, Network, Target};
 pub use provenance::{InputFile, Provenance, TemperatureInput, TemperatureKind, utc_rfc3339};
 pub use validate::ModelError;

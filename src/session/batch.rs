@@ -13,9 +13,9 @@ use super::inputs::{InputError, RunKind, import_run};
 use super::job::{Job, JobError, JobFile};
 use super::stages::Session;
 use crate::fsio::{Overwrite, WriteError};
-use crate::model_file::SaveError;
 use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME, write_c_with};
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
+use crate::model_file::{SaveError, model_id_hex};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 use crate::uncertainty::conformity::conformity;
@@ -116,6 +116,8 @@ pub struct JobSummary {
     pub written: Vec<PathBuf>,
     /// Hidden neurons of the model.
     pub neurons: usize,
+    /// The model id ([`model_id_hex`]).
+    pub model_id: String,
     /// Verification RMS before compensation, deg/s.
     pub verification_rms_before_dps: f64,
     /// Verification RMS after compensation, deg/s.
@@ -228,6 +230,7 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     Ok(JobSummary {
         written,
         neurons: r.model.neurons,
+        model_id: model_id_hex(&outcome.model),
         verification_rms_before_dps: r.verification.before.rms_dps,
         verification_rms_after_dps: r.verification.after.rms_dps,
         reduction_rms_pct: r.reduction_pct.rms_pct,
@@ -249,7 +252,7 @@ pub struct SummaryRow {
 }
 
 /// The summary table's columns (an interface: scripts read them).
-pub const SUMMARY_COLUMNS: [&str; 7] = [
+pub const SUMMARY_COLUMNS: [&str; 8] = [
     "job",
     "status",
     "message",
@@ -257,11 +260,12 @@ pub const SUMMARY_COLUMNS: [&str; 7] = [
     "verification_rms_before_dps",
     "verification_rms_after_dps",
     "reduction_rms_pct",
+    "model_id",
 ];
 
 impl SummaryRow {
     /// The row's cells, in the order of [`SUMMARY_COLUMNS`].
-    pub fn cells(&self) -> [String; 7] {
+    pub fn cells(&self) -> [String; 8] {
         let job = self.job.display().to_string();
         match &self.result {
             Ok(s) => [
@@ -275,11 +279,13 @@ impl SummaryRow {
                 s.verification_rms_before_dps.to_string(),
                 s.verification_rms_after_dps.to_string(),
                 s.reduction_rms_pct.to_string(),
+                s.model_id.clone(),
             ],
             Err(e) => [
                 job,
                 "failed".into(),
                 e.clone(),
+                String::new(),
                 String::new(),
                 String::new(),
                 String::new(),

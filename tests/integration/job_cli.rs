@@ -115,11 +115,15 @@ fn a_job_written_by_job_new_runs_and_gives_the_same_model_as_fit() {
     let mut lines = summary.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "job,status,message,neurons,verification_rms_before_dps,verification_rms_after_dps,reduction_rms_pct"
+        "job,status,message,neurons,verification_rms_before_dps,verification_rms_after_dps,reduction_rms_pct,model_id"
     );
     let row = lines.next().unwrap();
     assert!(row.contains(",ok,"), "{row}");
     let model = CalibrationModel::load(&out.join("model.json")).unwrap();
+    assert!(
+        row.ends_with(&format!(",{}", fogcal::model_file::model_id_hex(&model))),
+        "the summary cites the saved model's id: {row}"
+    );
     let roles: Vec<&str> = model
         .provenance()
         .input_files

@@ -1,6 +1,7 @@
 //! Model file tests: round trips, hand-worked predictions and corrupted files.
 
 mod corrupt;
+mod id;
 mod roundtrip;
 mod trained;
 
