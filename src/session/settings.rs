@@ -74,7 +74,8 @@ pub struct Settings {
     pub split: SplitSettings,
     /// The model stage.
     pub model: ModelSettings,
-    /// How the model is written for firmware (the uncertainty budget's firmware row).
+    /// How the model is written for firmware (no stage depends on it; the uncertainty
+    /// budget's firmware row takes the precision in force when the model stage runs).
     pub firmware: FirmwareSettings,
     /// The uncertainty budget (the stage after the model).
     pub uncertainty: UncertaintySettings,

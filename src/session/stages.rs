@@ -132,10 +132,7 @@ impl Session {
             Some(Stage::Nominal)
         } else if old.split != s.split {
             Some(Stage::Split)
-        } else if old.model != s.model
-            || old.uncertainty != s.uncertainty
-            || old.firmware.precision != s.firmware.precision
-        {
+        } else if old.model != s.model || old.uncertainty != s.uncertainty {
             Some(Stage::Model)
         } else {
             None

@@ -29,7 +29,9 @@ pub struct ScatterCell {
     pub voltage_noise_rms_dps: f64,
     /// Pooled per-sample standard deviation of u, `√(mean s_u²)`, V.
     pub voltage_std_v: f64,
-    /// Degrees of freedom of the pooled `s_u`: `Σ (N_i − 1)`.
+    /// Degrees of freedom of the pooled `s_u`: `Σ (N_i − 1)`; 0 when no point has
+    /// sample statistics (a points table without `voltage_std_v` and `samples`), and
+    /// then the voltage noise stays in the scatter and its own row is not stated.
     pub voltage_dof: f64,
 }
 
@@ -174,13 +176,20 @@ impl UncertaintyModel {
                 }
                 let n = members.len() as f64;
                 let (mut r2, mut noise2, mut s2, mut dof) = (0.0, 0.0, 0.0, 0.0);
+                let mut with_stats = 0usize;
                 for p in &members {
                     let r = p.rate_dps - model.rate_est_dps(p.voltage_v, p.temperature_c);
-                    let (du, _) = sensitivities(model, p.voltage_v, p.temperature_c);
                     r2 += r * r;
-                    noise2 += (p.voltage_sem_v() * du).powi(2);
-                    s2 += p.voltage_std_v.powi(2);
-                    dof += p.samples.saturating_sub(1) as f64;
+                    // A points table without sample statistics leaves the noise in
+                    // the scatter (nothing is taken out, nothing put back).
+                    let sem = p.voltage_sem_v();
+                    if p.samples >= 2 && sem.is_finite() && p.voltage_std_v.is_finite() {
+                        let (du, _) = sensitivities(model, p.voltage_v, p.temperature_c);
+                        noise2 += (sem * du).powi(2);
+                        s2 += p.voltage_std_v.powi(2);
+                        dof += (p.samples - 1) as f64;
+                        with_stats += 1;
+                    }
                 }
                 cells.push(ScatterCell {
                     temperature_c,
@@ -188,7 +197,7 @@ impl UncertaintyModel {
                     points: members.len(),
                     residual_rms_dps: (r2 / n).sqrt(),
                     voltage_noise_rms_dps: (noise2 / n).sqrt(),
-                    voltage_std_v: (s2 / n).sqrt(),
+                    voltage_std_v: (s2 / with_stats.max(1) as f64).sqrt(),
                     voltage_dof: dof,
                 });
             }
@@ -291,18 +300,34 @@ impl UncertaintyModel {
                 1.0,
                 Some(cell.points as f64),
             ),
-            row(
-                "voltage noise of the averaging",
-                format!(
-                    "pooled sample standard deviation of u at this set point and band over \
-                     N = {samples} samples (s_u/√N); the scatter row has this part removed"
-                ),
-                EvaluationType::A,
-                "V",
-                Some(cell.voltage_std_v / (samples as f64).sqrt()),
-                du,
-                Some(cell.voltage_dof.max(1.0)),
-            ),
+            if cell.voltage_dof > 0.0 {
+                row(
+                    "voltage noise of the averaging",
+                    format!(
+                        "pooled sample standard deviation of u at this set point and band \
+                         over N = {samples} samples (s_u/√N); the scatter row has this part \
+                         removed"
+                    ),
+                    EvaluationType::A,
+                    "V",
+                    Some(cell.voltage_std_v / (samples as f64).sqrt()),
+                    du,
+                    Some(cell.voltage_dof),
+                )
+            } else {
+                row(
+                    "voltage noise of the averaging",
+                    "not stated: the verification points carry no sample statistics \
+                     (voltage_std_v, samples), so the scatter keeps its noise and U holds \
+                     for readings averaged as the verification points were"
+                        .to_owned(),
+                    EvaluationType::A,
+                    "V",
+                    None,
+                    du,
+                    None,
+                )
+            },
             row(
                 "firmware approximation",
                 format!(
