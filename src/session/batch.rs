@@ -17,9 +17,9 @@ use crate::firmware::files::{
 };
 use crate::firmware::prefix::{DEFAULT_PREFIX, c_named, check_prefix, file_names, write_named};
 use crate::fsio::{Overwrite, WriteError};
-use crate::model_file::SaveError;
 use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME};
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
+use crate::model_file::{SaveError, model_id_hex};
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 use crate::uncertainty::conformity::conformity;
@@ -135,6 +135,8 @@ pub struct JobSummary {
     pub written: Vec<PathBuf>,
     /// Hidden neurons of the model.
     pub neurons: usize,
+    /// The model id ([`model_id_hex`]).
+    pub model_id: String,
     /// Verification RMS before compensation, deg/s.
     pub verification_rms_before_dps: f64,
     /// Verification RMS after compensation, deg/s.
@@ -276,6 +278,7 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     Ok(JobSummary {
         written,
         neurons: r.model.neurons,
+        model_id: model_id_hex(&outcome.model),
         verification_rms_before_dps: r.verification.before.rms_dps,
         verification_rms_after_dps: r.verification.after.rms_dps,
         reduction_rms_pct: r.reduction_pct.rms_pct,
@@ -297,7 +300,7 @@ pub struct SummaryRow {
 }
 
 /// The summary table's columns (an interface: scripts read them).
-pub const SUMMARY_COLUMNS: [&str; 7] = [
+pub const SUMMARY_COLUMNS: [&str; 8] = [
     "job",
     "status",
     "message",
@@ -305,11 +308,12 @@ pub const SUMMARY_COLUMNS: [&str; 7] = [
     "verification_rms_before_dps",
     "verification_rms_after_dps",
     "reduction_rms_pct",
+    "model_id",
 ];
 
 impl SummaryRow {
     /// The row's cells, in the order of [`SUMMARY_COLUMNS`].
-    pub fn cells(&self) -> [String; 7] {
+    pub fn cells(&self) -> [String; 8] {
         let job = self.job.display().to_string();
         match &self.result {
             Ok(s) => [
@@ -323,11 +327,13 @@ impl SummaryRow {
                 s.verification_rms_before_dps.to_string(),
                 s.verification_rms_after_dps.to_string(),
                 s.reduction_rms_pct.to_string(),
+                s.model_id.clone(),
             ],
             Err(e) => [
                 job,
                 "failed".into(),
                 e.clone(),
+                String::new(),
                 String::new(),
                 String::new(),
                 String::new(),
