@@ -7,6 +7,7 @@ use super::layout::{MAX_NEURONS, MAX_TREND_DEGREE, SERIAL_LEN, VECTORS};
 use super::policy::{OutOfRange, Status, in_range_box};
 use super::record::{
     ChebyshevTrend, CheckVector, EvalBlock, Identity, Neuron, PhysicalTrend, Record, RecordTrend,
+    model_id_hex, model_id_of,
 };
 use crate::model_file::CalibrationModel;
 use crate::poly::PolyModel;
@@ -200,6 +201,58 @@ fn vectors(model: &CalibrationModel) -> [CheckVector; VECTORS] {
     [at(0.5, 0.5), at(0.0, 0.0), at(1.0, 1.0), at(0.25, 0.75)]
 }
 
+/// The evaluator block of `model` under `policy` with the neurons pruned whose
+/// largest contribution over the range is below [`PRUNE_FRACTION`] of the float32
+/// bound, and the bound of what is left.
+struct Pruned {
+    eval: EvalBlock,
+    bound: F32Bound,
+    neurons_in: usize,
+    pruned: usize,
+}
+
+fn pruned_block(model: &CalibrationModel, policy: OutOfRange) -> Pruned {
+    let range = in_range_box(model);
+    let mut eval = eval_block(model, policy);
+    let neurons_in = eval.neurons.len();
+    let full = bound::measure(model, &eval, range);
+    let contributions = largest_contributions(model);
+    let limit = PRUNE_FRACTION * full.bound_dps;
+    let kept: Vec<Neuron> = eval
+        .neurons
+        .iter()
+        .zip(&contributions)
+        .filter(|(_, c)| **c >= limit)
+        .map(|(n, _)| *n)
+        .collect();
+    let pruned = neurons_in - kept.len();
+    eval.neurons = kept;
+    let bound = if pruned > 0 {
+        bound::measure(model, &eval, range)
+    } else {
+        full
+    };
+    Pruned {
+        eval,
+        bound,
+        neurons_in,
+        pruned,
+    }
+}
+
+/// The model id of `model`: the first 8 bytes of SHA-256 over the evaluator block its
+/// calibration record holds (every number the evaluator uses, under the model file's
+/// out-of-range policy, pruned as the record is), the id that record, its
+/// `fogcal_info`, the run summary and the certificate all carry.
+pub fn model_id(model: &CalibrationModel) -> [u8; 8] {
+    model_id_of(&pruned_block(model, model.out_of_range()).eval.to_bytes())
+}
+
+/// [`model_id`] as 16 lowercase hexadecimal digits.
+pub fn model_id_text(model: &CalibrationModel) -> String {
+    model_id_hex(&model_id(model))
+}
+
 /// The record of `model`: policy `policy` (the model file's when `None`), serial
 /// from the model file.
 pub fn build(model: &CalibrationModel, policy: Option<OutOfRange>) -> Result<Built, BuildError> {
@@ -216,31 +269,17 @@ pub fn build(model: &CalibrationModel, policy: Option<OutOfRange>) -> Result<Bui
     {
         return Err(BuildError::TrendDegree { degree: p.degree() });
     }
-    let range = in_range_box(model);
-    let mut eval = eval_block(model, policy);
-    let neurons_in = eval.neurons.len();
-    let full = bound::measure(model, &eval, range);
-    let contributions = largest_contributions(model);
-    let limit = PRUNE_FRACTION * full.bound_dps;
-    let kept: Vec<Neuron> = eval
-        .neurons
-        .iter()
-        .zip(&contributions)
-        .filter(|(_, c)| **c >= limit)
-        .map(|(n, _)| *n)
-        .collect();
-    let pruned = neurons_in - kept.len();
-    if kept.len() > MAX_NEURONS {
+    let Pruned {
+        eval,
+        bound,
+        neurons_in,
+        pruned,
+    } = pruned_block(model, policy);
+    if eval.neurons.len() > MAX_NEURONS {
         return Err(BuildError::TooManyNeurons {
-            neurons: kept.len(),
+            neurons: eval.neurons.len(),
         });
     }
-    eval.neurons = kept;
-    let bound = if pruned > 0 {
-        bound::measure(model, &eval, range)
-    } else {
-        full
-    };
     let (rms, max) = verification_figures(model);
     let p = model.provenance();
     let record = Record {

@@ -27,7 +27,9 @@ mod vectors;
 
 pub use apply_model::{RecordFileError, RecordModel, is_record_file};
 pub use bound::{BOUND_MARGIN, F32Bound, GRID_MAX, GRID_SETTLED, GRID_START};
-pub use build::{BuildError, Built, PRUNE_FRACTION, build, largest_contributions};
+pub use build::{
+    BuildError, Built, PRUNE_FRACTION, build, largest_contributions, model_id, model_id_text,
+};
 pub use cost::Operations;
 pub use crc::crc32;
 pub use eval::{eval, rate_unchecked};

@@ -182,34 +182,10 @@ impl Out {
     }
 }
 
-/// The byte stored for a temperature source.
-pub fn temperature_code(t: Option<TemperatureKind>) -> u8 {
-    match t {
-        None => 0,
-        Some(TemperatureKind::Gyro) => 1,
-        Some(TemperatureKind::Chamber) => 2,
-    }
-}
-
-impl Record {
-    /// Bytes of the record: length [`layout::record_len`].
-    pub fn len(&self) -> usize {
-        let t = &self.eval.trend;
-        layout::record_len(
-            t.as_ref().map_or(layout::TREND_NONE, RecordTrend::kind),
-            t.as_ref().map_or(0, RecordTrend::degree),
-            self.eval.neurons.len(),
-        )
-    }
-
-    /// Never: a record has at least its header.
-    pub fn is_empty(&self) -> bool {
-        false
-    }
-
-    /// The evaluator block's bytes (offset 64 up to the check vectors).
-    pub fn eval_block_bytes(&self) -> Vec<u8> {
-        let e = &self.eval;
+impl EvalBlock {
+    /// The evaluator block's bytes, as the record holds them from offset 64.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let e = self;
         let mut o = Out(Vec::new());
         o.u8(e.policy.code());
         o.u8(match e.target {
@@ -256,6 +232,37 @@ impl Record {
             o.f32(n.weight);
         }
         o.0
+    }
+}
+
+/// The byte stored for a temperature source.
+pub fn temperature_code(t: Option<TemperatureKind>) -> u8 {
+    match t {
+        None => 0,
+        Some(TemperatureKind::Gyro) => 1,
+        Some(TemperatureKind::Chamber) => 2,
+    }
+}
+
+impl Record {
+    /// Bytes of the record: length [`layout::record_len`].
+    pub fn len(&self) -> usize {
+        let t = &self.eval.trend;
+        layout::record_len(
+            t.as_ref().map_or(layout::TREND_NONE, RecordTrend::kind),
+            t.as_ref().map_or(0, RecordTrend::degree),
+            self.eval.neurons.len(),
+        )
+    }
+
+    /// Never: a record has at least its header.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The evaluator block's bytes (offset 64 up to the check vectors).
+    pub fn eval_block_bytes(&self) -> Vec<u8> {
+        self.eval.to_bytes()
     }
 
     /// The model id: the first 8 bytes of SHA-256 over [`eval_block_bytes`](Self::eval_block_bytes).

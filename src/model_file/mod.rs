@@ -37,7 +37,6 @@ pub(crate) mod export_c_trend;
 pub mod export_lut;
 mod file;
 mod health;
-mod id;
 mod model;
 mod provenance;
 mod validate;
@@ -69,7 +68,6 @@ pub struct FirmwareSettings {
 }
 pub use file::{LoadError, SaveError};
 pub use health::{F32_SAFE_DPS, F32Model, HEALTH_GRID, Health, range_grid};
-pub use id::{model_id, model_id_hex};
 pub use model::{CalibrationModel, Estimate, InputVariable, Inputs, Network, Target};
 pub use provenance::{InputFile, Provenance, TemperatureInput, TemperatureKind, utc_rfc3339};
 pub use validate::ModelError;

@@ -19,7 +19,7 @@ use crate::firmware::prefix::{DEFAULT_PREFIX, c_named, check_prefix, file_names,
 use crate::fsio::{Overwrite, WriteError};
 use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME};
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
-use crate::model_file::{SaveError, model_id_hex};
+use crate::model_file::SaveError;
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 use crate::uncertainty::conformity::conformity;
@@ -135,7 +135,7 @@ pub struct JobSummary {
     pub written: Vec<PathBuf>,
     /// Hidden neurons of the model.
     pub neurons: usize,
-    /// The model id ([`model_id_hex`]).
+    /// The model id ([`crate::firmware::model_id`]).
     pub model_id: String,
     /// Verification RMS before compensation, deg/s.
     pub verification_rms_before_dps: f64,
@@ -278,7 +278,7 @@ pub fn run_job(job: &Job, overwrite: Overwrite) -> Result<JobSummary, RunError> 
     Ok(JobSummary {
         written,
         neurons: r.model.neurons,
-        model_id: model_id_hex(&outcome.model),
+        model_id: crate::firmware::model_id_text(&outcome.model),
         verification_rms_before_dps: r.verification.before.rms_dps,
         verification_rms_after_dps: r.verification.after.rms_dps,
         reduction_rms_pct: r.reduction_pct.rms_pct,

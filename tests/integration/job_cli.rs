@@ -121,7 +121,7 @@ fn a_job_written_by_job_new_runs_and_gives_the_same_model_as_fit() {
     assert!(row.contains(",ok,"), "{row}");
     let model = CalibrationModel::load(&out.join("model.json")).unwrap();
     assert!(
-        row.ends_with(&format!(",{}", fogcal::model_file::model_id_hex(&model))),
+        row.ends_with(&format!(",{}", fogcal::firmware::model_id_text(&model))),
         "the summary cites the saved model's id: {row}"
     );
     let roles: Vec<&str> = model

@@ -1,7 +1,6 @@
 //! Model file tests: round trips, hand-worked predictions and corrupted files.
 
 mod corrupt;
-mod id;
 mod roundtrip;
 mod trained;
 
