@@ -61,7 +61,12 @@ pub trait Compensator {
     /// The expanded uncertainty U at (u, T) for a result averaged over `samples`
     /// readings, deg/s; `None` when the model carries no uncertainty budget (a
     /// calibration record carries none).
-    fn expanded_uncertainty_dps(&self, _voltage_v: f64, _temperature_c: f64, _samples: u64) -> Option<f64> {
+    fn expanded_uncertainty_dps(
+        &self,
+        _voltage_v: f64,
+        _temperature_c: f64,
+        _samples: u64,
+    ) -> Option<f64> {
         None
     }
 }
@@ -80,7 +85,12 @@ impl Compensator for CalibrationModel {
         self.provenance().temperature.clone()
     }
 
-    fn expanded_uncertainty_dps(&self, voltage_v: f64, temperature_c: f64, samples: u64) -> Option<f64> {
+    fn expanded_uncertainty_dps(
+        &self,
+        voltage_v: f64,
+        temperature_c: f64,
+        samples: u64,
+    ) -> Option<f64> {
         CalibrationModel::expanded_uncertainty_dps(self, voltage_v, temperature_c, samples)
     }
 }

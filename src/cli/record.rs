@@ -93,9 +93,7 @@ fn verify(args: &VerifyArgs) -> anyhow::Result<()> {
     println!(
         "model              {} target, trend {}, {} neurons",
         e.target.as_str(),
-        e.trend
-            .as_ref()
-            .map_or("none".to_owned(), |t| t.describe()),
+        e.trend.as_ref().map_or("none".to_owned(), |t| t.describe()),
         e.neurons.len()
     );
     println!(

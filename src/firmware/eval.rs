@@ -71,15 +71,8 @@ fn physical<const FMA: bool>(t: &PhysicalTrend, u_v: f32, t_c: f32) -> (f32, boo
     let kg = clenshaw::<FMA>(&t.kg_rad_per_dps, xt);
     let z = (u_v - u0) / kd;
     let on_curve = (-1.0..=1.0).contains(&z);
-    // Explicit comparisons, as in C: a NaN z stays NaN.
-    let z = if z < -1.0 {
-        -1.0
-    } else if z > 1.0 {
-        1.0
-    } else {
-        z
-    };
-    let rate = z.asin() / kg;
+    // As the C's two comparisons: a NaN z stays NaN.
+    let rate = z.clamp(-1.0, 1.0).asin() / kg;
     let [k0, u0_nom] = t.nominal;
     let rate = if k0 != 0.0 {
         rate - (u_v - u0_nom) / k0

@@ -37,6 +37,7 @@ pub use hex::{HexError, intel_hex};
 pub use policy::{OutOfRange, RANGE_MARGIN_FRACTION, Status, in_range_box};
 pub use reader::RecordError;
 pub use record::{
-    ChebyshevTrend, CheckVector, EvalBlock, Identity, Neuron, PhysicalTrend, Record, RecordTrend, model_id_hex, model_id_of,
+    ChebyshevTrend, CheckVector, EvalBlock, Identity, Neuron, PhysicalTrend, Record, RecordTrend,
+    model_id_hex, model_id_of,
 };
 pub use vectors::{VECTORS_HEADER, parse_vectors, vector_inputs, vectors_csv};

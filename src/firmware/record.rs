@@ -192,7 +192,10 @@ impl EvalBlock {
             Target::Error => 0,
             Target::Rate => 1,
         });
-        o.u8(e.trend.as_ref().map_or(layout::TREND_NONE, RecordTrend::kind));
+        o.u8(e
+            .trend
+            .as_ref()
+            .map_or(layout::TREND_NONE, RecordTrend::kind));
         // The degree is at most MAX_TREND_DEGREE and the neurons at most MAX_NEURONS
         // (checked by `build` and `parse`), so both fit.
         o.u8(e.trend.as_ref().map_or(0, |t| t.degree() as u8));

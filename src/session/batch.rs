@@ -17,9 +17,9 @@ use crate::firmware::files::{
 };
 use crate::firmware::prefix::{DEFAULT_PREFIX, c_named, check_prefix, file_names, write_named};
 use crate::fsio::{Overwrite, WriteError};
+use crate::model_file::SaveError;
 use crate::model_file::export_c::{ExportError, HEADER_NAME, SOURCE_NAME};
 use crate::model_file::export_lut::{CSV_NAME, LutError, lut, write_lut};
-use crate::model_file::SaveError;
 use crate::progress::CancelToken;
 use crate::report::{FitOutcome, FitStage};
 use crate::uncertainty::conformity::conformity;
