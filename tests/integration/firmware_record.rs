@@ -30,15 +30,21 @@ fn tool(name: &'static str, what: &str) -> Option<&'static str> {
     None
 }
 
-/// The three records the tests use: a plain network (clamp), a network on a cubic
-/// trend (extrapolate) and the same with the nan policy.
+/// The records the tests use: a plain network (clamp), a network on a cubic trend
+/// (extrapolate) and the same with the nan policy, and networks on the physical trend
+/// (trend kind 2) for the error target (clamp; the trend subtracts the nominal rate)
+/// and the rate target (nan; it does not).
 fn models() -> Vec<(CalibrationModel, OutOfRange)> {
     let plain = model_support::trained(Target::Error, InputMode::Scaled);
     let trend = model_support::trained_with(Target::Error, InputMode::Scaled, Some(3));
+    let physical_error = model_support::trained_physical(Target::Error, InputMode::Scaled, 2);
+    let physical_rate = model_support::trained_physical(Target::Rate, InputMode::Scaled, 2);
     vec![
         (plain, OutOfRange::Clamp),
         (trend.clone(), OutOfRange::Extrapolate),
         (trend, OutOfRange::Nan),
+        (physical_error, OutOfRange::Clamp),
+        (physical_rate, OutOfRange::Nan),
     ]
 }
 
@@ -169,12 +175,18 @@ fn refuses_a_wrong_magic_version_length_crc_nan_coefficient_and_inverted_range()
 
 #[test]
 fn every_single_bit_flip_is_refused_by_the_reader() {
-    let (model, policy) = models().remove(0);
-    let bytes = build(&model, Some(policy)).unwrap().record.to_bytes();
-    for bit in 0..8 * bytes.len() {
-        let mut b = bytes.clone();
-        b[bit / 8] ^= 1 << (bit % 8);
-        assert!(Record::parse(&b).is_err(), "bit {bit} flipped was accepted");
+    // A plain network, and one on the physical trend (trend kind 2).
+    for k in [0, 3] {
+        let (model, policy) = models().remove(k);
+        let bytes = build(&model, Some(policy)).unwrap().record.to_bytes();
+        for bit in 0..8 * bytes.len() {
+            let mut b = bytes.clone();
+            b[bit / 8] ^= 1 << (bit % 8);
+            assert!(
+                Record::parse(&b).is_err(),
+                "record {k}: bit {bit} flipped was accepted"
+            );
+        }
     }
 }
 
