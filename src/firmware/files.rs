@@ -2,6 +2,7 @@
 //! format declared once ([`RECORD_FILES`], [`EVALUATOR_FILES`]) for the command line,
 //! the job outputs and the workbench.
 
+use crate::model_file::export_c::ExportError;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -35,13 +36,8 @@ pub const EVAL_C: &str = include_str!("c/fogcal_eval.c");
 #[derive(Debug, thiserror::Error)]
 pub enum FilesError {
     /// The output directory could not be created.
-    #[error("{}: cannot create the output directory: {source}", dir.display())]
-    CreateDir {
-        /// The directory.
-        dir: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Dir(#[from] ExportError),
     /// A file exists and may not be replaced, or could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
@@ -74,7 +70,7 @@ pub fn evaluator_sources() -> [(&'static str, String); 3] {
 }
 
 fn prepare(dir: &Path, names: &[&str], overwrite: Overwrite) -> Result<Vec<PathBuf>, FilesError> {
-    std::fs::create_dir_all(dir).map_err(|source| FilesError::CreateDir {
+    std::fs::create_dir_all(dir).map_err(|source| ExportError::CreateDir {
         dir: dir.to_path_buf(),
         source,
     })?;

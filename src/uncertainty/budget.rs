@@ -371,39 +371,35 @@ impl UncertaintyModel {
                 None,
             ),
         ];
-        for (stage, tail) in [
+        // The temperature sensor's and the voltage measurement's errors, each at
+        // calibration and in use (independent), through their sensitivities.
+        for (name, key, limit, unit, sensitivity) in [
             (
-                "at calibration",
-                "the model learns it, so the scatter does not show it",
-            ),
-            ("in use", "independent of its error at calibration"),
-        ] {
-            rows.push(row(
-                &format!("temperature sensor {stage}"),
-                spec("temperature_c", s.temperature_c, "°C", tail),
-                EvaluationType::B,
+                "temperature sensor",
+                "temperature_c",
+                s.temperature_c,
                 "°C",
-                rect(s.temperature_c),
                 dt,
-                None,
-            ));
-        }
-        for (stage, tail) in [
-            (
-                "at calibration",
-                "the model learns it, so the scatter does not show it",
             ),
-            ("in use", "independent of its error at calibration"),
+            ("voltage measurement", "voltage_v", s.voltage_v, "V", du),
         ] {
-            rows.push(row(
-                &format!("voltage measurement {stage}"),
-                spec("voltage_v", s.voltage_v, "V", tail),
-                EvaluationType::B,
-                "V",
-                rect(s.voltage_v),
-                du,
-                None,
-            ));
+            for (stage, tail) in [
+                (
+                    "at calibration",
+                    "the model learns it, so the scatter does not show it",
+                ),
+                ("in use", "independent of its error at calibration"),
+            ] {
+                rows.push(row(
+                    &format!("{name} {stage}"),
+                    spec(key, limit, unit, tail),
+                    EvaluationType::B,
+                    unit,
+                    rect(limit),
+                    sensitivity,
+                    None,
+                ));
+            }
         }
         combine(
             rows,

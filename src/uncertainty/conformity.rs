@@ -122,17 +122,7 @@ pub fn conformity(
     };
     let mut c = match limits.verification_max_abs_dps {
         Some(l) => judge(model, verification, l, limits.decision_rule),
-        None => Conformity {
-            rule: limits.decision_rule,
-            statement: limits.decision_rule.statement().to_owned(),
-            limit_dps: None,
-            verdict: Outcome::Pass,
-            pass: 0,
-            conditional: 0,
-            fail: 0,
-            checks: Vec::new(),
-            worst: None,
-        },
+        None => Conformity::passing(limits.decision_rule, None),
     };
     for check in verdict
         .checks
@@ -150,6 +140,23 @@ pub fn conformity(
         });
     }
     Ok(Some(c))
+}
+
+impl Conformity {
+    /// A statement under `rule` with nothing judged yet: pass, no point counted.
+    fn passing(rule: DecisionRule, limit_dps: Option<f64>) -> Self {
+        Self {
+            rule,
+            statement: rule.statement().to_owned(),
+            limit_dps,
+            verdict: Outcome::Pass,
+            pass: 0,
+            conditional: 0,
+            fail: 0,
+            checks: Vec::new(),
+            worst: None,
+        }
+    }
 }
 
 /// One verification point judged.
@@ -176,17 +183,7 @@ pub fn judge(
     limit_dps: f64,
     rule: DecisionRule,
 ) -> Conformity {
-    let mut c = Conformity {
-        rule,
-        statement: rule.statement().to_owned(),
-        limit_dps: Some(limit_dps),
-        verdict: Outcome::Pass,
-        pass: 0,
-        conditional: 0,
-        fail: 0,
-        checks: Vec::new(),
-        worst: None,
-    };
+    let mut c = Conformity::passing(rule, Some(limit_dps));
     let mut worst_margin = f64::INFINITY;
     for p in verification {
         let error_dps = p.rate_dps - model.rate_est_dps(p.voltage_v, p.temperature_c);
