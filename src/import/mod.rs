@@ -47,7 +47,7 @@ pub use source::LogSource;
 pub use thermostat::{ThermostatLog, read_thermostat, read_thermostat_from};
 pub use turntable::{ImportSummary, TempUsed, TurntableColumns, TurntableSample, stream_turntable};
 pub use unit_choice::{TempUnit, TimeUnit};
-pub use warning::ImportWarning;
+pub use warning::{ImportWarning, UsedTemperature};
 
 use roles::ColumnFacts;
 use source::OpenLog;

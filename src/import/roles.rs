@@ -158,6 +158,24 @@ fn name_score(role: Role, h: &Header) -> u32 {
     }
 }
 
+/// Whether `h` looks like a temperature by its unit (°C, °F, K) or its name (a word
+/// containing `temp`, a bare `T`, or `T_` before a gyro or chamber word), with no
+/// unit of another kind. Used to report a temperature column no role took, so that a
+/// gyro sensor in another lab's wording is not silently passed over.
+pub(crate) fn looks_like_temperature(h: &Header) -> bool {
+    let has = |set: &[&str]| h.words.iter().any(|x| set.contains(&x.as_str()));
+    match h.unit.map(|u| u.kind()) {
+        Some(UnitKind::Temperature) => true,
+        Some(_) => false,
+        None => {
+            let first_is_t = h.words.first().is_some_and(|x| x == "t");
+            h.words.iter().any(|w| w.contains("temp"))
+                || h.name.trim() == "T"
+                || (first_is_t && (has(GYRO_WORDS) || has(CHAMBER_WORDS)))
+        }
+    }
+}
+
 /// Whether the name of `h` rules it out for `role` whatever its unit: a set point or a
 /// reference is never a measured rate, voltage or temperature, and a supply, battery
 /// or reference voltage is never the gyro output.
@@ -235,7 +253,8 @@ impl ColumnFacts {
         }
     }
 
-    fn unused(&self, i: usize) -> bool {
+    /// Whether the user marked column `i` unused.
+    pub fn unused(&self, i: usize) -> bool {
         self.unused.get(i).copied().unwrap_or(false)
     }
 

@@ -17,13 +17,13 @@ use super::error::{ImportError, Role, Span, TimeKind};
 use super::header::Header;
 use super::header_rows::check_bad_rows_pct;
 use super::probe::constant_columns;
-use super::roles::{ColumnFacts, Found, Want, quoted_list, resolve};
+use super::roles::{ColumnFacts, Found, Want, looks_like_temperature, quoted_list, resolve};
 use super::settings::{ImportSettings, TempSource};
 use super::source::{LogSource, OpenLog};
 use super::thermostat::{Cursor, ThermostatLog};
 use super::time::TimeParser;
 use super::turntable_stream::Stream;
-use super::warning::ImportWarning;
+use super::warning::{ImportWarning, UsedTemperature};
 
 /// Rows looked at to detect the time format.
 const TIME_PROBE_ROWS: usize = 100;
@@ -237,6 +237,7 @@ pub fn stream_turntable(
         &headers,
         &mut warnings,
     )?;
+    unused_temperatures(&log, &found, &facts, &temperature, &mut warnings);
     let time_parser = detect_time(&mut log, settings, time)?;
     if let Some(th) = thermostat
         && matches!(temperature, TempUsed::Chamber { .. })
@@ -366,6 +367,33 @@ fn choose_temperature(
             available: quoted_list(headers.iter().map(|h| h.raw.as_str())),
         }),
         (TempSource::Chamber, _, None) => Err(ImportError::NoChamberTemperature(log.header_at())),
+    }
+}
+
+/// A warning for each column that looks like a temperature but no role took (nor the
+/// user marked unused), saying which temperature the import uses instead.
+fn unused_temperatures(
+    log: &OpenLog<'_>,
+    found: &[Option<Found>],
+    facts: &ColumnFacts,
+    temperature: &TempUsed,
+    warnings: &mut Vec<ImportWarning>,
+) {
+    let used = match temperature {
+        TempUsed::Gyro { column } => UsedTemperature::Gyro(column.clone()),
+        TempUsed::Chamber { file, column } => {
+            UsedTemperature::Chamber(file.clone(), column.clone())
+        }
+    };
+    for (i, h) in log.headers.iter().enumerate() {
+        let taken = found.iter().flatten().any(|f| f.index == i);
+        if !taken && !facts.unused(i) && looks_like_temperature(h) {
+            warnings.push(ImportWarning::UnusedTemperatureColumn {
+                file: log.name.clone(),
+                column: h.raw.clone(),
+                used: used.clone(),
+            });
+        }
     }
 }
 

@@ -3,6 +3,8 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use super::role::Role;
+
 /// A notice from an import, shown on stderr by the CLI and in the workbench.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ImportWarning {
@@ -53,6 +55,17 @@ pub enum ImportWarning {
         /// The commanded rate on both sides, deg/s.
         command_dps: f64,
     },
+    /// A turntable-log column looks like a temperature (by its unit or name) but no
+    /// role took it: it may be the gyro's own sensor under a name fogcal does not know.
+    UnusedTemperatureColumn {
+        /// The log.
+        file: PathBuf,
+        /// The column's header.
+        column: String,
+        /// What the session's temperature is instead: the gyro column used, or the
+        /// thermostat log and its chamber column.
+        used: UsedTemperature,
+    },
     /// Rows with a bad value were skipped (`--skip-bad-rows`).
     SkippedRows {
         /// The log.
@@ -62,6 +75,28 @@ pub enum ImportWarning {
         /// The first skipped lines.
         lines: Vec<u64>,
     },
+}
+
+/// The temperature an import used, as named in a warning.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UsedTemperature {
+    /// The turntable log's gyro temperature column (its header).
+    Gyro(String),
+    /// A thermostat log and its chamber temperature column.
+    Chamber(PathBuf, String),
+}
+
+impl fmt::Display for UsedTemperature {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Gyro(column) => write!(f, "the gyro temperature is read from '{column}'"),
+            Self::Chamber(file, column) => write!(
+                f,
+                "the chamber temperature of {} ('{column}') is used instead",
+                file.display()
+            ),
+        }
+    }
 }
 
 impl fmt::Display for ImportWarning {
@@ -106,6 +141,14 @@ impl fmt::Display for ImportWarning {
                  that step gives one point, from the longer side of the gap if it still lasts \
                  the dwell",
                 file.display()
+            ),
+            Self::UnusedTemperatureColumn { file, column, used } => write!(
+                f,
+                "{}: column '{column}' looks like a temperature but is not used; {used} \
+                 ({} '{column}' reads it as {})",
+                file.display(),
+                Role::Temp.flag(),
+                Role::Temp
             ),
             Self::SkippedRows { file, count, lines } => {
                 let list: Vec<String> = lines.iter().map(u64::to_string).collect();

@@ -550,3 +550,77 @@ fn a_thermostat_logging_once_a_minute_gives_the_points_within_a_measured_error()
     // noise and its approach to a set point; it stays below the 0.5 °C tolerance.
     assert!(worst < 0.5, "{worst} °C");
 }
+
+/// The warnings about temperature-like columns no role took, as (column, message).
+fn unused_temperature_warnings(x: &Extraction) -> Vec<(String, String)> {
+    x.summary
+        .import
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            ImportWarning::UnusedTemperatureColumn { column, .. } => {
+                Some((column.clone(), w.to_string()))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_gyro_sensor_column_in_another_labs_words_is_read_by_its_unit() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],Gyro sensor [degC]";
+    let text = derive(&clean().0, header, |_| {});
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    assert_eq!(
+        got.summary.import.columns.temp.as_deref(),
+        Some("Gyro sensor [degC]")
+    );
+    assert_same(&got.points, gyro_reference());
+    assert!(unused_temperature_warnings(&got).is_empty());
+}
+
+#[test]
+fn a_temperature_column_no_rule_takes_is_named_with_the_flag_and_the_chamber_used() {
+    // No unit and one word: no role's name rule takes `GyroTemp`.
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],GyroTemp";
+    let text = derive(&clean().0, header, |_| {});
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    assert_same(&got.points, chamber_reference());
+    let said = unused_temperature_warnings(&got);
+    assert_eq!(said.len(), 1, "{said:?}");
+    let (column, message) = &said[0];
+    assert_eq!(column, "GyroTemp");
+    for part in [
+        "'GyroTemp'",
+        "--temp-col",
+        "chamber temperature",
+        "chamber.csv",
+    ] {
+        assert!(message.contains(part), "{part} in {message}");
+    }
+    // The flag it names gives the gyro's points.
+    let mut settings = ImportSettings::default();
+    settings.turntable.temp = Some("GyroTemp".into());
+    let flagged = ok(&text, Some(&clean().1), &settings);
+    assert_same(&flagged.points, gyro_reference());
+    assert!(unused_temperature_warnings(&flagged).is_empty());
+}
+
+#[test]
+fn a_second_temperature_column_beside_the_gyro_one_is_named() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C],T_board [°C]";
+    let text = derive(&clean().0, header, |c| {
+        let board = format!("{}", num(&c[4]) + 3.0);
+        c.push(board);
+    });
+    let got = ok(&text, None, &ImportSettings::default());
+    assert_same(&got.points, gyro_reference());
+    let said = unused_temperature_warnings(&got);
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert_eq!(said[0].0, "T_board [°C]");
+    assert!(said[0].1.contains("'T_gyro [°C]'"), "{}", said[0].1);
+    // Marked unused, it is not reported.
+    let mut settings = ImportSettings::default();
+    settings.turntable.unused = vec!["T_board [°C]".into()];
+    assert!(unused_temperature_warnings(&ok(&text, None, &settings)).is_empty());
+}
