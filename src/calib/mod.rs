@@ -17,7 +17,7 @@ pub mod temperature;
 
 pub use nominal::{
     DEFAULT_RATE_TOL_DPS, Nominal, NominalError, NominalFit, NominalFitParams,
-    ValidNominalFitParams,
+    ValidNominalFitParams, falling_output_note,
 };
 pub use scale_factor::{
     ScaleFactorAtTemp, ScaleFactorError, ScaleFactorReport, TemperatureCoefficients,

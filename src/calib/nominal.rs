@@ -31,6 +31,14 @@ pub struct Nominal {
     pub u0_v: f64,
 }
 
+/// [`Nominal::polarity_note`] for a bare K0 in V/(deg/s), for reports that carry K0
+/// without the [`Nominal`] it came from.
+pub fn falling_output_note(k0_v_per_dps: f64) -> Option<&'static str> {
+    (k0_v_per_dps < 0.0).then_some(
+        "K0 < 0: the output voltage falls as the rate rises (positive rate gives a lower voltage)",
+    )
+}
+
 /// Why a nominal calibration could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NominalError {
@@ -98,6 +106,14 @@ impl Nominal {
             return Err(NominalError::ZeroScaleFactor { k0_v_per_dps });
         }
         Ok(Self { k0_v_per_dps, u0_v })
+    }
+
+    /// One line for a summary when K0 < 0: the output voltage falls as the rate rises.
+    /// That is a valid calibration (a gyro mounted or wired the other way round; Eq. 2
+    /// holds with either sign), but a reader comparing with a data sheet should see it.
+    /// `None` for K0 > 0.
+    pub fn polarity_note(&self) -> Option<&'static str> {
+        falling_output_note(self.k0_v_per_dps)
     }
 
     /// Nominal rate ω_c = (u − u0)/K0 in deg/s, for an output voltage u in V

@@ -126,6 +126,9 @@ fn render(s: &Summary) -> String {
     }
     let _ = writeln!(o, "  K0 = {:.6e} V/(deg/s)", n.k0_v_per_dps);
     let _ = writeln!(o, "  u0 = {:.6e} V", n.u0_v);
+    if let Some(note) = n.polarity_note() {
+        let _ = writeln!(o, "  {note}");
+    }
     let _ = writeln!(
         o,
         "\nAngular-rate error Δω = ω − ω_c, deg/s (paper Eq. 3; RMS is the paper's \"mean square error\", std is the population std)"

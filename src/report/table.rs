@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use super::Report;
-use crate::calib::ErrorStats;
+use crate::calib::{ErrorStats, falling_output_note};
 
 fn stats_row(o: &mut String, label: &str, s: &ErrorStats) {
     let _ = writeln!(
@@ -25,6 +25,9 @@ pub fn render_table(r: &Report) -> String {
         "Nominal calibration ({}): K0 = {:.6e} V/(deg/s), u0 = {:.6e} V",
         r.nominal.source, r.nominal.k0_v_per_dps, r.nominal.u0_v
     );
+    if let Some(note) = falling_output_note(r.nominal.k0_v_per_dps) {
+        let _ = writeln!(o, "  {note}");
+    }
     let _ = writeln!(
         o,
         "RBF model: target {}, inputs {}, spread {} ({}), goal {:e} ({}), {} neurons, training MSE {:.3e} (deg/s)^2",

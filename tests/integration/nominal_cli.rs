@@ -10,6 +10,7 @@ use assert_cmd::cargo::cargo_bin_cmd;
 use fogcal::calib::Nominal;
 use fogcal::points::table::read_points_file;
 use fogcal::sim::SessionTruth;
+use predicates::prelude::*;
 use predicates::str::contains;
 
 use common::SAMPLE;
@@ -205,4 +206,26 @@ fn a_session_without_two_small_rates_near_20_c_asks_for_the_data_sheet_values() 
         .stderr(contains("p.csv: nominal calibration"))
         .stderr(contains("1 distinct rate(s) within ±10 deg/s"))
         .stderr(contains("give --k0 and --u0"));
+}
+
+#[test]
+fn a_voltage_falling_with_positive_rate_is_said_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    // u = 0.01 − 0.005·ω exactly: K0 = −5e-3 V/(deg/s).
+    let falling = [(20.0, -10.0, 0.06), (20.0, 0.0, 0.01), (20.0, 10.0, -0.04)];
+    points_file(dir.path(), "falling.csv", &falling);
+    let out = nominal(dir.path(), &["--points", "falling.csv"]).success();
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("K0 = -5.000000e-3 V/(deg/s)"), "{stdout}");
+    let said: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.contains("K0 < 0: the output voltage falls as the rate rises"))
+        .collect();
+    assert_eq!(said.len(), 1, "{stdout}");
+    // A rising one says nothing of the kind.
+    let rising = [(20.0, -10.0, -0.07), (20.0, 0.0, 0.01), (20.0, 10.0, 0.09)];
+    points_file(dir.path(), "rising.csv", &rising);
+    nominal(dir.path(), &["--points", "rising.csv"])
+        .success()
+        .stdout(contains("K0 < 0").not());
 }
