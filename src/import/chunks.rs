@@ -18,7 +18,7 @@ use std::sync::mpsc;
 
 use super::error::ImportError;
 use super::header::Conversion;
-use super::number::{NumberError, parse_number};
+use super::number::{NumberError, parse_cell, quoted_decimal_comma};
 use super::plain_row::{Slots, plain_row};
 use super::records::{MAX_LINE_BYTES, Records};
 use super::roles::Found;
@@ -384,23 +384,31 @@ pub(super) fn parse_row(
     spec: &RowSpec,
 ) -> Result<(f64, [f64; 4]), (usize, &'static str)> {
     let t = spec.time;
-    let time_s = spec
+    let cell = r.field(t.index);
+    let time_s = match spec
         .time_parser
-        .parse(r.field(t.index), spec.decimal_comma, t.conversion)
-        .map_err(|e| {
-            let expected = match e {
-                TimeError::Number(NumberError::NotFinite) => "a finite number",
-                TimeError::Number(NumberError::Invalid) | TimeError::DateTime => {
-                    spec.time_parser.expected(spec.decimal_comma)
-                }
-            };
-            (t.index, expected)
-        })?;
+        .parse(cell, spec.decimal_comma, t.conversion)
+    {
+        Err(TimeError::Number(NumberError::Invalid))
+            if quoted_decimal_comma(cell, spec.delimiter, spec.decimal_comma) =>
+        {
+            spec.time_parser.parse(cell, true, t.conversion)
+        }
+        other => other,
+    }
+    .map_err(|e| {
+        let expected = match e {
+            TimeError::Number(NumberError::NotFinite) => "a finite number",
+            TimeError::Number(NumberError::Invalid) | TimeError::DateTime => {
+                spec.time_parser.expected(spec.decimal_comma)
+            }
+        };
+        (t.index, expected)
+    })?;
     let mut values = [f64::NAN; 4];
     for (v, col) in values.iter_mut().zip(&spec.values) {
         if let Some(c) = col {
-            *v = number(r.field(c.index), spec.decimal_comma, c.conversion)
-                .map_err(|e| (c.index, e))?;
+            *v = number(r.field(c.index), spec, c.conversion).map_err(|e| (c.index, e))?;
         }
     }
     Ok((time_s, values))
@@ -408,8 +416,9 @@ pub(super) fn parse_row(
 
 /// A cell as a number in base units, or what it should have held.
 #[inline]
-fn number(cell: &[u8], decimal_comma: bool, conversion: Conversion) -> Result<f64, &'static str> {
-    match parse_number(cell, decimal_comma) {
+fn number(cell: &[u8], spec: &RowSpec, conversion: Conversion) -> Result<f64, &'static str> {
+    let decimal_comma = spec.decimal_comma;
+    match parse_cell(cell, spec.delimiter, decimal_comma) {
         Ok(x) => Ok(conversion.apply(x)),
         Err(NumberError::NotFinite) => Err("a finite number"),
         Err(NumberError::Invalid) if decimal_comma => Err("a number with a decimal comma"),

@@ -24,6 +24,32 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
+/// Whether a cell that failed to read with a decimal point is read again with a
+/// decimal comma: in a comma-delimited file (`delimiter` `,`, `decimal_comma` false) a
+/// cell holding a comma can only have been quoted (`"-30,024"`, as Excel writes in a
+/// decimal-comma locale), and a quoted number with one comma is a decimal comma. Asked
+/// only after a failed read, so plain rows pay nothing.
+#[inline]
+pub(crate) fn quoted_decimal_comma(cell: &[u8], delimiter: u8, decimal_comma: bool) -> bool {
+    delimiter == b',' && !decimal_comma && cell.contains(&b',')
+}
+
+/// [`parse_number`], reading a quoted decimal comma in a comma-delimited file too
+/// ([`quoted_decimal_comma`]).
+#[inline]
+pub(crate) fn parse_cell(
+    cell: &[u8],
+    delimiter: u8,
+    decimal_comma: bool,
+) -> Result<f64, NumberError> {
+    match parse_number(cell, decimal_comma) {
+        Err(NumberError::Invalid) if quoted_decimal_comma(cell, delimiter, decimal_comma) => {
+            parse_number(cell, true)
+        }
+        other => other,
+    }
+}
+
 /// Largest integer below which every integer is exact in an `f64`.
 const MAX_EXACT: u64 = 1 << 53;
 

@@ -8,7 +8,7 @@ use crate::location::Location;
 use super::dialect::Dialect;
 use super::error::{BadCell, ImportError, MAX_LISTED, Role, Span, TimeKind};
 use super::header_rows::{check_bad_rows_pct, check_skipped_share};
-use super::number::{NumberError, parse_number};
+use super::number::{NumberError, parse_cell, quoted_decimal_comma};
 use super::probe::constant_columns;
 use super::roles::{ColumnFacts, Want, resolve};
 use super::settings::ImportSettings;
@@ -186,13 +186,15 @@ pub fn read_thermostat_from(
         });
     };
     let decimal_comma = log.dialect.decimal_comma;
+    let delimiter = log.dialect.delimiter;
     // (line, time cell, temperature, the temperature cell when it is bad)
     type RawRow = (u64, Vec<u8>, Result<f64, NumberError>, Vec<u8>);
     let mut rows: Vec<RawRow> = Vec::new();
     while log.next_row()? {
         let cell = log.records.field(time.index).to_vec();
         let temp_cell = log.records.field(temp.index);
-        let temp_c = parse_number(temp_cell, decimal_comma).map(|x| temp.conversion.apply(x));
+        let temp_c =
+            parse_cell(temp_cell, delimiter, decimal_comma).map(|x| temp.conversion.apply(x));
         let bad_cell = if temp_c.is_err() {
             temp_cell.to_vec()
         } else {
@@ -215,7 +217,14 @@ pub fn read_thermostat_from(
     let time_header = log.headers[time.index].raw.clone();
     let temp_header = log.headers[temp.index].raw.clone();
     for (line, cell, temp_c, temp_cell) in rows {
-        let t = parser.parse(&cell, decimal_comma, time.conversion);
+        let t = match parser.parse(&cell, decimal_comma, time.conversion) {
+            Err(TimeError::Number(NumberError::Invalid))
+                if quoted_decimal_comma(&cell, delimiter, decimal_comma) =>
+            {
+                parser.parse(&cell, true, time.conversion)
+            }
+            other => other,
+        };
         let problem = match (&t, &temp_c) {
             (Err(TimeError::Number(NumberError::NotFinite)), _) => {
                 Some((&time_header, "a finite number", &cell[..]))

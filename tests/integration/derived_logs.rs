@@ -344,10 +344,10 @@ fn fortran_d_exponents_are_read() {
 
 #[test]
 fn skipping_more_than_one_percent_of_the_rows_is_refused_with_the_cell_and_the_flag() {
-    // Quoted decimal commas in a comma-separated file: every row fails the same way.
+    // A unit written into every rate cell: every row fails the same way.
     let header = clean().0.lines().next().unwrap().to_owned();
     let text = derive(&clean().0, &header, |c| {
-        c[2] = format!("\"{}\"", c[2].replace('.', ","));
+        c[2] = format!("{} dps", c[2]);
     });
     let settings = ImportSettings {
         skip_bad_rows: true,
@@ -361,10 +361,7 @@ fn skipping_more_than_one_percent_of_the_rows_is_refused_with_the_cell_and_the_f
         "{e}"
     );
     assert!(e.contains("table.csv:2, column 'rate [deg/s]'"), "{e}");
-    assert!(
-        first.starts_with('"') && e.contains(first.trim_matches('"')),
-        "{e}"
-    );
+    assert!(first.ends_with(" dps") && e.contains(first), "{e}");
     assert!(e.contains("--max-bad-rows-pct"), "{e}");
 }
 
@@ -623,4 +620,47 @@ fn a_second_temperature_column_beside_the_gyro_one_is_named() {
     let mut settings = ImportSettings::default();
     settings.turntable.unused = vec!["T_board [°C]".into()];
     assert!(unused_temperature_warnings(&ok(&text, None, &settings)).is_empty());
+}
+
+/// `cell` as Excel writes it in a decimal-comma locale into a comma-separated file.
+fn quoted_comma(cell: &str) -> String {
+    format!("\"{}\"", cell.replace('.', ","))
+}
+
+#[test]
+fn quoted_decimal_commas_in_a_comma_separated_file_are_read() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]";
+    // Every cell but the commanded rate quoted, the time too.
+    let text = derive(&clean().0, header, |c| {
+        for i in [0, 2, 3, 4] {
+            c[i] = quoted_comma(&c[i]);
+        }
+    });
+    assert!(text.lines().nth(1).unwrap().contains(",\""), "{text:.200}");
+    assert_same(
+        &ok(&text, None, &ImportSettings::default()).points,
+        gyro_reference(),
+    );
+    // The thermostat log's too.
+    let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber [°C]", |c| {
+        c[0] = quoted_comma(&c[0]);
+        c[2] = quoted_comma(&c[2]);
+    });
+    let chamber = ImportSettings {
+        temp_source: TempSource::Chamber,
+        ..ImportSettings::default()
+    };
+    assert_same(&ok(&text, Some(&th), &chamber).points, chamber_reference());
+}
+
+#[test]
+fn a_quoted_cell_with_a_comma_and_a_point_is_still_refused_with_its_cell() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]";
+    let text = derive(&clean().0, header, |c| {
+        c[3] = format!("\"1,{}\"", c[3]);
+    });
+    let e = err(&text, None, &ImportSettings::default());
+    for part in ["table.csv:2", "u [V]", "expected a number"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
 }
