@@ -4,6 +4,7 @@ use std::fmt;
 use std::path::PathBuf;
 
 use super::role::Role;
+use crate::location::Location;
 
 /// A notice from an import, shown on stderr by the CLI and in the workbench.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +66,25 @@ pub enum ImportWarning {
         /// What the session's temperature is instead: the gyro column used, or the
         /// thermostat log and its chamber column.
         used: UsedTemperature,
+    },
+    /// On settled plateaus the gyro's temperature sensor and the chamber differ by
+    /// more than `limit_k`: a sensor in another unit or place than assumed, or a
+    /// chamber log of another run.
+    GyroChamberApart {
+        /// The turntable log and its gyro temperature column.
+        gyro: Location,
+        /// The thermostat log.
+        thermostat: PathBuf,
+        /// The worst plateau's start and end, s.
+        span_s: (f64, f64),
+        /// The gyro sensor's mean on it, °C.
+        gyro_c: f64,
+        /// The chamber's temperature at its middle, °C.
+        chamber_c: f64,
+        /// Settled plateaus further apart than the limit.
+        count: usize,
+        /// The limit, K.
+        limit_k: f64,
     },
     /// Rows with a bad value were skipped (`--skip-bad-rows`).
     SkippedRows {
@@ -149,6 +169,24 @@ impl fmt::Display for ImportWarning {
                 file.display(),
                 Role::Temp.flag(),
                 Role::Temp
+            ),
+            Self::GyroChamberApart {
+                gyro,
+                thermostat,
+                span_s,
+                gyro_c,
+                chamber_c,
+                count,
+                limit_k,
+            } => write!(
+                f,
+                "{gyro}: the gyro temperature differs from the chamber's ({}) by more than \
+                 {limit_k} K on {count} settled plateaus, most on {:.1}–{:.1} s \
+                 ({gyro_c:.2} °C against {chamber_c:.2} °C); check the column's unit \
+                 (--temp-unit) and that both logs are of the same run",
+                thermostat.display(),
+                span_s.0,
+                span_s.1
             ),
             Self::SkippedRows { file, count, lines } => {
                 let list: Vec<String> = lines.iter().map(u64::to_string).collect();

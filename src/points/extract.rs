@@ -10,7 +10,11 @@ use crate::import::{
 use crate::location::Location;
 use crate::progress::{CancelToken, Progress};
 
-use super::{CalibrationPoint, PlateauDetector, PlateauParams};
+use super::{
+    CalibrationPoint, FahrenheitAsCelsius, PlateauDetector, PlateauParams,
+    check_gyro_against_chamber,
+};
+use crate::import::TempUsed;
 
 /// The logs of one run and how to read them.
 #[derive(Clone, Copy, Debug)]
@@ -76,6 +80,9 @@ pub enum ExtractError {
     /// The log was read but holds no plateau long enough.
     #[error("{0}")]
     NoPlateaus(Box<NoPlateaus>),
+    /// The gyro and chamber temperatures are related as °F and °C.
+    #[error(transparent)]
+    FahrenheitAsCelsius(Box<FahrenheitAsCelsius>),
 }
 
 /// A log that was read but holds no plateau long enough.
@@ -133,6 +140,15 @@ pub fn extract_points(
     let mut warnings = Vec::new();
     if let Some(t) = &thermostat {
         warnings.extend(t.warnings.iter().cloned());
+        if let TempUsed::Gyro { column } = &import.temperature {
+            let gyro = Location {
+                column: Some(column.clone()),
+                ..Location::file(&import.file)
+            };
+            let apart = check_gyro_against_chamber(&points, &gyro, t)
+                .map_err(|e| ExtractError::FahrenheitAsCelsius(Box::new(e)))?;
+            warnings.extend(apart);
+        }
     }
     warnings.extend(import.warnings.iter().cloned());
     Ok(Extraction {

@@ -9,6 +9,7 @@
 mod accumulator;
 mod extract;
 mod plateau;
+mod plausibility;
 mod point;
 pub mod table;
 
@@ -17,4 +18,7 @@ pub use extract::{
     extract_points, no_plateaus,
 };
 pub use plateau::{PlateauDetector, PlateauOptions, PlateauOptionsError, PlateauParams};
+pub use plausibility::{
+    FahrenheitAsCelsius, FahrenheitLog, MAX_GYRO_CHAMBER_K, check_gyro_against_chamber,
+};
 pub use point::{CalibrationPoint, SetRole};

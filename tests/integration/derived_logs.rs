@@ -664,3 +664,91 @@ fn a_quoted_cell_with_a_comma_and_a_point_is_still_refused_with_its_cell() {
         assert!(e.contains(part), "{part} in {e}");
     }
 }
+
+fn gyro_chamber_apart(x: &Extraction) -> Vec<&ImportWarning> {
+    x.summary
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, ImportWarning::GyroChamberApart { .. }))
+        .collect()
+}
+
+#[test]
+fn the_clean_gyro_sensor_and_chamber_agree_within_the_limit() {
+    let got = ok(&clean().0, Some(&clean().1), &ImportSettings::default());
+    assert!(gyro_chamber_apart(&got).is_empty());
+    // Independently: every settled plateau's gyro mean against the chamber's points.
+    let chamber = chamber_reference();
+    let worst = got
+        .points
+        .iter()
+        .zip(chamber)
+        .filter(|(g, _)| g.temp_stable)
+        .map(|(g, c)| (g.temperature_c - c.temperature_c).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < fogcal::points::MAX_GYRO_CHAMBER_K, "{worst}");
+}
+
+#[test]
+fn a_gyro_column_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = fahrenheit(&c[4]),
+    );
+    let e = err(&text, Some(&clean().1), &ImportSettings::default());
+    for part in ["table.csv", "T_gyro [°C]", "°F read as °C", "--temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+    // Declared, it gives the clean points.
+    let settings = ImportSettings {
+        temp_unit: Some(TempUnit::F),
+        ..ImportSettings::default()
+    };
+    assert_same(
+        &ok(&text, Some(&clean().1), &settings).points,
+        gyro_reference(),
+    );
+}
+
+#[test]
+fn a_chamber_log_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
+    let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber [°C]", |c| {
+        c[2] = fahrenheit(&c[2]);
+    });
+    let e = err(&clean().0, Some(&th), &ImportSettings::default());
+    for part in ["chamber.csv", "T_chamber [°C]", "--thermo-temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+}
+
+#[test]
+fn a_gyro_sensor_far_from_the_chamber_is_warned_with_the_plateau() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = format!("{:.12}", num(&c[4]) + 8.0),
+    );
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    let apart = gyro_chamber_apart(&got);
+    assert_eq!(apart.len(), 1, "{:?}", got.summary.warnings);
+    let ImportWarning::GyroChamberApart {
+        count,
+        gyro_c,
+        chamber_c,
+        ..
+    } = apart[0]
+    else {
+        unreachable!()
+    };
+    let settled = got.points.iter().filter(|p| p.temp_stable).count();
+    assert_eq!(*count, settled);
+    assert!(
+        (gyro_c - chamber_c - 8.0).abs() < 3.0,
+        "{gyro_c} {chamber_c}"
+    );
+    let said = apart[0].to_string();
+    for part in ["table.csv", "T_gyro [°C]", "chamber.csv", "--temp-unit"] {
+        assert!(said.contains(part), "{part} in {said}");
+    }
+}
