@@ -218,6 +218,34 @@ proptest! {
     }
 
     #[test]
+    fn quoted_cells_with_commas_and_points_never_panic(
+        every in 1usize..5,
+        cell in "[-+0-9.,eEdD ]{0,12}",
+        edits in proptest::collection::vec(edit(), 0..3),
+        settings in settings_variants(),
+    ) {
+        // Every `every`-th row's cells quoted, the third one replaced by `cell`.
+        let text = String::from_utf8_lossy(turntable_sample()).into_owned();
+        let mut t = String::new();
+        for (k, line) in text.lines().enumerate() {
+            if k > 0 && k % every == 0 {
+                let mut cells: Vec<String> =
+                    line.split(',').map(|c| format!("\"{}\"", c.replace('.', ","))).collect();
+                if let Some(c) = cells.get_mut(2) {
+                    *c = format!("\"{cell}\"");
+                }
+                t.push_str(&cells.join(","));
+            } else {
+                t.push_str(line);
+            }
+            t.push('\n');
+        }
+        let t = mutate(t.into_bytes(), &edits);
+        import_turntable(&t, Some(thermostat_sample()), &settings);
+        let _ = read_thermostat_from(&LogSource::bytes("chamber.csv", t), &settings);
+    }
+
+    #[test]
     fn logs_with_front_matter_units_rows_and_other_encodings_never_panic(
         front in 0usize..6,
         units in proptest::collection::vec(0usize..8, 0..7),
