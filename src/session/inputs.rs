@@ -6,13 +6,18 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::results::detect;
 use crate::import::{
     ImportError, ImportSettings, ImportSummary, ImportWarning, LogSource, read_thermostat_from,
     stream_turntable,
 };
+use crate::import::{TempUsed, ThermostatLog, TurntableSample};
+use crate::location::Location;
 use crate::model_file::InputFile;
 use crate::points::table::{PointsFileError, is_points_file, read_points_file};
-use crate::points::{CalibrationPoint, SetRole};
+use crate::points::{
+    CalibrationPoint, FahrenheitAsCelsius, PlateauParams, SetRole, check_gyro_against_chamber,
+};
 use crate::progress::{CancelToken, Progress};
 
 /// The modelling run (trains the model) or the separately acquired verification run.
@@ -182,6 +187,9 @@ pub enum InputError {
         /// The thermostat log given with it.
         thermostat: PathBuf,
     },
+    /// The gyro and chamber temperatures are related as °F and °C.
+    #[error(transparent)]
+    FahrenheitAsCelsius(Box<FahrenheitAsCelsius>),
     /// None of a points table's points belongs to this run.
     #[error(
         "{}: none of its {total} points is a {run} point (its `set` column marks them all \
@@ -268,7 +276,11 @@ pub fn import_run(
     if let Some(t) = &inputs.thermostat {
         files.push(hash(run, FileKind::Thermostat, t)?);
     }
-    let mut warnings: Vec<ImportWarning> = thermostat.map(|t| t.warnings).unwrap_or_default();
+    let mut warnings: Vec<ImportWarning> = Vec::new();
+    if let Some(th) = &thermostat {
+        warnings.extend(th.warnings.iter().cloned());
+        warnings.extend(gyro_against_chamber(&samples, &summary, th)?);
+    }
     warnings.extend(summary.warnings.iter().cloned());
     Ok(ImportedRun {
         name: path.clone(),
@@ -279,4 +291,25 @@ pub fn import_run(
         files,
         warnings,
     })
+}
+
+/// [`check_gyro_against_chamber`] on the plateaus of `samples` found with the default
+/// plateau settings (the run's own settings apply later, at the plateau stage; the
+/// check needs only the settled plateaus' temperatures), when the gyro column is the
+/// temperature used.
+fn gyro_against_chamber(
+    samples: &[TurntableSample],
+    summary: &ImportSummary,
+    thermostat: &ThermostatLog,
+) -> Result<Option<ImportWarning>, InputError> {
+    let TempUsed::Gyro { column } = &summary.temperature else {
+        return Ok(None);
+    };
+    let gyro = Location {
+        column: Some(column.clone()),
+        ..Location::file(&summary.file)
+    };
+    let points = detect(samples, PlateauParams::default()).points;
+    check_gyro_against_chamber(&points, &gyro, thermostat)
+        .map_err(|e| InputError::FahrenheitAsCelsius(Box::new(e)))
 }

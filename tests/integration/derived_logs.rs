@@ -752,3 +752,41 @@ fn a_gyro_sensor_far_from_the_chamber_is_warned_with_the_plateau() {
         assert!(said.contains(part), "{part} in {said}");
     }
 }
+
+#[test]
+fn a_session_import_refuses_a_fahrenheit_gyro_column_beside_a_chamber_log() {
+    use fogcal::session::{RunInputs, RunKind, import_run};
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("table.csv");
+    let chamber = dir.path().join("chamber.csv");
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = fahrenheit(&c[4]),
+    );
+    std::fs::write(&table, &text).unwrap();
+    std::fs::write(&chamber, &clean().1).unwrap();
+    let inputs = RunInputs {
+        turntable: Some(table.clone()),
+        thermostat: Some(chamber.clone()),
+        import: ImportSettings::default(),
+    };
+    let run = |inputs: &RunInputs| {
+        import_run(RunKind::Modelling, inputs, &mut |_| {}, &CancelToken::new())
+    };
+    let e = run(&inputs).map(|_| ()).unwrap_err().to_string();
+    for part in ["table.csv", "T_gyro [°C]", "--temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+    // The clean logs import with no such warning.
+    std::fs::write(&table, &clean().0).unwrap();
+    let imported = run(&inputs).unwrap();
+    assert!(
+        !imported
+            .warnings
+            .iter()
+            .any(|w| matches!(w, ImportWarning::GyroChamberApart { .. })),
+        "{:?}",
+        imported.warnings
+    );
+}
