@@ -3,6 +3,9 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use super::role::Role;
+use crate::location::Location;
+
 /// A notice from an import, shown on stderr by the CLI and in the workbench.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ImportWarning {
@@ -53,6 +56,36 @@ pub enum ImportWarning {
         /// The commanded rate on both sides, deg/s.
         command_dps: f64,
     },
+    /// A turntable-log column looks like a temperature (by its unit or name) but no
+    /// role took it: it may be the gyro's own sensor under a name fogcal does not know.
+    UnusedTemperatureColumn {
+        /// The log.
+        file: PathBuf,
+        /// The column's header.
+        column: String,
+        /// What the session's temperature is instead: the gyro column used, or the
+        /// thermostat log and its chamber column.
+        used: UsedTemperature,
+    },
+    /// On settled plateaus the gyro's temperature sensor and the chamber differ by
+    /// more than `limit_k`: a sensor in another unit or place than assumed, or a
+    /// chamber log of another run.
+    GyroChamberApart {
+        /// The turntable log and its gyro temperature column.
+        gyro: Location,
+        /// The thermostat log.
+        thermostat: PathBuf,
+        /// The worst plateau's start and end, s.
+        span_s: (f64, f64),
+        /// The gyro sensor's mean on it, °C.
+        gyro_c: f64,
+        /// The chamber's temperature at its middle, °C.
+        chamber_c: f64,
+        /// Settled plateaus further apart than the limit.
+        count: usize,
+        /// The limit, K.
+        limit_k: f64,
+    },
     /// Rows with a bad value were skipped (`--skip-bad-rows`).
     SkippedRows {
         /// The log.
@@ -62,6 +95,28 @@ pub enum ImportWarning {
         /// The first skipped lines.
         lines: Vec<u64>,
     },
+}
+
+/// The temperature an import used, as named in a warning.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UsedTemperature {
+    /// The turntable log's gyro temperature column (its header).
+    Gyro(String),
+    /// A thermostat log and its chamber temperature column.
+    Chamber(PathBuf, String),
+}
+
+impl fmt::Display for UsedTemperature {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Gyro(column) => write!(f, "the gyro temperature is read from '{column}'"),
+            Self::Chamber(file, column) => write!(
+                f,
+                "the chamber temperature of {} ('{column}') is used instead",
+                file.display()
+            ),
+        }
+    }
 }
 
 impl fmt::Display for ImportWarning {
@@ -106,6 +161,32 @@ impl fmt::Display for ImportWarning {
                  that step gives one point, from the longer side of the gap if it still lasts \
                  the dwell",
                 file.display()
+            ),
+            Self::UnusedTemperatureColumn { file, column, used } => write!(
+                f,
+                "{}: column '{column}' looks like a temperature but is not used; {used} \
+                 ({} '{column}' reads it as {})",
+                file.display(),
+                Role::Temp.flag(),
+                Role::Temp
+            ),
+            Self::GyroChamberApart {
+                gyro,
+                thermostat,
+                span_s,
+                gyro_c,
+                chamber_c,
+                count,
+                limit_k,
+            } => write!(
+                f,
+                "{gyro}: the gyro temperature differs from the chamber's ({}) by more than \
+                 {limit_k} K on {count} settled plateaus, most on {:.1}–{:.1} s \
+                 ({gyro_c:.2} °C against {chamber_c:.2} °C); check the column's unit \
+                 (--temp-unit) and that both logs are of the same run",
+                thermostat.display(),
+                span_s.0,
+                span_s.1
             ),
             Self::SkippedRows { file, count, lines } => {
                 let list: Vec<String> = lines.iter().map(u64::to_string).collect();

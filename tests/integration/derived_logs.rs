@@ -344,10 +344,10 @@ fn fortran_d_exponents_are_read() {
 
 #[test]
 fn skipping_more_than_one_percent_of_the_rows_is_refused_with_the_cell_and_the_flag() {
-    // Quoted decimal commas in a comma-separated file: every row fails the same way.
+    // A unit written into every rate cell: every row fails the same way.
     let header = clean().0.lines().next().unwrap().to_owned();
     let text = derive(&clean().0, &header, |c| {
-        c[2] = format!("\"{}\"", c[2].replace('.', ","));
+        c[2] = format!("{} dps", c[2]);
     });
     let settings = ImportSettings {
         skip_bad_rows: true,
@@ -361,10 +361,7 @@ fn skipping_more_than_one_percent_of_the_rows_is_refused_with_the_cell_and_the_f
         "{e}"
     );
     assert!(e.contains("table.csv:2, column 'rate [deg/s]'"), "{e}");
-    assert!(
-        first.starts_with('"') && e.contains(first.trim_matches('"')),
-        "{e}"
-    );
+    assert!(first.ends_with(" dps") && e.contains(first), "{e}");
     assert!(e.contains("--max-bad-rows-pct"), "{e}");
 }
 
@@ -549,4 +546,247 @@ fn a_thermostat_logging_once_a_minute_gives_the_points_within_a_measured_error()
     // Linear interpolation between readings a minute apart misses the chamber's
     // noise and its approach to a set point; it stays below the 0.5 °C tolerance.
     assert!(worst < 0.5, "{worst} °C");
+}
+
+/// The warnings about temperature-like columns no role took, as (column, message).
+fn unused_temperature_warnings(x: &Extraction) -> Vec<(String, String)> {
+    x.summary
+        .import
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            ImportWarning::UnusedTemperatureColumn { column, .. } => {
+                Some((column.clone(), w.to_string()))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_gyro_sensor_column_in_another_labs_words_is_read_by_its_unit() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],Gyro sensor [degC]";
+    let text = derive(&clean().0, header, |_| {});
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    assert_eq!(
+        got.summary.import.columns.temp.as_deref(),
+        Some("Gyro sensor [degC]")
+    );
+    assert_same(&got.points, gyro_reference());
+    assert!(unused_temperature_warnings(&got).is_empty());
+}
+
+#[test]
+fn a_temperature_column_no_rule_takes_is_named_with_the_flag_and_the_chamber_used() {
+    // No unit and one word: no role's name rule takes `GyroTemp`.
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],GyroTemp";
+    let text = derive(&clean().0, header, |_| {});
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    assert_same(&got.points, chamber_reference());
+    let said = unused_temperature_warnings(&got);
+    assert_eq!(said.len(), 1, "{said:?}");
+    let (column, message) = &said[0];
+    assert_eq!(column, "GyroTemp");
+    for part in [
+        "'GyroTemp'",
+        "--temp-col",
+        "chamber temperature",
+        "chamber.csv",
+    ] {
+        assert!(message.contains(part), "{part} in {message}");
+    }
+    // The flag it names gives the gyro's points.
+    let mut settings = ImportSettings::default();
+    settings.turntable.temp = Some("GyroTemp".into());
+    let flagged = ok(&text, Some(&clean().1), &settings);
+    assert_same(&flagged.points, gyro_reference());
+    assert!(unused_temperature_warnings(&flagged).is_empty());
+}
+
+#[test]
+fn a_second_temperature_column_beside_the_gyro_one_is_named() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C],T_board [°C]";
+    let text = derive(&clean().0, header, |c| {
+        let board = format!("{}", num(&c[4]) + 3.0);
+        c.push(board);
+    });
+    let got = ok(&text, None, &ImportSettings::default());
+    assert_same(&got.points, gyro_reference());
+    let said = unused_temperature_warnings(&got);
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert_eq!(said[0].0, "T_board [°C]");
+    assert!(said[0].1.contains("'T_gyro [°C]'"), "{}", said[0].1);
+    // Marked unused, it is not reported.
+    let mut settings = ImportSettings::default();
+    settings.turntable.unused = vec!["T_board [°C]".into()];
+    assert!(unused_temperature_warnings(&ok(&text, None, &settings)).is_empty());
+}
+
+/// `cell` as Excel writes it in a decimal-comma locale into a comma-separated file.
+fn quoted_comma(cell: &str) -> String {
+    format!("\"{}\"", cell.replace('.', ","))
+}
+
+#[test]
+fn quoted_decimal_commas_in_a_comma_separated_file_are_read() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]";
+    // Every cell but the commanded rate quoted, the time too.
+    let text = derive(&clean().0, header, |c| {
+        for i in [0, 2, 3, 4] {
+            c[i] = quoted_comma(&c[i]);
+        }
+    });
+    assert!(text.lines().nth(1).unwrap().contains(",\""), "{text:.200}");
+    assert_same(
+        &ok(&text, None, &ImportSettings::default()).points,
+        gyro_reference(),
+    );
+    // The thermostat log's too.
+    let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber [°C]", |c| {
+        c[0] = quoted_comma(&c[0]);
+        c[2] = quoted_comma(&c[2]);
+    });
+    let chamber = ImportSettings {
+        temp_source: TempSource::Chamber,
+        ..ImportSettings::default()
+    };
+    assert_same(&ok(&text, Some(&th), &chamber).points, chamber_reference());
+}
+
+#[test]
+fn a_quoted_cell_with_a_comma_and_a_point_is_still_refused_with_its_cell() {
+    let header = "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]";
+    let text = derive(&clean().0, header, |c| {
+        c[3] = format!("\"1,{}\"", c[3]);
+    });
+    let e = err(&text, None, &ImportSettings::default());
+    for part in ["table.csv:2", "u [V]", "expected a number"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+}
+
+fn gyro_chamber_apart(x: &Extraction) -> Vec<&ImportWarning> {
+    x.summary
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, ImportWarning::GyroChamberApart { .. }))
+        .collect()
+}
+
+#[test]
+fn the_clean_gyro_sensor_and_chamber_agree_within_the_limit() {
+    let got = ok(&clean().0, Some(&clean().1), &ImportSettings::default());
+    assert!(gyro_chamber_apart(&got).is_empty());
+    // Independently: every settled plateau's gyro mean against the chamber's points.
+    let chamber = chamber_reference();
+    let worst = got
+        .points
+        .iter()
+        .zip(chamber)
+        .filter(|(g, _)| g.temp_stable)
+        .map(|(g, c)| (g.temperature_c - c.temperature_c).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < fogcal::points::MAX_GYRO_CHAMBER_K, "{worst}");
+}
+
+#[test]
+fn a_gyro_column_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = fahrenheit(&c[4]),
+    );
+    let e = err(&text, Some(&clean().1), &ImportSettings::default());
+    for part in ["table.csv", "T_gyro [°C]", "°F read as °C", "--temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+    // Declared, it gives the clean points.
+    let settings = ImportSettings {
+        temp_unit: Some(TempUnit::F),
+        ..ImportSettings::default()
+    };
+    assert_same(
+        &ok(&text, Some(&clean().1), &settings).points,
+        gyro_reference(),
+    );
+}
+
+#[test]
+fn a_chamber_log_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
+    let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber [°C]", |c| {
+        c[2] = fahrenheit(&c[2]);
+    });
+    let e = err(&clean().0, Some(&th), &ImportSettings::default());
+    for part in ["chamber.csv", "T_chamber [°C]", "--thermo-temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+}
+
+#[test]
+fn a_gyro_sensor_far_from_the_chamber_is_warned_with_the_plateau() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = format!("{:.12}", num(&c[4]) + 8.0),
+    );
+    let got = ok(&text, Some(&clean().1), &ImportSettings::default());
+    let apart = gyro_chamber_apart(&got);
+    assert_eq!(apart.len(), 1, "{:?}", got.summary.warnings);
+    let ImportWarning::GyroChamberApart {
+        count,
+        gyro_c,
+        chamber_c,
+        ..
+    } = apart[0]
+    else {
+        unreachable!()
+    };
+    let settled = got.points.iter().filter(|p| p.temp_stable).count();
+    assert_eq!(*count, settled);
+    assert!(
+        (gyro_c - chamber_c - 8.0).abs() < 3.0,
+        "{gyro_c} {chamber_c}"
+    );
+    let said = apart[0].to_string();
+    for part in ["table.csv", "T_gyro [°C]", "chamber.csv", "--temp-unit"] {
+        assert!(said.contains(part), "{part} in {said}");
+    }
+}
+
+#[test]
+fn a_session_import_refuses_a_fahrenheit_gyro_column_beside_a_chamber_log() {
+    use fogcal::session::{RunInputs, RunKind, import_run};
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("table.csv");
+    let chamber = dir.path().join("chamber.csv");
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = fahrenheit(&c[4]),
+    );
+    std::fs::write(&table, &text).unwrap();
+    std::fs::write(&chamber, &clean().1).unwrap();
+    let inputs = RunInputs {
+        turntable: Some(table.clone()),
+        thermostat: Some(chamber.clone()),
+        import: ImportSettings::default(),
+    };
+    let run = |inputs: &RunInputs| {
+        import_run(RunKind::Modelling, inputs, &mut |_| {}, &CancelToken::new())
+    };
+    let e = run(&inputs).map(|_| ()).unwrap_err().to_string();
+    for part in ["table.csv", "T_gyro [°C]", "--temp-unit F"] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+    // The clean logs import with no such warning.
+    std::fs::write(&table, &clean().0).unwrap();
+    let imported = run(&inputs).unwrap();
+    assert!(
+        !imported
+            .warnings
+            .iter()
+            .any(|w| matches!(w, ImportWarning::GyroChamberApart { .. })),
+        "{:?}",
+        imported.warnings
+    );
 }
