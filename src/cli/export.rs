@@ -324,7 +324,8 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
                 table.cols * table.rows,
                 match &table.trend {
                     Some(p) => format!(
-                        " of Δω̂ less the polynomial trend (degree {}, evaluated in the code)",
+                        " of Δω̂ less the {} trend (degree {}, evaluated in the code)",
+                        p.family(),
                         p.degree()
                     ),
                     None => String::new(),

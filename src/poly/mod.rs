@@ -29,6 +29,21 @@ pub use degree::{DegreeChoice, choose_degree};
 /// baseline, and the basis has more than 90 terms.
 pub const MAX_DEGREE: usize = 12;
 
+/// The RMS of `targets − predict(u, T)` over `inputs`: a fitted trend's training RMS,
+/// in the targets' unit.
+pub(crate) fn train_rms(
+    inputs: &[[f64; 2]],
+    targets: &[f64],
+    predict: impl Fn(f64, f64) -> f64,
+) -> f64 {
+    let sse: f64 = inputs
+        .iter()
+        .zip(targets)
+        .map(|(x, y)| (y - predict(x[0], x[1])).powi(2))
+        .sum();
+    (sse / inputs.len() as f64).sqrt()
+}
+
 /// Number of terms of a total-degree-`d` bivariate polynomial: (d + 1)(d + 2)/2.
 pub fn term_count(degree: usize) -> usize {
     (degree + 1) * (degree + 2) / 2
@@ -175,12 +190,7 @@ impl ValidPolyParams {
             rank,
             train_rms: 0.0,
         };
-        let sse: f64 = inputs
-            .iter()
-            .zip(targets)
-            .map(|(x, y)| (y - model.predict(x[0], x[1])).powi(2))
-            .sum();
-        model.train_rms = (sse / n as f64).sqrt();
+        model.train_rms = train_rms(inputs, targets, |u, t| model.predict(u, t));
         Ok(model)
     }
 }

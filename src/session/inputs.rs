@@ -137,7 +137,13 @@ pub enum RunContent {
         summary: Box<ImportSummary>,
     },
     /// The points of a points table that belong to this run.
-    Points(Vec<CalibrationPoint>),
+    Points {
+        /// The points.
+        points: Vec<CalibrationPoint>,
+        /// The temperature its comment lines record (`# temp_source`, `# temp_column`,
+        /// as `fogcal points` writes them); `None` for a table made elsewhere.
+        temperature: Option<crate::model_file::TemperatureInput>,
+    },
 }
 
 /// A run as imported.
@@ -251,9 +257,29 @@ pub fn import_run(
                 run: run.as_str(),
             });
         }
+        let meta = crate::points::table::read_points_meta(path).map_err(|source| {
+            InputError::Points(crate::points::table::PointsFileError::Io {
+                file: crate::location::Location::file(path),
+                source,
+            })
+        })?;
+        let temperature = meta
+            .temp_source
+            .map(|s| crate::model_file::TemperatureInput {
+                source: match s {
+                    crate::import::TempSource::Chamber => {
+                        crate::model_file::TemperatureKind::Chamber
+                    }
+                    _ => crate::model_file::TemperatureKind::Gyro,
+                },
+                column: meta.temp_column.unwrap_or_default(),
+            });
         return Ok(ImportedRun {
             name: path.clone(),
-            content: RunContent::Points(chosen),
+            content: RunContent::Points {
+                points: chosen,
+                temperature,
+            },
             files: vec![hash(run, FileKind::Points, path)?],
             warnings: Vec::new(),
         });

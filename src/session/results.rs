@@ -143,7 +143,7 @@ pub(super) fn points_of(
     params: PlateauParams,
 ) -> Result<RunPoints, String> {
     match &imported.content {
-        RunContent::Points(points) => Ok(RunPoints {
+        RunContent::Points { points, .. } => Ok(RunPoints {
             points: points.clone(),
             rejected_short: 0,
         }),

@@ -322,7 +322,7 @@ impl Session {
                 },
                 column: summary.temperature.column().to_owned(),
             }),
-            RunContent::Points(_) => None,
+            RunContent::Points { temperature, .. } => temperature.clone(),
         });
         Sources {
             input_files,

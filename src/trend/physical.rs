@@ -221,12 +221,7 @@ impl PhysicalModel {
             nominal,
             train_rms: 0.0,
         };
-        let sse: f64 = inputs
-            .iter()
-            .zip(targets)
-            .map(|(x, y)| (y - model.predict(x[0], x[1])).powi(2))
-            .sum();
-        model.train_rms = (sse / n as f64).sqrt();
+        model.train_rms = crate::poly::train_rms(inputs, targets, |u, t| model.predict(u, t));
         if !model.train_rms.is_finite() {
             return Err(PolyError::Invalid(
                 "the physical trend's fit did not converge to finite parameters".into(),

@@ -103,7 +103,10 @@ pub fn run_points(run: &SimulatedRun) -> Vec<CalibrationPoint> {
 fn as_run(name: &str, points: Vec<CalibrationPoint>) -> Arc<ImportedRun> {
     Arc::new(ImportedRun {
         name: name.into(),
-        content: RunContent::Points(points),
+        content: RunContent::Points {
+            points,
+            temperature: None,
+        },
         files: Vec::new(),
         warnings: Vec::new(),
     })

@@ -317,3 +317,23 @@ fn a_thermostat_log_with_a_points_file_is_a_clear_error() {
     ));
     assert!(!stale.exists());
 }
+
+#[test]
+fn a_model_fitted_from_points_files_keeps_the_temperature_their_comments_record() {
+    let dir = tempfile::tempdir().unwrap();
+    fit(dir.path(), &[]).success();
+    // What the points file says, read independently of the session's import.
+    let points = fs::read_to_string(dir.path().join("modelling.csv")).unwrap();
+    let comment = |key: &str| {
+        points
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("# {key}: ")))
+            .unwrap_or_else(|| panic!("no '# {key}' line"))
+            .to_owned()
+    };
+    let model: Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("model.json")).unwrap()).unwrap();
+    let t = &model["provenance"]["temperature"];
+    assert_eq!(t["source"], comment("temp_source").as_str());
+    assert_eq!(t["column"], comment("temp_column").as_str());
+}
