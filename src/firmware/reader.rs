@@ -49,6 +49,20 @@ fn finite(b: &In, at: usize, field: impl Into<String>) -> Result<f32, RecordErro
     }
 }
 
+/// The finite binary32 at `at`, which must also be ≥ 0.
+fn non_negative(b: &In, at: usize, field: &str) -> Result<f32, RecordError> {
+    let value = finite(b, at, field)?;
+    if value < 0.0 {
+        return Err(RecordError::BadNumber {
+            offset: at,
+            field: field.to_owned(),
+            value,
+            expected: "≥ 0",
+        });
+    }
+    Ok(value)
+}
+
 fn code(at: usize, field: &'static str, found: u32, expected: &'static str) -> RecordError {
     RecordError::BadCode {
         offset: at,
@@ -227,15 +241,7 @@ impl Identity {
                 })
             }
         };
-        let bound = finite(b, off::F32_BOUND, "float32 bound")?;
-        if bound < 0.0 {
-            return Err(RecordError::BadNumber {
-                offset: off::F32_BOUND,
-                field: "float32 bound".to_owned(),
-                value: bound,
-                expected: "≥ 0",
-            });
-        }
+        let bound = non_negative(b, off::F32_BOUND, "float32 bound")?;
         Ok(Self {
             serial,
             date_unix_s: b.u32(off::DATE),
@@ -310,32 +316,16 @@ impl EvalBlock {
             nonzero(off::HALF_RANGE, "half_range_u", true)?,
             nonzero(off::HALF_RANGE + 4, "half_range_T", true)?,
         ];
-        let b2 = finite(b, off::B2, "b²")?;
-        if b2 < 0.0 {
-            return Err(RecordError::BadNumber {
-                offset: off::B2,
-                field: "b²".to_owned(),
-                value: b2,
-                expected: "≥ 0",
-            });
-        }
+        let b2 = non_negative(b, off::B2, "b²")?;
         let output_bias = finite(b, off::OUTPUT_BIAS, "output bias")?;
         let mut at = off::TREND;
         let trend = if kind == layout::TREND_POLYNOMIAL {
-            let mut s = [0.0f32; 4];
-            for (k, v) in s.iter_mut().enumerate() {
-                *v = finite(b, at + 4 * k, "trend scaling")?;
-            }
-            for (k, field) in [(1, "trend u width"), (3, "trend T width")] {
-                if s[k] < 0.0 {
-                    return Err(RecordError::BadNumber {
-                        offset: at + 4 * k,
-                        field: field.to_owned(),
-                        value: s[k],
-                        expected: "≥ 0",
-                    });
-                }
-            }
+            let s = [
+                finite(b, at, "trend scaling")?,
+                non_negative(b, at + 4, "trend u width")?,
+                finite(b, at + 8, "trend scaling")?,
+                non_negative(b, at + 12, "trend T width")?,
+            ];
             at += 16;
             let n = crate::poly::term_count(degree);
             let mut coefficients = Vec::with_capacity(n);
@@ -350,19 +340,10 @@ impl EvalBlock {
                 coefficients,
             }))
         } else if kind == layout::TREND_PHYSICAL {
-            let s = [0, 1, 2, 3].map(|k| b.f32(at + 4 * k));
             let t_scale = [
                 finite(b, at, "trend T scaling")?,
-                finite(b, at + 4, "trend T width")?,
+                non_negative(b, at + 4, "trend T width")?,
             ];
-            if t_scale[1] < 0.0 {
-                return Err(RecordError::BadNumber {
-                    offset: at + 4,
-                    field: "trend T width".to_owned(),
-                    value: s[1],
-                    expected: "≥ 0",
-                });
-            }
             let nominal = [
                 finite(b, at + 8, "trend nominal K0")?,
                 finite(b, at + 12, "trend nominal u0")?,
