@@ -35,32 +35,41 @@ impl In<'_> {
 }
 
 /// A finite real at `at`.
-fn finite(b: &In, at: usize, field: impl Into<String>) -> Result<f32, RecordError> {
+/// The binary32 at `at` when `ok` accepts it; else the error naming the offset, the
+/// field and what was `expected`.
+fn checked(
+    b: &In,
+    at: usize,
+    field: impl Into<String>,
+    ok: impl Fn(f32) -> bool,
+    expected: &'static str,
+) -> Result<f32, RecordError> {
     let value = b.f32(at);
-    if value.is_finite() {
+    if ok(value) {
         Ok(value)
     } else {
         Err(RecordError::BadNumber {
             offset: at,
             field: field.into(),
             value,
-            expected: "a finite number",
+            expected,
         })
     }
 }
 
+fn finite(b: &In, at: usize, field: impl Into<String>) -> Result<f32, RecordError> {
+    checked(b, at, field, f32::is_finite, "a finite number")
+}
+
 /// The finite binary32 at `at`, which must also be ≥ 0.
 fn non_negative(b: &In, at: usize, field: &str) -> Result<f32, RecordError> {
-    let value = finite(b, at, field)?;
-    if value < 0.0 {
-        return Err(RecordError::BadNumber {
-            offset: at,
-            field: field.to_owned(),
-            value,
-            expected: "≥ 0",
-        });
-    }
-    Ok(value)
+    checked(
+        b,
+        at,
+        field,
+        |v| v.is_finite() && v >= 0.0,
+        "a finite number ≥ 0",
+    )
 }
 
 fn code(at: usize, field: &'static str, found: u32, expected: &'static str) -> RecordError {
@@ -229,17 +238,13 @@ impl Identity {
         };
         // The verification figures may be NaN (not measured), never negative or infinite.
         let figure = |at: usize, field: &str| {
-            let v = b.f32(at);
-            if v.is_nan() || (v.is_finite() && v >= 0.0) {
-                Ok(v)
-            } else {
-                Err(RecordError::BadNumber {
-                    offset: at,
-                    field: field.to_owned(),
-                    value: v,
-                    expected: "a non-negative number, or NaN when not measured",
-                })
-            }
+            checked(
+                b,
+                at,
+                field,
+                |v| v.is_nan() || (v.is_finite() && v >= 0.0),
+                "a non-negative number, or NaN when not measured",
+            )
         };
         let bound = non_negative(b, off::F32_BOUND, "float32 bound")?;
         Ok(Self {
@@ -294,17 +299,12 @@ impl EvalBlock {
         }
         let nonzero = |at: usize, field: &str, positive: bool| {
             let v = finite(b, at, field)?;
-            let ok = if positive { v > 0.0 } else { v != 0.0 };
-            if ok {
-                Ok(v)
+            if positive {
+                checked(b, at, field, |v| v > 0.0, "> 0")
             } else {
-                Err(RecordError::BadNumber {
-                    offset: at,
-                    field: field.to_owned(),
-                    value: v,
-                    expected: if positive { "> 0" } else { "≠ 0" },
-                })
+                checked(b, at, field, |v| v != 0.0, "≠ 0")
             }
+            .map(|_| v)
         };
         let k0 = nonzero(off::K0, "K0", false)?;
         let u0 = finite(b, off::U0, "u0")?;
