@@ -106,42 +106,74 @@ pub fn render_table(r: &Report) -> String {
         "  {:<22} {:>9.1}% {:>9.1}% {:>9.1}%",
         "reduction", p.max_pct, p.min_pct, p.rms_pct
     );
-    if r.comparison.is_empty() {
-        return o;
-    }
-    let _ = writeln!(o);
-    let _ = writeln!(
-        o,
-        "  Comparison on the verification set (deg/s; reduction %)"
-    );
-    let _ = writeln!(
-        o,
-        "  {:<18} {:<22} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7}",
-        "method", "settings", "max", "min", "RMS", "max%", "min%", "RMS%"
-    );
-    for c in &r.comparison {
-        let settings = match (c.spread, c.goal, c.neurons, c.degree) {
-            (Some(s), Some(g), Some(n), _) => format!("{s:.3}/{g:.1e}/{n} neurons"),
-            (_, _, _, Some(d)) => format!("degree {d}"),
-            _ => String::new(),
-        };
-        let v = &c.verification_after;
-        let p = &c.reduction_pct;
+    if !r.comparison.is_empty() {
+        let _ = writeln!(o);
         let _ = writeln!(
             o,
-            "  {:<18} {:<22} {:>9.4} {:>9.4} {:>9.4} {:>7.2} {:>7.2} {:>7.2}",
-            c.method.label(),
-            settings,
-            v.max_dps,
-            v.min_dps,
-            v.rms_dps,
-            p.max_pct,
-            p.min_pct,
-            p.rms_pct
+            "  Comparison on the verification set (deg/s; reduction %)"
         );
+        let _ = writeln!(
+            o,
+            "  {:<18} {:<22} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7}",
+            "method", "settings", "max", "min", "RMS", "max%", "min%", "RMS%"
+        );
+        for c in &r.comparison {
+            let settings = match (c.spread, c.goal, c.neurons, c.degree) {
+                (Some(s), Some(g), Some(n), _) => format!("{s:.3}/{g:.1e}/{n} neurons"),
+                (_, _, _, Some(d)) => format!("degree {d}"),
+                _ => String::new(),
+            };
+            let v = &c.verification_after;
+            let p = &c.reduction_pct;
+            let _ = writeln!(
+                o,
+                "  {:<18} {:<22} {:>9.4} {:>9.4} {:>9.4} {:>7.2} {:>7.2} {:>7.2}",
+                c.method.label(),
+                settings,
+                v.max_dps,
+                v.min_dps,
+                v.rms_dps,
+                p.max_pct,
+                p.min_pct,
+                p.rms_pct
+            );
+        }
     }
     if let Some(e) = &r.extrapolation {
         let _ = writeln!(o, "Warning: {}", e.warning());
+    }
+    if let Some(u) = &r.uncertainty {
+        let dof = u
+            .effective_dof
+            .map_or("infinite".to_owned(), |v| format!("{v:.1}"));
+        let _ = writeln!(
+            o,
+            "Expanded uncertainty U = {:.4} deg/s (k = {:.3}, p = {:.0} %, ν_eff = {dof}), \
+             the largest over the calibrated range, for {}",
+            u.expanded_dps,
+            u.coverage_factor,
+            100.0 * u.coverage_probability,
+            match u.averaging.mode {
+                crate::uncertainty::Averaging::Plateau => {
+                    format!("a plateau mean of {} samples", u.averaging.samples)
+                }
+                crate::uncertainty::Averaging::Single => "a single reading".to_owned(),
+            }
+        );
+        if !u.not_stated.is_empty() {
+            let _ = writeln!(o, "  not stated: {}", u.not_stated.join(", "));
+        }
+    }
+    if let Some(c) = &r.conformity {
+        let _ = writeln!(
+            o,
+            "Statement of conformity: {} ({} pass, {} conditional, {} fail): {}",
+            c.verdict.word(),
+            c.pass,
+            c.conditional,
+            c.fail,
+            c.statement
+        );
     }
     o
 }

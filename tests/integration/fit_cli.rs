@@ -337,3 +337,32 @@ fn a_model_fitted_from_points_files_keeps_the_temperature_their_comments_record(
     assert_eq!(t["source"], comment("temp_source").as_str());
     assert_eq!(t["column"], comment("temp_column").as_str());
 }
+
+#[test]
+fn fit_prints_the_expanded_uncertainty_and_the_statement_of_conformity_without_compare() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = fit(
+        dir.path(),
+        &["--accept-max-dps", "0.5", "--decision-rule", "guarded"],
+    )
+    .success()
+    .get_output()
+    .stdout
+    .clone();
+    let out = String::from_utf8(out).unwrap();
+    let r: Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("report.json")).unwrap()).unwrap();
+    let u = r["uncertainty"]["expanded_dps"].as_f64().unwrap();
+    let k = r["uncertainty"]["coverage_factor"].as_f64().unwrap();
+    assert!(
+        out.contains(&format!(
+            "Expanded uncertainty U = {u:.4} deg/s (k = {k:.3}"
+        )),
+        "{out}"
+    );
+    let verdict = r["conformity"]["verdict"].as_str().unwrap().to_uppercase();
+    assert!(
+        out.contains(&format!("Statement of conformity: {verdict} (")),
+        "{out}"
+    );
+}
