@@ -5,8 +5,9 @@
 //! For every point whose temperature was stable over its plateau, the gyro sensor's
 //! mean T_g is compared with the chamber's temperature T_c at the plateau's middle
 //! (linear interpolation of the thermostat log). A least-squares line T_g = a·T_c + b
-//! over those points shows a unit mix-up: °F read as °C has a = 1.8, b = 32 (gyro in
-//! °F) or a = 1/1.8, b = −32/1.8 (chamber in °F). A sensor that otherwise differs
+//! over those points shows a unit mix-up ([`MISREAD_UNITS`]): °F read as °C has
+//! a = 1.8, b = 32 (gyro in °F) or a = 1/1.8, b = −32/1.8 (chamber in °F); kelvin read
+//! as °C has a = 1, b = 273.15 (gyro in K) or b = −273.15 (chamber in K). A sensor that otherwise differs
 //! from the chamber by more than [`MAX_GYRO_CHAMBER_K`] on a settled plateau is
 //! reported with that plateau.
 
@@ -34,29 +35,82 @@ pub enum FahrenheitLog {
 }
 
 impl FahrenheitLog {
-    /// The flag and value that declare the unit.
+    /// The flag that declares the unit of this log's temperature.
     pub fn flag(self) -> &'static str {
         match self {
-            Self::Gyro => "--temp-unit F",
-            Self::Chamber => "--thermo-temp-unit F",
+            Self::Gyro => "--temp-unit",
+            Self::Chamber => "--thermo-temp-unit",
         }
     }
+}
+
+/// A temperature unit that read as °C gives a linear relation to °C:
+/// `value = slope·T[°C] + offset`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MisreadUnit {
+    /// The unit's value of `--temp-unit`/`--thermo-temp-unit` (`F`, `K`).
+    pub flag_value: &'static str,
+    /// Its name in messages.
+    pub name: &'static str,
+    /// a in value = a·T + b.
+    pub slope: f64,
+    /// b in value = a·T + b.
+    pub offset: f64,
+}
+
+/// The units recognised when read as °C, with the tolerances of the fitted line: the
+/// slope within 5 % and the offset within 5 K of the exact relation.
+pub const MISREAD_UNITS: [MisreadUnit; 2] = [
+    MisreadUnit {
+        flag_value: "F",
+        name: "°F",
+        slope: 1.8,
+        offset: 32.0,
+    },
+    MisreadUnit {
+        flag_value: "K",
+        name: "kelvin",
+        slope: 1.0,
+        offset: 273.15,
+    },
+];
+
+/// Which of [`MISREAD_UNITS`] relates `y = slope·x + offset`, with the gyro (y) or
+/// the chamber (x) in that unit.
+fn misread(slope: f64, offset: f64) -> Option<(MisreadUnit, FahrenheitLog)> {
+    let near = |a: f64, b: f64, u: &MisreadUnit| {
+        (a / u.slope - 1.0).abs() <= 0.05 && (b - u.offset).abs() <= 5.0
+    };
+    MISREAD_UNITS.iter().find_map(|u| {
+        if near(slope, offset, u) {
+            Some((*u, FahrenheitLog::Gyro))
+        } else if slope > 0.0 && near(1.0 / slope, -offset / slope, u) {
+            // x = y/a − b/a: the chamber in the unit.
+            Some((*u, FahrenheitLog::Chamber))
+        } else {
+            None
+        }
+    })
 }
 
 /// A gyro column and a chamber column whose values are related as °F and °C.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
     "{at}: the gyro temperature is {slope:.3} × the chamber temperature {offset:+.2} \
-     over {points} settled plateaus, as °F read as °C in {}; expected the two within \
-     a few kelvin (declare the unit with {})",
+     over {points} settled plateaus, as {} read as °C in {}; expected the two within \
+     a few kelvin (declare the unit with {} {})",
+    unit.name,
     match log { FahrenheitLog::Gyro => "the gyro column", FahrenheitLog::Chamber => "the chamber log" },
-    log.flag()
+    log.flag(),
+    unit.flag_value
 )]
 pub struct FahrenheitAsCelsius {
     /// The column read in the wrong unit.
     pub at: Location,
     /// Which log.
     pub log: FahrenheitLog,
+    /// The unit its values are in.
+    pub unit: MisreadUnit,
     /// a in T_g = a·T_c + b.
     pub slope: f64,
     /// b in T_g = a·T_c + b, °C.
@@ -83,15 +137,7 @@ pub fn check_gyro_against_chamber(
         })
         .collect();
     if let Some((slope, offset)) = line(&pairs) {
-        let f = 1.8;
-        let log = if (slope - f).abs() <= 0.1 && (offset - 32.0).abs() <= 5.0 {
-            Some(FahrenheitLog::Gyro)
-        } else if (slope - 1.0 / f).abs() <= 0.03 && (offset + 32.0 / f).abs() <= 3.0 {
-            Some(FahrenheitLog::Chamber)
-        } else {
-            None
-        };
-        if let Some(log) = log {
+        if let Some((unit, log)) = misread(slope, offset) {
             let at = match log {
                 FahrenheitLog::Gyro => gyro.clone(),
                 FahrenheitLog::Chamber => Location {
@@ -102,6 +148,7 @@ pub fn check_gyro_against_chamber(
             return Err(FahrenheitAsCelsius {
                 at,
                 log,
+                unit,
                 slope,
                 offset,
                 points: pairs.len(),

@@ -712,6 +712,39 @@ fn a_gyro_column_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
 }
 
 #[test]
+fn a_gyro_column_in_kelvin_labelled_celsius_is_refused_with_the_flag() {
+    let text = derive(
+        &clean().0,
+        "time [s],rate_cmd [deg/s],rate [deg/s],u [V],T_gyro [°C]",
+        |c| c[4] = format!("{:.12}", num(&c[4]) + 273.15),
+    );
+    let e = err(&text, Some(&clean().1), &ImportSettings::default());
+    for part in [
+        "table.csv",
+        "T_gyro [°C]",
+        "kelvin read as °C",
+        "--temp-unit K",
+    ] {
+        assert!(e.contains(part), "{part} in {e}");
+    }
+    // Declared, it gives the clean points (within the decimals the cells keep).
+    let settings = ImportSettings {
+        temp_unit: Some(TempUnit::K),
+        ..ImportSettings::default()
+    };
+    let got = ok(&text, Some(&clean().1), &settings).points;
+    let want = gyro_reference();
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(want) {
+        assert_eq!(g.samples, w.samples);
+        assert!(
+            (g.temperature_c - w.temperature_c).abs() < 1e-9,
+            "{g:?} {w:?}"
+        );
+    }
+}
+
+#[test]
 fn a_chamber_log_in_fahrenheit_labelled_celsius_is_refused_with_the_flag() {
     let th = derive(&clean().1, "time [s],setpoint [°C],T_chamber [°C]", |c| {
         c[2] = fahrenheit(&c[2]);
