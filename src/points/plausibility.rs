@@ -77,16 +77,16 @@ pub const MISREAD_UNITS: [MisreadUnit; 2] = [
 
 /// Which of [`MISREAD_UNITS`] relates `y = slope·x + offset`, with the gyro (y) or
 /// the chamber (x) in that unit.
-fn misread(slope: f64, offset: f64) -> Option<(MisreadUnit, FahrenheitLog)> {
+fn misread(slope: f64, offset: f64) -> Option<(&'static MisreadUnit, FahrenheitLog)> {
     let near = |a: f64, b: f64, u: &MisreadUnit| {
         (a / u.slope - 1.0).abs() <= 0.05 && (b - u.offset).abs() <= 5.0
     };
     MISREAD_UNITS.iter().find_map(|u| {
         if near(slope, offset, u) {
-            Some((*u, FahrenheitLog::Gyro))
+            Some((u, FahrenheitLog::Gyro))
         } else if slope > 0.0 && near(1.0 / slope, -offset / slope, u) {
             // x = y/a − b/a: the chamber in the unit.
-            Some((*u, FahrenheitLog::Chamber))
+            Some((u, FahrenheitLog::Chamber))
         } else {
             None
         }
@@ -110,7 +110,7 @@ pub struct FahrenheitAsCelsius {
     /// Which log.
     pub log: FahrenheitLog,
     /// The unit its values are in.
-    pub unit: MisreadUnit,
+    pub unit: &'static MisreadUnit,
     /// a in T_g = a·T_c + b.
     pub slope: f64,
     /// b in T_g = a·T_c + b, °C.
@@ -136,24 +136,24 @@ pub fn check_gyro_against_chamber(
             (c.is_finite() && p.temperature_c.is_finite()).then_some((c, p.temperature_c, p))
         })
         .collect();
-    if let Some((slope, offset)) = line(&pairs) {
-        if let Some((unit, log)) = misread(slope, offset) {
-            let at = match log {
-                FahrenheitLog::Gyro => gyro.clone(),
-                FahrenheitLog::Chamber => Location {
-                    column: Some(thermostat.temp_column.clone()),
-                    ..Location::file(&thermostat.file)
-                },
-            };
-            return Err(FahrenheitAsCelsius {
-                at,
-                log,
-                unit,
-                slope,
-                offset,
-                points: pairs.len(),
-            });
-        }
+    if let Some((slope, offset)) = line(&pairs)
+        && let Some((unit, log)) = misread(slope, offset)
+    {
+        let at = match log {
+            FahrenheitLog::Gyro => gyro.clone(),
+            FahrenheitLog::Chamber => Location {
+                column: Some(thermostat.temp_column.clone()),
+                ..Location::file(&thermostat.file)
+            },
+        };
+        return Err(FahrenheitAsCelsius {
+            at,
+            log,
+            unit,
+            slope,
+            offset,
+            points: pairs.len(),
+        });
     }
     let far: Vec<&(f64, f64, &CalibrationPoint)> = pairs
         .iter()
